@@ -234,12 +234,15 @@ class Campaign:
             os.replace(tmp, run_file)
 
 
-def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None):
-    """Run RunTasks in parallel, calling on_result(task, row) in the parent as each finishes.
+def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None, function=None):
+    """Run tasks in parallel with `function` (default run_task, for RunTasks; any picklable
+    module-level function of one task), calling on_result(task, row) in the parent as each
+    finishes.
 
     Results are a function of the task alone, so they do not depend on the executor, the number
     of workers or the order of completion.
     """
+    function = function or run_task
     if executor == "process":
         from concurrent.futures import ProcessPoolExecutor, as_completed
         import multiprocessing
@@ -252,7 +255,7 @@ def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None
         for first in range(0, len(tasks), batch):
             with ProcessPoolExecutor(max_workers=workers,
                                      mp_context=multiprocessing.get_context("spawn")) as pool:
-                futures = {pool.submit(run_task, t): t for t in tasks[first:first + batch]}
+                futures = {pool.submit(function, t): t for t in tasks[first:first + batch]}
                 for future in as_completed(futures):
                     on_result(futures[future], future.result())
     elif executor == "dask":
@@ -264,7 +267,7 @@ def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None
         cluster = None if scheduler else LocalCluster(n_workers=workers or os.cpu_count(),
                                                       threads_per_worker=1, processes=True)
         with Client(scheduler or cluster) as client:
-            futures = {client.submit(run_task, t, pure=False): t for t in tasks}
+            futures = {client.submit(function, t, pure=False): t for t in tasks}
             for future in as_completed(list(futures)):
                 on_result(futures[future], future.result())
         if cluster is not None:

@@ -91,7 +91,10 @@ def cmd_simulate(args):
     from ppc_drake.plots import plot_planar_path, plot_tracking_error
     from ppc_drake.simulation import CONTROLLERS, simulate
 
-    controllers = {"both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(args.controller, [args.controller])
+    if scenario.truss_spread is not None:
+        return _simulate_towing(args, scenario, out)
+    controllers = {"both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(args.controller or "both",
+                                                                          [args.controller])
     results, runs = {}, {}
     for controller in controllers:
         progress = _progress(controller)
@@ -129,6 +132,47 @@ def cmd_simulate(args):
         if "propellant_kg" in m:
             print(f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s, "
                   f"propellant {m['propellant_kg'] * 1000:.1f} g")
+    print(f"results in {out}/")
+    return 0
+
+
+TOWING_CONTROLLERS = ["ppc", "ppc-ff", "pid"]  # the paper's law cannot fly the transfer: see README
+
+
+def _simulate_towing(args, scenario, out):
+    """simulate for a scenario with a truss spread: every truss with every controller."""
+    import csv
+
+    from ppc_drake.metrics import versions
+    from ppc_drake.plots import plot_towing
+    from ppc_drake.simulation import CONTROLLERS
+    from ppc_drake.towing import format_study, run_study, summarize_study
+
+    controllers = {None: TOWING_CONTROLLERS, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(
+        args.controller, [args.controller])
+    count = scenario.truss_spread.count
+    print(f"{args.scenario}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
+          file=sys.stderr)
+    out.mkdir(parents=True, exist_ok=True)
+    series = out / "series"
+    series.mkdir(exist_ok=True)
+    rows = run_study(scenario, controllers, series, log=lambda line: print(line, file=sys.stderr))
+    summary = summarize_study(rows)
+    _write_atomic(out / "scenario.yaml", lambda p: Path(p).write_text(dump_scenario(scenario)))
+
+    def write_csv(p):
+        with open(p, "w", newline="") as f:
+            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
+            writer.writeheader()
+            writer.writerows(rows)
+    _write_atomic(out / "towing.csv", write_csv)
+    _write_atomic(out / "summary.json", lambda p: Path(p).write_text(json.dumps(
+        {"scenario": args.scenario, "versions": versions(), "controllers": summary}, indent=2) + "\n"))
+    _write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, series, p))
+    print(format_study(rows))
+    for controller, s in summary.items():
+        print(f"{controller}: {s['breached']} of {s['trusses']} trusses breached the corridor, "
+              f"{s['stopped']} stopped; worst clearance {s['min_clearance_m']:.3f} m")
     print(f"results in {out}/")
     return 0
 
@@ -254,7 +298,8 @@ def _parser():
     sim = commands.add_parser("simulate", help="simulate PPC-RBFNN and/or PID on a scenario")
     scenario_options(sim)
     sim.add_argument("--controller", choices=["ppc", "ppc-only", "rbfnn-only", "ppc-ff", "pid", "both", "all"],
-                     default="both", help="both: ppc and pid; all: with the two ablations too")
+                     help="both (the default): ppc and pid; all: with the two ablations and ppc-ff "
+                     "too; a towing spread defaults to ppc, ppc-ff and pid")
     sim.add_argument("--seed", type=int, help="random_seed of the disturbance")
     sim.add_argument("--duration", type=float, help="duration_s of the run")
     sim.add_argument("--out", help="output folder (default results/<scenario>/)")

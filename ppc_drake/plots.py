@@ -5,6 +5,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from pathlib import Path  # noqa: E402
 
 _STYLE = {"ppc": dict(color="tab:blue", label="PPC-RBFNN"), "pid": dict(color="tab:orange", label="PID"),
           "ppc-only": dict(color="tab:green", label="PPC only"),
@@ -148,4 +149,56 @@ def plot_search_history(path, history, controller):
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_towing(scenario, rows, series_dir, path):
+    """Top view of the site with the flown root paths, and the truss's clearance over time."""
+    from matplotlib.patches import Rectangle
+
+    from ppc_drake.site import clearance_lower_bound
+
+    fig, (top, clear) = plt.subplots(1, 2, figsize=(13, 6), gridspec_kw={"width_ratios": [0.7, 1.5]})
+    for box in scenario.site.boxes:
+        (cx, cy, _), (sx, sy, _) = box.center_m, box.size_m
+        top.add_patch(Rectangle((cx - sx / 2, cy - sy / 2), sx, sy, color="0.6"))
+        top.annotate(box.name, (cx, cy + sy / 2), ha="center", va="bottom", fontsize=8)
+    drawn = set()
+    worst_map = None
+    for row in rows:
+        s = np.load(Path(series_dir) / f"truss{row['truss']}-{row['controller']}.npz")
+        style = dict(_STYLE[row["controller"]])
+        name = style.pop("label")
+        label = name if row["controller"] not in drawn else None
+        drawn.add(row["controller"])
+        top.plot(s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style)
+        clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **style)
+        if worst_map is None or s["t"].size > worst_map[0].size:  # the plan is every run's: take the longest
+            worst_map = (s["t"], clearance_lower_bound(s["nominal_clearance_m"], s["bound_m"], 3,
+                                                       max(r["deflection_bound_m"] for r in rows)))
+        if row is rows[0]:
+            top.plot(s["reference_m"][:, 0], s["reference_m"][:, 1], "k--", lw=0.8)
+            clear.plot(s["t"], s["nominal_clearance_m"], "k--", lw=0.8,
+                       label="undeformed truss on the planned path")
+    final = np.asarray(scenario.path.waypoints_m[-1])
+    tip = final + scenario.truss.length_m * np.asarray(scenario.truss.axis) / np.linalg.norm(scenario.truss.axis)
+    top.plot([final[0], tip[0]], [final[1], tip[1]], color="tab:brown", lw=4, alpha=0.5)
+    top.annotate("towed truss, placed", (final[0], final[1] + 0.3 * scenario.truss.length_m), rotation=90,
+                 ha="right", va="center", fontsize=8, color="tab:brown")
+    top.set_aspect("equal")
+    top.set_xlabel("X, along-track (m)")
+    top.set_ylabel("Y (m)")
+    top.set_title("top view: planned (dashed) and flown root paths")
+    top.grid(alpha=0.3)
+    clear.plot(*worst_map, color="tab:gray", ls=":",
+               label="guaranteed by the clearance map (a-priori deflection bound), worst truss")
+    clear.axhline(0.0, color="k", lw=0.6)
+    clear.set_yscale("symlog", linthresh=1.0)
+    clear.set_xlabel("t (s)")
+    clear.set_ylabel("clearance of the truss to the site (m)")
+    clear.set_title(f"clearance of the truss to the site, {len(rows)} runs")
+    clear.legend(fontsize=8)
+    clear.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
     plt.close(fig)

@@ -11,7 +11,9 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 
 from ppc_drake.prescribed_performance import prescribed_bound
-from ppc_drake.thrusters import ServoFans, ThrusterSet, thruster_axes
+from ppc_drake.site import Site, TransferPath, path_at, peak_acceleration_m_s2
+from ppc_drake.thrusters import ServoFans, ThrusterSet, side_thrust_n, thruster_axes
+from ppc_drake.truss import MAX_MODES, Truss, TrussSpread
 
 AXIS_NAMES = ("x", "y", "z")
 
@@ -154,6 +156,14 @@ class Scenario:
     # None: the controllers read the true state; else the camera and Kalman estimate.
     camera: Optional[Camera] = None
     reference: SinusoidReference = dc.field(default_factory=SinusoidReference)
+    # If given, the planned path instead of `reference` (the towing mission's transfer).
+    path: Optional[TransferPath] = None
+    # The towed truss (SPEC 7) held by the orbit plant's tug; None: the tug alone.
+    truss: Optional[Truss] = None
+    # The trusses `ppc-drake simulate` flies one after another, instead of `truss` alone.
+    truss_spread: Optional[TrussSpread] = None
+    # The structures the truss must clear; needs a truss.
+    site: Optional[Site] = None
     bound: Bound = dc.field(default_factory=Bound)
     ppc: PpcRbfnn = dc.field(default_factory=PpcRbfnn)
     pid: Pid = dc.field(default_factory=Pid)
@@ -176,6 +186,14 @@ class Scenario:
     def axis_names(self):
         """The controlled axes: x, y, z in orbit; x, y on the table."""
         return AXIS_NAMES[:len(self.plant().initial_position_m)]
+
+    def planned_path_at(self, t):
+        """(y_r, y_r', y_r'') at t (s) of the path or the sinusoid reference: m, m/s, m/s^2."""
+        if self.path is not None:
+            return path_at(self.path, t)
+        from ppc_drake.systems.reference import reference_at  # here to keep scenario import light
+
+        return reference_at(self.reference, t)
 
     def steady_from(self):
         """Start of the steady-state window, in s."""
@@ -329,6 +347,67 @@ def _validate_actuators_and_camera(s, n_axes):
             _positive(c.model_mass_kg, "camera.model_mass_kg")
 
 
+def _validate_path(s, n_axes):
+    path = s.path
+    _check(len(path.waypoints_m) >= 2, "path.waypoints_m", "needs at least 2 waypoints")
+    for i, waypoint in enumerate(path.waypoints_m):
+        _length(waypoint, n_axes, f"path.waypoints_m[{i}]")
+    _check(len(path.times_s) == len(path.waypoints_m), "path.times_s",
+           f"must have one time per waypoint ({len(path.waypoints_m)}), got {len(path.times_s)}")
+    _finite(path.times_s, "path.times_s")
+    _check(path.times_s[0] == 0.0, "path.times_s", "must start at 0")
+    _check(bool(np.all(np.diff(path.times_s) > 0)), "path.times_s", "must increase strictly")
+
+
+def _validate_truss(truss, field):
+    for name in ("length_m", "mass_per_length_kg_m", "bending_stiffness_n_m2", "damping_ratio"):
+        _positive(getattr(truss, name), f"{field}.{name}")
+    _check(truss.damping_ratio < 1, f"{field}.damping_ratio", "must be below 1 (an underdamped truss)")
+    _check(1 <= truss.modes <= MAX_MODES, f"{field}.modes", f"must be in 1..{MAX_MODES}")
+    _length(truss.axis, 3, f"{field}.axis")
+    _check(np.linalg.norm(truss.axis) > 0, f"{field}.axis", "must not be zero")
+    _nonnegative(truss.radius_m, f"{field}.radius_m")
+    for i, attached in enumerate(truss.attached):
+        _positive(attached.mass_kg, f"{field}.attached[{i}].mass_kg")
+        _check(0 < attached.at_fraction <= 1, f"{field}.attached[{i}].at_fraction", "must be in (0, 1]")
+
+
+def _validate_towing(s):
+    if s.truss is None:
+        _check(s.truss_spread is None, "truss_spread", "needs a truss (the spread varies it)")
+        _check(s.site is None, "site", "needs a truss (its clearance is the truss's)")
+        return
+    _check(s.orbit is not None, "truss", "needs the orbit plant (the tug that tows it)")
+    _validate_truss(s.truss, "truss")
+    spread = s.truss_spread
+    if spread is not None:
+        _check(1 <= spread.count <= 1000, "truss_spread.count", "must be in 1..1000")
+        for name in ("mass_ratio", "first_mode_hz", "damping_ratio"):
+            values = getattr(spread, name)
+            _length(values, 2, f"truss_spread.{name}")
+            _positive(values, f"truss_spread.{name}")
+            _check(values[0] <= values[1], f"truss_spread.{name}", "must be [low, high] with low <= high")
+        _check(spread.damping_ratio[1] < 1, "truss_spread.damping_ratio", "must be below 1")
+    if s.site is not None:
+        _check(s.site.truss_points >= 2, "site.truss_points", "must be at least 2 (root and tip)")
+        for i, box in enumerate(s.site.boxes):
+            _length(box.center_m, 3, f"site.boxes[{i}].center_m")
+            _length(box.size_m, 3, f"site.boxes[{i}].size_m")
+            _positive(box.size_m, f"site.boxes[{i}].size_m")
+    if s.path is not None and s.thrusters is not None:
+        # The path must be flyable by the heaviest truss tried with the thrusters' side thrust.
+        heaviest = s.orbit.mass_kg + s.truss.mass_kg()
+        if spread is not None:
+            heaviest = max(heaviest, s.orbit.mass_kg * (1 + spread.mass_ratio[1])
+                           + sum(a.mass_kg for a in s.truss.attached))
+        need = heaviest * peak_acceleration_m_s2(s.path)
+        have = side_thrust_n(s.thrusters).min(axis=1)
+        for axis in range(3):
+            _check(need[axis] <= have[axis], "path",
+                   f"needs {need[axis]:.3g} N on {AXIS_NAMES[axis]} for {heaviest:g} kg; the thrusters "
+                   f"give {have[axis]:.3g} N: slow the path or add thrust")
+
+
 def validate(s):
     """Raise ScenarioError naming the first field whose value cannot describe a valid run."""
     _positive(s.duration_s, "duration_s")
@@ -366,6 +445,9 @@ def validate(s):
     for field in ("amplitude_m", "period_s", "phase_deg", "offset_m"):
         _length(getattr(r, field), n_axes, f"reference.{field}")
     _positive(r.period_s, "reference.period_s")
+    if s.path is not None:
+        _validate_path(s, n_axes)
+    _validate_towing(s)
 
     _nonnegative(s.bound.a, "bound.a")
     _positive(s.bound.T, "bound.T")
@@ -404,9 +486,7 @@ def validate(s):
     _check(sim.start_time == 0.0, "simulator_config.start_time", "must be 0 (the corridor starts at t = 0)")
 
     # The transformation is defined only strictly inside the corridor, including at t = 0.
-    from ppc_drake.systems.reference import reference_at  # here to keep scenario import light
-
-    e0 = np.asarray(p.initial_position_m) - reference_at(r, 0.0)[0]
+    e0 = np.asarray(p.initial_position_m) - s.planned_path_at(0.0)[0]
     e_h0 = prescribed_bound(0.0, s.bound.a, s.bound.T, s.bound.b)
     _check(np.all(np.abs(e0) < e_h0), f"{pf}.initial_position_m",
            f"initial error {np.round(e0, 6).tolist()} m is not inside the corridor e_h(0) = {e_h0:g} m")

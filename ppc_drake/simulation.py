@@ -15,8 +15,9 @@ from ppc_drake.systems.corridor_monitor import (AXIS, BOUND_M, BREACHED, ERROR_M
 from ppc_drake.systems.cw_plant import make_cw_plant, set_initial_state
 from ppc_drake.systems.pid_controller import DiscretePid
 from ppc_drake.systems.ppc_rbfnn_controller import make_ppc_rbfnn_controller, set_initial_estimates
-from ppc_drake.systems.reference import make_sinusoid_reference
+from ppc_drake.systems.reference import make_path_reference, make_sinusoid_reference
 from ppc_drake.systems.table_plant import make_table_plant
+from ppc_drake.systems.truss_plant import make_towed_truss_plant
 from ppc_drake.systems.thruster_pwm import ServoFanActuator, ThrusterPwm, advance_exactly
 from ppc_drake.systems.velocity_estimator import make_velocity_estimator
 
@@ -63,6 +64,8 @@ class RunResult:
 
 
 def _make_plant(scenario):
+    if scenario.truss is not None:
+        return make_towed_truss_plant(scenario.orbit, scenario.truss)
     if scenario.orbit is not None:
         return make_cw_plant(scenario.orbit)
     return make_table_plant(scenario.table)
@@ -93,7 +96,8 @@ def build_closed_loop(scenario, controller):
         "disturbance_noise",
         RandomSource(RandomDistribution.kGaussian, n, plant_config.disturbance_period_s))
     scale = builder.AddNamedSystem("disturbance_std", Gain(plant_config.disturbance_std_n, n))
-    reference = builder.AddSystem(make_sinusoid_reference(scenario.reference))
+    reference = builder.AddSystem(make_path_reference(scenario.path) if scenario.path is not None
+                                  else make_sinusoid_reference(scenario.reference))
     error = builder.AddSystem(make_tracking_error(n))
     corridor = builder.AddNamedSystem(
         # Past the corridor the transformed laws are undefined; rbfnn-only and PID are not.
@@ -146,6 +150,8 @@ def build_closed_loop(scenario, controller):
         logged["estimated_state"] = ("estimator", "estimated_state")
     if actuator is not None:
         logged["applied_force"] = ("actuator", "force")
+    if scenario.truss is not None:
+        logged["truss_state"] = ("plant", "truss_state")
     loggers = {}
     for name, (system, port) in logged.items():
         loggers[name] = LogVectorOutput(systems[system].GetOutputPort(port), builder, period)
@@ -173,6 +179,10 @@ def make_simulator(scenario, loop):
     loop.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     plant, plant_config = loop.systems["plant"], scenario.plant()
     set_initial_state(plant, plant.GetMyMutableContextFromRoot(context), plant_config)
+    if "camera" in loop.systems:
+        # The frames held before the first one is latched are the initial position, not 0: a
+        # frame of 0 would tell the filter the tug jumped by its whole distance from the origin.
+        _set_initial_frames(loop.systems["camera"], context, plant_config.initial_position_m)
     if "estimator" in loop.systems:
         # As if initialised from the first frames: the estimate starts at the true initial state.
         estimator = loop.systems["estimator"]
@@ -184,6 +194,15 @@ def make_simulator(scenario, loop):
                               scenario.ppc, len(scenario.axis_names()),
                               held_at_zero=loop.controller_name == "ppc-only")
     return simulator
+
+
+def _set_initial_frames(camera, root_context, position_m):
+    for name in ("frames", "delivery"):
+        if camera.HasSubsystemNamed(name):
+            system = camera.GetSubsystemByName(name)
+            system_context = system.GetMyMutableContextFromRoot(root_context)
+            size = system_context.get_discrete_state_vector().size()
+            system_context.SetDiscreteState(np.tile(position_m, size // len(position_m)))
 
 
 # Normal runs take one or two integrator steps per control period; thousands mean the step size

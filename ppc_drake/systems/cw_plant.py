@@ -2,7 +2,7 @@
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, LinearSystem
+from pydrake.systems.primitives import Adder, LinearSystem, MatrixGain
 
 
 def clohessy_wiltshire_matrices(n, mass_kg):
@@ -20,16 +20,26 @@ def clohessy_wiltshire_matrices(n, mass_kg):
     return A, B
 
 
-def forced_plant_diagram(name, motion_name, motion, n_axes):
+def forced_plant_diagram(name, motion_name, motion, n_axes, selections=None):
     """A plant Diagram: inputs `thrust_force`, `disturbance_force` (N) summed by an Adder into the
-    `motion` system (a C++ LinearSystem or AffineSystem); output `state` [position, velocity]."""
+    `motion` system (a C++ LinearSystem or AffineSystem); output `state` [position, velocity].
+
+    selections, if given, maps output names to matrices applied (by MatrixGains) to the motion
+    system's output; else that output is exported as `state`.
+    """
     builder = DiagramBuilder()
     forces = builder.AddNamedSystem("force_sum", Adder(2, n_axes))
     motion = builder.AddNamedSystem(motion_name, motion)
     builder.Connect(forces.get_output_port(), motion.get_input_port())
     builder.ExportInput(forces.get_input_port(0), "thrust_force")
     builder.ExportInput(forces.get_input_port(1), "disturbance_force")
-    builder.ExportOutput(motion.get_output_port(), "state")
+    for port, matrix in (selections or {"state": None}).items():
+        source = motion.get_output_port()
+        if matrix is not None:
+            select = builder.AddNamedSystem(f"{port}_selection", MatrixGain(matrix))
+            builder.Connect(source, select.get_input_port())
+            source = select.get_output_port()
+        builder.ExportOutput(source, port)
     diagram = builder.Build()
     diagram.set_name(name)
     return diagram
@@ -48,5 +58,10 @@ def make_cw_plant(config):
 
 def set_initial_state(plant, plant_context, config):
     """Write the scenario's initial position and velocity into the plant's context."""
-    # The plant Diagram's only continuous state is its motion system's [position, velocity].
-    plant_context.SetContinuousState(np.concatenate([config.initial_position_m, config.initial_velocity_m_s]))
+    # The plant Diagram's only continuous state is its motion system's: [position, velocity]
+    # first (the towed truss's modal coordinates and rates, if any, start at rest).
+    x = np.zeros(plant_context.num_continuous_states())
+    n = len(config.initial_position_m)
+    size = x.size // 2
+    x[:n], x[size:size + n] = config.initial_position_m, config.initial_velocity_m_s
+    plant_context.SetContinuousState(x)

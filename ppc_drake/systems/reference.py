@@ -2,7 +2,9 @@
 
 import numpy as np
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, Multiplexer, Sine
+from pydrake.systems.primitives import Adder, ConstantVectorSource, Multiplexer, Sine, TrajectorySource
+
+from ppc_drake.site import path_polynomial
 
 
 def reference_at(config, t):
@@ -37,6 +39,18 @@ def make_sinusoid_reference(config):
     builder.Connect(sine.get_output_port(1), stack.get_input_port(1))
     builder.Connect(sine.get_output_port(2), stack.get_input_port(2))
     builder.ExportOutput(stack.get_output_port(), "reference")
+    diagram = builder.Build()
+    diagram.set_name("reference")
+    return diagram
+
+
+def make_path_reference(path):
+    """A TrajectorySource with output `reference` = [y_r, y_r', y_r''] of a TransferPath: the
+    minimum-jerk segments as a PiecewisePolynomial, held at the last waypoint after its end."""
+    builder = DiagramBuilder()
+    source = builder.AddNamedSystem("transfer_path", TrajectorySource(
+        path_polynomial(path), output_derivative_order=2, zero_derivatives_beyond_limits=True))
+    builder.ExportOutput(source.get_output_port(), "reference")  # the port name the loop uses
     diagram = builder.Build()
     diagram.set_name("reference")
     return diagram

@@ -1,0 +1,106 @@
+"""The assembly site (SPEC 7): neighbouring structures as boxes, the planned transfer path, and
+the clearance the towed truss keeps to them, in numpy.
+
+The clearance map (the paper's future work): every truss point sits at its planned place plus
+the tug's tracking error e plus its bending deflection w, and a distance is 1-Lipschitz in the
+point's position, so
+    clearance(t) >= nominal_clearance(t) - |e(t)| - max|w|
+                 >= nominal_clearance(t) - sqrt(n) e_h(t) - W,
+with nominal_clearance that of the undeformed truss on the planned path, sqrt(n) e_h the
+corridor's half-diagonal (|e_j| < e_h on each of n axes) and W a bound of the deflection.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+
+MINIMUM_JERK_PEAK = 10.0 / np.sqrt(3.0)  # max |s''| of s = 10 u^3 - 15 u^4 + 6 u^5 on [0, 1]
+
+
+@dc.dataclass
+class SiteBox:
+    """A neighbouring structure as an axis-aligned box in the orbit frame."""
+
+    name: str = "truss"
+    center_m: list[float] = dc.field(default_factory=lambda: [0.0, 0.0, 0.0])
+    size_m: list[float] = dc.field(default_factory=lambda: [1.0, 1.0, 1.0])
+
+
+@dc.dataclass
+class TransferPath:
+    """The planned path of the truss root: rest-to-rest minimum-jerk segments through waypoints
+    (zero velocity and acceleration at each), then held at the last one."""
+
+    waypoints_m: list[list[float]] = dc.field(default_factory=lambda: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    times_s: list[float] = dc.field(default_factory=lambda: [0.0, 100.0])
+
+
+@dc.dataclass
+class Site:
+    """The structures the towed truss must clear, and how finely the truss is sampled for it."""
+
+    boxes: list[SiteBox] = dc.field(default_factory=list)
+    # Points along the truss (root and tip included) whose distances make the clearance.
+    truss_points: int = 31
+
+
+def _segments(path):
+    p = np.asarray(path.waypoints_m, dtype=float)
+    t = np.asarray(path.times_s, dtype=float)
+    return p[:-1], np.diff(p, axis=0), t[:-1], np.diff(t)
+
+
+def path_at(path, t):
+    """(y_r, y_r', y_r'') of the path at time t (s): m, m/s, m/s^2."""
+    starts, moves, t0, durations = _segments(path)
+    k = int(np.clip(np.searchsorted(path.times_s, t, side="right") - 1, 0, len(durations) - 1))
+    u = float(np.clip((t - t0[k]) / durations[k], 0.0, 1.0))
+    s = (10 * u**3 - 15 * u**4 + 6 * u**5, (30 * u**2 - 60 * u**3 + 30 * u**4) / durations[k],
+         (60 * u - 180 * u**2 + 120 * u**3) / durations[k] ** 2)
+    inside = 0.0 < (t - t0[k]) / durations[k] < 1.0
+    return (starts[k] + moves[k] * s[0], moves[k] * s[1] * inside, moves[k] * s[2] * inside)
+
+
+def peak_acceleration_m_s2(path):
+    """Largest |y_r''| per axis over the path, in m/s^2."""
+    _, moves, _, durations = _segments(path)
+    return (MINIMUM_JERK_PEAK * np.abs(moves) / durations[:, None] ** 2).max(axis=0)
+
+
+def path_polynomial(path):
+    """The path as a Drake PiecewisePolynomial (for a C++ TrajectorySource)."""
+    from pydrake.polynomial import Polynomial
+    from pydrake.trajectories import PiecewisePolynomial
+
+    starts, moves, _, durations = _segments(path)
+    segments = []
+    for p0, d, T in zip(starts, moves, durations):
+        # In the segment's own time, as Drake's PiecewisePolynomial evaluates it.
+        segments.append(np.array([[Polynomial([p, 0.0, 0.0, 10 * m / T**3, -15 * m / T**4, 6 * m / T**5])]
+                                  for p, m in zip(p0, d)], dtype=object))
+    return PiecewisePolynomial(segments, list(map(float, path.times_s)))
+
+
+def signed_distance(points, boxes):
+    """Signed distance (m) of each point (..., 3) to each box: (..., n_boxes), negative inside."""
+    centers = np.array([b.center_m for b in boxes], dtype=float)
+    halves = 0.5 * np.array([b.size_m for b in boxes], dtype=float)
+    d = np.abs(np.asarray(points, dtype=float)[..., None, :] - centers) - halves
+    outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
+    inside = np.minimum(d.max(axis=-1), 0.0)
+    return outside + inside
+
+
+def truss_clearance(points, boxes, radius_m):
+    """Clearance (m) of the truss to the site per instant, and the nearest box's index.
+
+    points: (n_times, n_points, 3) positions along the truss. The truss is the set of these
+    points inflated by radius_m (its cross-section's half-width).
+    """
+    d = signed_distance(points, boxes).min(axis=1) - radius_m  # (n_times, n_boxes)
+    return d.min(axis=1), d.argmin(axis=1)
+
+
+def clearance_lower_bound(nominal_clearance_m, bound_m, n_axes, deflection_bound_m):
+    """The clearance guaranteed while the tug is inside its corridor (see module doc), in m."""
+    return np.asarray(nominal_clearance_m) - np.sqrt(n_axes) * np.asarray(bound_m) - deflection_bound_m

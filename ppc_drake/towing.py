@@ -1,0 +1,174 @@
+"""The towing study (SPEC 7): each controller flies each truss of the spread through the site;
+the clearance each keeps, against the clearance map of ppc_drake/site.py."""
+
+import dataclasses as dc
+import math
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_load_typed
+
+from ppc_drake.metrics import run_metrics, force_limits_n
+from ppc_drake.scenario import Scenario, dump_scenario
+from ppc_drake.site import clearance_lower_bound, truss_clearance
+from ppc_drake.truss import cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses, towed_truss
+
+# Standard deviations of the Gaussian disturbance added to the thrust limit in the a-priori
+# deflection bound (the disturbance is unbounded; 4 sigma is exceeded in 6e-5 of its samples).
+DISTURBANCE_SIGMAS = 4.0
+
+
+def truss_scenarios(scenario):
+    """The scenario once per truss of its spread (or its one truss), with the truss drawn in."""
+    if scenario.truss_spread is None:
+        return [scenario]
+    trusses = draw_trusses(scenario.truss_spread, scenario.truss, scenario.orbit.mass_kg,
+                           scenario.random_seed)
+    return [dc.replace(scenario, truss=t, truss_spread=None) for t in trusses]
+
+
+def truss_summary(truss):
+    """Mass (kg), bare-cantilever first mode (Hz) and damping of a truss, for tables."""
+    return {"truss_mass_kg": truss.mass_kg(),
+            "first_mode_hz": float(cantilever_frequencies_rad_s(truss, 1)[0] / (2 * math.pi)),
+            "damping_ratio": truss.damping_ratio}
+
+
+def deflection_bound(scenario, model=None):
+    """The a-priori bound (m) of the truss's bending deflection, over its points, for the
+    scenario's actuator limit plus DISTURBANCE_SIGMAS of its disturbance."""
+    model = model or towed_truss(scenario.truss, scenario.orbit.mass_kg, 0.0)
+    limits = force_limits_n(scenario)
+    if limits is None:
+        return math.inf  # an ideal force has no limit
+    on_axis = limits.min(axis=1) + DISTURBANCE_SIGMAS * scenario.orbit.disturbance_std_n
+    # The force along a bending direction e is at most sum |e_i| F_i.
+    per_direction = np.abs(model.directions) @ on_axis
+    x = np.linspace(0.0, scenario.truss.length_m, scenario.site.truss_points if scenario.site else 31)
+    return float(deflection_bound_m(model, per_direction, x).max())
+
+
+def clearance_series(scenario, result):
+    """Per logged instant: the truss's clearance to the site (m), the nearest box, the clearance
+    of the undeformed truss on the planned path, the largest bending deflection (m)."""
+    truss, site = scenario.truss, scenario.site
+    model = towed_truss(truss, scenario.orbit.mass_kg, scenario.orbit.mean_motion_rad_s())
+    size = model.mass.shape[0]
+    x = np.linspace(0.0, truss.length_m, site.truss_points)
+    g = result.series["truss_state"][:, :size]
+    points = model.points(g, x)
+    rigid = g[:, None, :3] + x[:, None] * model.axis
+    planned = result.series["reference"][:, None, :3] + x[:, None] * model.axis
+    clearance, nearest = truss_clearance(points, site.boxes, truss.radius_m)
+    nominal, _ = truss_clearance(planned, site.boxes, truss.radius_m)
+    return {"t": result.series["t"], "clearance_m": clearance, "nearest_box": nearest,
+            "nominal_clearance_m": nominal,
+            "deflection_m": np.linalg.norm(points - rigid, axis=2).max(axis=1)}
+
+
+@dc.dataclass(frozen=True)
+class TowingTask:
+    """One truss flown by one controller: plain data, so it pickles to a worker."""
+
+    scenario_yaml: str  # the scenario with this truss, resolved
+    truss_index: int
+    controller: str
+    series_path: str  # where the run's npz of positions and clearance goes
+
+
+def run_towing_task(task):
+    """Simulate one task; save its series; return its table row (dict). Runs in a worker."""
+    from ppc_drake.simulation import simulate
+
+    scenario = yaml_load_typed(schema=Scenario, data=task.scenario_yaml)
+    result = simulate(scenario, task.controller)
+    m = run_metrics(result, scenario)
+    c = clearance_series(scenario, result)
+    n_axes = len(scenario.axis_names())
+    bound = result.series["bound"][:, 0]
+    apriori = deflection_bound(scenario)
+    worst = int(np.argmin(c["clearance_m"]))
+    steady = m["steady_max_abs_error_m"]
+    row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss),
+           "status": "breached" if m["breached"] else ("stopped" if m["stopped_early"] else "ok"),
+           "breach_t_s": m["breach"]["t_s"] if m["breach"] else None,
+           "max_bound_ratio": m["max_bound_ratio"],
+           "steady_max_abs_error_m": max(steady) if steady else None,
+           "min_clearance_m": float(c["clearance_m"][worst]),
+           "min_clearance_t_s": float(c["t"][worst]),
+           "nearest_box": scenario.site.boxes[int(c["nearest_box"][worst])].name,
+           "min_nominal_clearance_m": float(c["nominal_clearance_m"].min()),
+           "max_deflection_m": float(c["deflection_m"].max()),
+           "deflection_bound_m": apriori,
+           # The map with the a-priori deflection bound: what can be promised before flying.
+           "min_clearance_map_m": float(clearance_lower_bound(
+               c["nominal_clearance_m"], bound, n_axes, apriori).min()),
+           # The map with the flown deflection: it holds at every instant the tug is in its corridor.
+           "map_holds": bool(np.all(c["clearance_m"] >= clearance_lower_bound(
+               c["nominal_clearance_m"], bound, n_axes, c["deflection_m"].max()) - 1e-9)),
+           "propellant_kg": result.extras.get("propellant_kg"),
+           "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
+           "message": "" if m["breached"] or not m["stopped_early"] else result.status_message}
+    np.savez_compressed(task.series_path, position_m=result.series["state"][:, :3],
+                        reference_m=result.series["reference"][:, :3], bound_m=bound, **c)
+    return row
+
+
+def towing_tasks(scenario, controllers, out_dir):
+    """The study's tasks: every truss of the spread with every controller."""
+    tasks = []
+    for i, drawn in enumerate(truss_scenarios(scenario)):
+        text = dump_scenario(drawn)
+        for controller in controllers:
+            tasks.append(TowingTask(text, i, controller, str(Path(out_dir) / f"truss{i}-{controller}.npz")))
+    return tasks
+
+
+def run_study(scenario, controllers, out_dir, workers=None, log=None):
+    """Fly every truss with every controller (in worker processes); rows in task order."""
+    from ppc_drake.campaign import map_tasks
+
+    tasks = towing_tasks(scenario, controllers, out_dir)
+    rows = {}
+
+    def record(task, row):
+        rows[(task.truss_index, task.controller)] = row
+        if log:
+            log(f"  [{len(rows)}/{len(tasks)}] truss {task.truss_index} {task.controller}: {row['status']}, "
+                f"min clearance {row['min_clearance_m']:.3f} m")
+    map_tasks(tasks, record, workers=workers, function=run_towing_task)
+    return [rows[(t.truss_index, t.controller)] for t in tasks]
+
+
+def format_study(rows):
+    """The study as a text table, one line per truss and controller."""
+    lines = [f"{'truss':>5} {'mass kg':>7} {'f1 Hz':>6} {'zeta':>6} {'controller':>10} {'status':>8} "
+             f"{'max|e|/e_h':>10} {'steady |e| m':>12} {'clear. m':>8} {'map m':>7} {'defl. m':>8} "
+             f"{'bound m':>8} {'prop. kg':>8}"]
+    for r in rows:
+        steady = f"{r['steady_max_abs_error_m']:.4f}" if r["steady_max_abs_error_m"] is not None else "n/a"
+        lines.append(
+            f"{r['truss']:>5} {r['truss_mass_kg']:7.0f} {r['first_mode_hz']:6.3f} {r['damping_ratio']:6.4f} "
+            f"{r['controller']:>10} {r['status']:>8} {r['max_bound_ratio']:10.3f} {steady:>12} "
+            f"{r['min_clearance_m']:8.3f} {r['min_clearance_map_m']:7.2f} {r['max_deflection_m']:8.4f} "
+            f"{r['deflection_bound_m']:8.3f} {r['propellant_kg'] or 0:8.3f}")
+    return "\n".join(lines)
+
+
+def summarize_study(rows):
+    """Per controller: trusses flown, corridor breaches or stops, and the worst clearance (m)."""
+    summary = {}
+    for controller in dict.fromkeys(r["controller"] for r in rows):
+        mine = [r for r in rows if r["controller"] == controller]
+        summary[controller] = {
+            "trusses": len(mine),
+            "breached": sum(r["status"] == "breached" for r in mine),
+            "stopped": sum(r["status"] == "stopped" for r in mine),
+            "min_clearance_m": min(r["min_clearance_m"] for r in mine),
+            "median_steady_max_abs_error_m": (float(np.median([r["steady_max_abs_error_m"] for r in mine
+                                                               if r["steady_max_abs_error_m"] is not None]))
+                                              if any(r["steady_max_abs_error_m"] is not None for r in mine)
+                                              else None),
+            "map_holds": all(r["map_holds"] for r in mine if r["status"] == "ok"),
+        }
+    return summary
