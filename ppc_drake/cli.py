@@ -1,4 +1,4 @@
-"""The `ppc-drake` command line: simulate, diagram, campaign, tune, report and bench."""
+"""The `ppc-drake` command line: simulate, animate, diagram, campaign, tune, report and bench."""
 
 import argparse
 import json
@@ -177,6 +177,35 @@ def _simulate_towing(args, scenario, out):
     return 0
 
 
+def cmd_animate(args):
+    """Simulate one truss of a towing scenario and write its Meshcat recording as one HTML file."""
+    scenario = _scenario_from_args(args)
+    if scenario.truss is None or scenario.site is None or scenario.path is None:
+        raise BadInput(f"{args.scenario}: animate needs a scenario with a truss, a site and a path (towing)")
+    from ppc_drake.towing import truss_scenarios
+
+    trusses = truss_scenarios(scenario)
+    if not 0 <= args.truss < len(trusses):
+        raise BadInput(f"--truss: must be in 0..{len(trusses) - 1}, got {args.truss}")
+    if not args.deflection_scale > 0:
+        raise BadInput(f"--deflection-scale: must be > 0, got {args.deflection_scale}")
+    out = Path(args.out)
+    _check_writable(out.parent)
+    from ppc_drake.animate import animation_html
+    from ppc_drake.simulation import simulate
+
+    scenario = trusses[args.truss]
+    result = simulate(scenario, args.controller, progress=_progress(args.controller))
+    print(f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s"
+          + (f" ({result.status_message})" if result.stopped_early else ""), file=sys.stderr)
+    html = animation_html(scenario, result, deflection_scale=args.deflection_scale)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    _write_atomic(out, lambda p: Path(p).write_text(html))
+    print(f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
+          f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played 30x)")
+    return 0
+
+
 def cmd_diagram(args):
     """Write the Graphviz renderings of the scenario's closed loops."""
     scenario = _scenario_from_args(args)
@@ -304,6 +333,16 @@ def _parser():
     sim.add_argument("--duration", type=float, help="duration_s of the run")
     sim.add_argument("--out", help="output folder (default results/<scenario>/)")
     sim.set_defaults(run=cmd_simulate)
+
+    ani = commands.add_parser("animate", help="a towing run as a Meshcat recording in one HTML file")
+    scenario_options(ani)
+    ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
+    ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
+    ani.add_argument("--controller", choices=["ppc", "ppc-ff", "pid"], default="ppc-ff")
+    ani.add_argument("--deflection-scale", type=float, default=10.0,
+                     help="bending drawn this many times larger (default 10: it is centimetres)")
+    ani.add_argument("--duration", type=float, help="duration_s of the run")
+    ani.set_defaults(run=cmd_animate)
 
     dia = commands.add_parser("diagram", help="write the closed-loop diagrams as Graphviz")
     scenario_options(dia)
