@@ -39,7 +39,8 @@ class PpcRbfnnLaw:
       Psi = 0, so nothing in the law knows the corridor.
     Beyond the paper, "ppc-ff" adds what is known of the path (docs/ppc-ff.md): the reference
     velocity to the first virtual control, alpha1 = y_r' + alpha1(paper), and the reference
-    acceleration to the force, u = u(paper) + y_r'' / phi_low_2.
+    acceleration to the force, u = u(paper) + y_r'' m_ff, with m_ff = config.feedforward_mass_kg
+    or, if None, the mass bound 1 / phi_low_2.
     """
 
     def __init__(self, config, variant="ppc"):
@@ -73,7 +74,7 @@ class PpcRbfnnLaw:
                + z2 * theta2_hat * s2 / (2.0 * c.l2))
         u = -z2 * a2t**2 / (c.phi_low_2 * np.sqrt(z2**2 * a2t**2 + c.eps2**2))
         if self.variant == "ppc-ff":
-            u = u + y_r_ddot / c.phi_low_2
+            u = u + y_r_ddot * (c.feedforward_mass_kg or 1.0 / c.phi_low_2)
         adapt = 0.0 if self.variant == "ppc-only" else 1.0
         return PpcSample(
             force_n=u,

@@ -13,7 +13,7 @@ from pydrake.systems.analysis import GetIntegrationSchemes, SimulatorConfig
 from ppc_drake.prescribed_performance import prescribed_bound
 from ppc_drake.site import Site, TransferPath, path_at, peak_acceleration_m_s2
 from ppc_drake.thrusters import ServoFans, ThrusterSet, side_thrust_n, thruster_axes
-from ppc_drake.truss import MAX_MODES, Truss, TrussSpread
+from ppc_drake.truss import MAX_MODES, MIN_DAMPING_RATIO, Truss, TrussSpread
 
 AXIS_NAMES = ("x", "y", "z")
 
@@ -124,6 +124,9 @@ class PpcRbfnn:
     rbf2_low: list[float] = dc.field(default_factory=lambda: [-13.5, -5.5, -10.0, -0.7, 1.0, 0.0])
     rbf2_high: list[float] = dc.field(default_factory=lambda: [13.5, 5.5, 10.0, 0.7, 1.5, 0.2])
     rbf_width: float = 0.5  # eta, in the normalised units
+    # ppc-ff's acceleration feed-forward is y_r'' times this mass (kg); None: 1 / phi_low_2, the
+    # upper bound, which over-pushes a light system by the ratio of the bound to its mass.
+    feedforward_mass_kg: Optional[float] = None
 
 
 @dc.dataclass
@@ -362,7 +365,8 @@ def _validate_path(s, n_axes):
 def _validate_truss(truss, field):
     for name in ("length_m", "mass_per_length_kg_m", "bending_stiffness_n_m2", "damping_ratio"):
         _positive(getattr(truss, name), f"{field}.{name}")
-    _check(truss.damping_ratio < 1, f"{field}.damping_ratio", "must be below 1 (an underdamped truss)")
+    _check(MIN_DAMPING_RATIO <= truss.damping_ratio < 1, f"{field}.damping_ratio",
+           f"must be in [{MIN_DAMPING_RATIO:g}, 1) (a built truss, underdamped)")
     _check(1 <= truss.modes <= MAX_MODES, f"{field}.modes", f"must be in 1..{MAX_MODES}")
     _length(truss.axis, 3, f"{field}.axis")
     _check(np.linalg.norm(truss.axis) > 0, f"{field}.axis", "must not be zero")
@@ -387,7 +391,8 @@ def _validate_towing(s):
             _length(values, 2, f"truss_spread.{name}")
             _positive(values, f"truss_spread.{name}")
             _check(values[0] <= values[1], f"truss_spread.{name}", "must be [low, high] with low <= high")
-        _check(spread.damping_ratio[1] < 1, "truss_spread.damping_ratio", "must be below 1")
+        _check(MIN_DAMPING_RATIO <= spread.damping_ratio[0] and spread.damping_ratio[1] < 1,
+               "truss_spread.damping_ratio", f"must lie in [{MIN_DAMPING_RATIO:g}, 1)")
     if s.site is not None:
         _check(s.site.truss_points >= 2, "site.truss_points", "must be at least 2 (root and tip)")
         for i, box in enumerate(s.site.boxes):
@@ -421,7 +426,9 @@ def validate(s):
            "(each is logged)")
     if s.steady_from_s is not None:
         _nonnegative(s.steady_from_s, "steady_from_s")
-        _check(s.steady_from_s < s.duration_s, "steady_from_s", "must be < duration_s")
+        _check(s.steady_from_s < s.duration_s, "steady_from_s",
+               f"must be < duration_s ({s.steady_from_s:g} >= {s.duration_s:g}); "
+               "set steady_from_s too, or null for half the duration")
 
     _check((s.orbit is None) != (s.table is None), "orbit",
            "exactly one of orbit and table must be given (the other null)")
@@ -459,6 +466,8 @@ def validate(s):
         _positive(getattr(c, field), f"ppc.{field}")
     for field in ("sigma1", "sigma2", "b1", "b2"):
         _nonnegative(getattr(c, field), f"ppc.{field}")
+    if c.feedforward_mass_kg is not None:
+        _positive(c.feedforward_mass_kg, "ppc.feedforward_mass_kg")
     for field in ("l1", "l2"):
         nodes = getattr(c, field)
         _check(1 <= nodes <= MAX_RBF_NODES, f"ppc.{field}", f"must be in 1..{MAX_RBF_NODES}, got {nodes}")

@@ -40,7 +40,8 @@ class Site:
     """The structures the towed truss must clear, and how finely the truss is sampled for it."""
 
     boxes: list[SiteBox] = dc.field(default_factory=list)
-    # Points along the truss (root and tip included) whose distances make the clearance.
+    # Points along the truss (root and tip included); the clearance is that of the polyline
+    # through them, which follows the bending shape to within a chord's sag.
     truss_points: int = 31
 
 
@@ -81,24 +82,74 @@ def path_polynomial(path):
     return PiecewisePolynomial(segments, list(map(float, path.times_s)))
 
 
+GOLDEN_SECTION_STEPS = 32  # shrinks a segment's search interval to 0.618^32 = 2e-7 of it
+
+
+def _box_arrays(boxes):
+    return (np.array([b.center_m for b in boxes], dtype=float),
+            0.5 * np.array([b.size_m for b in boxes], dtype=float))
+
+
+def _signed_distance(points, centers, halves):
+    d = np.abs(points - centers) - halves
+    return np.linalg.norm(np.maximum(d, 0.0), axis=-1) + np.minimum(d.max(axis=-1), 0.0)
+
+
 def signed_distance(points, boxes):
     """Signed distance (m) of each point (..., 3) to each box: (..., n_boxes), negative inside."""
-    centers = np.array([b.center_m for b in boxes], dtype=float)
-    halves = 0.5 * np.array([b.size_m for b in boxes], dtype=float)
-    d = np.abs(np.asarray(points, dtype=float)[..., None, :] - centers) - halves
-    outside = np.linalg.norm(np.maximum(d, 0.0), axis=-1)
-    inside = np.minimum(d.max(axis=-1), 0.0)
-    return outside + inside
+    centers, halves = _box_arrays(boxes)
+    return _signed_distance(np.asarray(points, dtype=float)[..., None, :], centers, halves)
+
+
+def segment_distance(a, b, boxes):
+    """Least signed distance (m) of the segments from a to b (..., 3) to each box: (..., n_boxes).
+
+    A convex set's signed distance is convex, so along a segment it has one minimum: a golden-
+    section search finds it, vectorised over all segments and boxes.
+    """
+    centers, halves = _box_arrays(boxes)
+    a = np.asarray(a, dtype=float)[..., None, :]
+    ab = np.asarray(b, dtype=float)[..., None, :] - a
+    f = lambda s: _signed_distance(a + s[..., None] * ab, centers, halves)  # noqa: E731
+    ratio = (np.sqrt(5.0) - 1.0) / 2.0
+    lo = np.zeros(a.shape[:-1][:-1] + (len(boxes),))
+    hi = np.ones_like(lo)
+    s1, s2 = hi - ratio, lo + ratio
+    f1, f2 = f(s1), f(s2)
+    for _ in range(GOLDEN_SECTION_STEPS):
+        left = f1 < f2  # the minimum lies in [lo, s2]
+        hi = np.where(left, s2, hi)
+        lo = np.where(left, lo, s1)
+        s1, s2 = np.where(left, hi - ratio * (hi - lo), s2), np.where(left, s1, lo + ratio * (hi - lo))
+        fresh = f(np.where(left, s1, s2))
+        f1, f2 = np.where(left, fresh, f2), np.where(left, f1, fresh)
+    ends = np.minimum(f(np.zeros_like(lo)), f(np.ones_like(lo)))
+    return np.minimum(np.minimum(f1, f2), ends)
 
 
 def truss_clearance(points, boxes, radius_m):
     """Clearance (m) of the truss to the site per instant, and the nearest box's index.
 
-    points: (n_times, n_points, 3) positions along the truss. The truss is the set of these
-    points inflated by radius_m (its cross-section's half-width).
+    points: (n_times, n_points, 3) positions along the truss, root to tip. The truss is the
+    polyline through them inflated by radius_m (its cross-section's half-width); its distance to
+    each box is exact for the polyline, not only at the points.
     """
-    d = signed_distance(points, boxes).min(axis=1) - radius_m  # (n_times, n_boxes)
-    return d.min(axis=1), d.argmin(axis=1)
+    points = np.asarray(points, dtype=float)
+    at_points = signed_distance(points, boxes)  # (n_times, n_points, n_boxes)
+    best = at_points.min(axis=(1, 2))
+    # A segment can come closer than its ends by at most half its length (the distance is
+    # 1-Lipschitz): search only the segments that might beat the nearest point.
+    half = 0.5 * np.linalg.norm(np.diff(points, axis=1), axis=-1)[..., None]
+    ends = np.minimum(at_points[:, :-1], at_points[:, 1:])
+    t, k, box = np.nonzero(ends - half < best[:, None, None])
+    per_box = at_points.min(axis=1)  # (n_times, n_boxes)
+    if t.size:
+        for j in range(len(boxes)):
+            mine = box == j
+            d = segment_distance(points[t[mine], k[mine]], points[t[mine], k[mine] + 1], boxes[j:j + 1])[:, 0]
+            np.minimum.at(per_box[:, j], t[mine], d)
+    per_box -= radius_m
+    return per_box.min(axis=1), per_box.argmin(axis=1)
 
 
 def clearance_lower_bound(nominal_clearance_m, bound_m, n_axes, deflection_bound_m):

@@ -41,7 +41,8 @@ def deflection_bound(scenario, model=None):
     limits = force_limits_n(scenario)
     if limits is None:
         return math.inf  # an ideal force has no limit
-    on_axis = limits.min(axis=1) + DISTURBANCE_SIGMAS * scenario.orbit.disturbance_std_n
+    # The stronger side: a force history may push with it one way and the weaker the other.
+    on_axis = limits.max(axis=1) + DISTURBANCE_SIGMAS * scenario.orbit.disturbance_std_n
     # The force along a bending direction e is at most sum |e_i| F_i.
     per_direction = np.abs(model.directions) @ on_axis
     x = np.linspace(0.0, scenario.truss.length_m, scenario.site.truss_points if scenario.site else 31)

@@ -24,6 +24,7 @@ import numpy as np
 # beta_n L of a clamped-free beam: roots of 1 + cos(x) cosh(x) = 0.
 _CANTILEVER_ROOT_GUESSES = (1.8751, 4.6941, 7.8548, 10.9955)
 QUADRATURE_POINTS = 64
+MIN_DAMPING_RATIO = 1e-3  # below any built truss; the deflection bound's cost grows as 1 / zeta
 MAX_MODES = 8  # per direction; the 64-point quadrature integrates their products to 1e-12
 
 
@@ -144,7 +145,7 @@ def _beam_mass_points(truss):
 def modal_data(truss, basis=None):
     """The truss's first `truss.modes` bending modes (assumed modes on `basis` cantilever functions)."""
     # With attached masses the assumed modes converge from above: 9 extra functions put the
-    # first three frequencies of a tip mass of half the beam within 3e-4 of the closed form.
+    # first three frequencies of a tip mass of half the beam within 3.1e-4 of the closed form.
     basis = basis or truss.modes + (9 if truss.attached else 0)
     beta_l = cantilever_beta_l(basis)
     x, m = _beam_mass_points(truss)
@@ -268,14 +269,16 @@ def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs
                  damping_ratio=damping_ratio, **kwargs)
 
 
-def deflection_bound_m(model, force_limit_n, x_m, periods_per_sample=40, decay=1e-7):
+def deflection_bound_m(model, force_limit_n, x_m, samples_per_period=100, decay=1e-7):
     """Largest bending deflection |w(x)| (m) any tug force with |F . e_d| <= force_limit_n[d]
     on each bending direction d can cause, at each distance x from the root (len(x),).
 
     The peak-to-peak gain of the force-to-deflection system is the L1 norm of its impulse
-    response, so this bound holds for every force history, resonant ones included: for a lightly
-    damped truss it is about 1 / (pi zeta) times the quasi-static deflection. The orbit rate is
-    left out (n / w < 0.01 for the modes of SPEC 7's trusses).
+    response, so this bound holds for every force history, resonant ones included: for one
+    lightly damped mode it is 2 sqrt(mu) / (pi zeta) times the quasi-static deflection, mu the
+    mode's share of the mass. The orbit rate is left out (n / w < 0.01 for SPEC 7's trusses).
+    The rectangle rule on |h| undershoots a sinusoid's L1 norm by (pi / samples)^2 / 3; the
+    result is raised by 3 times that, so that it stays a bound.
     """
     r = model.modal.frequencies_rad_s.size
     total = model.mass[0, 0]
@@ -290,7 +293,7 @@ def deflection_bound_m(model, force_limit_n, x_m, periods_per_sample=40, decay=1
     weights = np.linalg.solve(vectors, b)
     outputs = np.hstack([model.modal.shapes(x_m), np.zeros((len(x_m), r))]) @ vectors  # (points, 2r)
     # Sample the impulse response finely against the fastest mode until it has decayed.
-    dt = 2 * np.pi / np.abs(values.imag).max() / periods_per_sample
+    dt = 2 * np.pi / np.abs(values.imag).max() / samples_per_period
     horizon = np.log(1.0 / decay) / np.abs(values.real).min()
     norms = np.zeros(len(x_m))
     for start in np.arange(0.0, horizon, 20000 * dt):  # in chunks: memory stays small
@@ -298,4 +301,4 @@ def deflection_bound_m(model, force_limit_n, x_m, periods_per_sample=40, decay=1
         h = ((outputs * weights) @ np.exp(np.outer(values, t))).real  # (points, times)
         norms += np.abs(h).sum(axis=1) * dt
     limits = np.broadcast_to(np.asarray(force_limit_n, dtype=float), (2,))
-    return norms * np.hypot(*limits)
+    return norms * (1.0 + (np.pi / samples_per_period) ** 2) * np.hypot(*limits)

@@ -80,6 +80,10 @@ ppc:
   eps2: 1.0e-6
   # An upper bound of the towed mass: the tug and the heaviest truss of the spread.
   phi_low_2: 8.333e-4  # 1 / 1200 kg
+  # ppc-ff's acceleration feed-forward mass: the geometric mean of the mass range 360-1200 kg,
+  # off by at most 1.83x either way. With the bound (1200 kg) the lightest trusses are pushed
+  # 3.3x too hard: one of 32 rode to |e|/e_h = 0.97 and stopped (README, towing).
+  feedforward_mass_kg: 657.0
   rbf1_low: [-50.0, -50.0, -0.15]
   rbf1_high: [10.0, 10.0, 0.15]
   rbf2_low: [-50.0, -0.15, -50.0, -0.15, 1.0, 0.0]
