@@ -28,6 +28,14 @@ TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
 TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
 TARGET_PEER_RATIO = 1.0  # peer wall time / ppc-drake wall time, at least
 TARGET_RTF_SENSED = 200.0  # presets with actuators, camera noise and estimator in the loop
+# The controllers timed per preset: the two Diagrams, except where the paper's law cannot fly
+# the preset (towing: it stalls at the corridor, README) and ppc-ff is the one flown.
+BENCH_CONTROLLERS = {"towing": ("ppc-ff", "pid")}
+
+
+def bench_controllers(name):
+    """The controllers whose loops the bench times on preset `name`."""
+    return BENCH_CONTROLLERS.get(name, DIAGRAM_CONTROLLERS)
 
 
 def _best_of(repeats, run):
@@ -209,7 +217,7 @@ def run_bench(quick=False, log=print):
     for name in preset_names():
         scenario = load_scenario(name, assignments=[f"duration_s={duration}",
                                                     f"steady_from_s={duration / 2}"])
-        for controller in DIAGRAM_CONTROLLERS:
+        for controller in bench_controllers(name):
             row = _best_of(repeats, lambda: time_closed_loop(scenario, controller))
             report["loops"][f"{name}/{controller}"] = row
             log(f"  {name}/{controller}: {row['wall_s']:.3f} s wall, {row['rtf']:.0f}x real time")
@@ -237,7 +245,7 @@ def run_bench(quick=False, log=print):
     }
     for name in preset_names():
         if load_scenario(name).camera is not None:
-            for controller in DIAGRAM_CONTROLLERS:
+            for controller in bench_controllers(name):
                 rtf = report["loops"][f"{name}/{controller}"]["rtf"]
                 report["targets"][f"{name}/{controller} (actuators, camera, estimator) >= "
                                   f"{TARGET_RTF_SENSED:g}x real time"] = rtf >= TARGET_RTF_SENSED
