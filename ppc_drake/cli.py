@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import math
 import os
 import sys
 import tempfile
@@ -91,7 +92,7 @@ def cmd_simulate(args):
     from ppc_drake.plots import plot_planar_path, plot_tracking_error
     from ppc_drake.simulation import CONTROLLERS, simulate
 
-    if scenario.truss_spread is not None:
+    if scenario.truss is not None and scenario.site is not None:
         return _simulate_towing(args, scenario, out)
     controllers = {"both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(args.controller or "both",
                                                                           [args.controller])
@@ -136,7 +137,8 @@ def cmd_simulate(args):
     return 0
 
 
-TOWING_CONTROLLERS = ["ppc", "ppc-ff", "pid"]  # the paper's law cannot fly the transfer: see README
+# The paper's law is flown to show it cannot fly the transfer (README); ppc-ff and PID can.
+TOWING_CONTROLLERS = ["ppc", "ppc-ff", "pid"]
 
 
 def _simulate_towing(args, scenario, out):
@@ -150,7 +152,7 @@ def _simulate_towing(args, scenario, out):
 
     controllers = {None: TOWING_CONTROLLERS, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(
         args.controller, [args.controller])
-    count = scenario.truss_spread.count
+    count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
     print(f"{args.scenario}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
           file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
@@ -171,10 +173,15 @@ def _simulate_towing(args, scenario, out):
     _write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, series, p))
     print(format_study(rows))
     for controller, s in summary.items():
+        worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the runs that flew the whole path"
+                 if s["min_clearance_m"] is not None else "no run flew the whole path")
         print(f"{controller}: {s['breached']} of {s['trusses']} trusses breached the corridor, "
-              f"{s['stopped']} stopped; worst clearance {s['min_clearance_m']:.3f} m")
+              f"{s['stopped']} stopped; {worst}")
     print(f"results in {out}/")
     return 0
+
+
+PLAYBACK_SPEED = 30.0  # the animation plays 30 simulated seconds per second
 
 
 def cmd_animate(args):
@@ -187,9 +194,11 @@ def cmd_animate(args):
     trusses = truss_scenarios(scenario)
     if not 0 <= args.truss < len(trusses):
         raise BadInput(f"--truss: must be in 0..{len(trusses) - 1}, got {args.truss}")
-    if not args.deflection_scale > 0:
-        raise BadInput(f"--deflection-scale: must be > 0, got {args.deflection_scale}")
+    if not (math.isfinite(args.deflection_scale) and args.deflection_scale > 0):
+        raise BadInput(f"--deflection-scale: must be finite and > 0, got {args.deflection_scale}")
     out = Path(args.out)
+    if out.is_dir():
+        raise BadInput(f"--out {out}: is a folder; give the HTML file's name")
     _check_writable(out.parent)
     from ppc_drake.animate import animation_html
     from ppc_drake.simulation import simulate
@@ -198,11 +207,13 @@ def cmd_animate(args):
     result = simulate(scenario, args.controller, progress=_progress(args.controller))
     print(f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s"
           + (f" ({result.status_message})" if result.stopped_early else ""), file=sys.stderr)
-    html = animation_html(scenario, result, deflection_scale=args.deflection_scale)
+    html = animation_html(scenario, result, deflection_scale=args.deflection_scale,
+                          playback_speed=PLAYBACK_SPEED)
     out.parent.mkdir(parents=True, exist_ok=True)
     _write_atomic(out, lambda p: Path(p).write_text(html))
     print(f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
-          f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played 30x)")
+          f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played "
+          f"{PLAYBACK_SPEED:g}x real time)")
     return 0
 
 
@@ -316,9 +327,9 @@ def _parser():
     parser = argparse.ArgumentParser(prog="ppc-drake", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
 
-    def scenario_options(p):
-        p.add_argument("scenario", nargs="?", default="paper-orbit",
-                       help=f"preset: {', '.join(preset_names())} (default paper-orbit)")
+    def scenario_options(p, default="paper-orbit"):
+        p.add_argument("scenario", nargs="?", default=default,
+                       help=f"preset: {', '.join(preset_names())} (default {default})")
         p.add_argument("--config", action="append", metavar="FILE",
                        help="YAML overlay on the preset (repeatable, applied in order)")
         p.add_argument("--set", action="append", metavar="KEY=VALUE",
@@ -335,7 +346,7 @@ def _parser():
     sim.set_defaults(run=cmd_simulate)
 
     ani = commands.add_parser("animate", help="a towing run as a Meshcat recording in one HTML file")
-    scenario_options(ani)
+    scenario_options(ani, default="towing")
     ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
     ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
     ani.add_argument("--controller", choices=["ppc", "ppc-ff", "pid"], default="ppc-ff")

@@ -165,6 +165,7 @@ def plot_towing(scenario, rows, series_dir, path):
         top.annotate(box.name, (cx, cy + sy / 2), ha="center", va="bottom", fontsize=8)
     drawn = set()
     worst_map = None
+    n_axes = len(scenario.axis_names())
     for row in rows:
         s = np.load(Path(series_dir) / f"truss{row['truss']}-{row['controller']}.npz")
         style = dict(_STYLE[row["controller"]])
@@ -174,12 +175,13 @@ def plot_towing(scenario, rows, series_dir, path):
         top.plot(s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style)
         clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **style)
         if worst_map is None or s["t"].size > worst_map[0].size:  # the plan is every run's: take the longest
-            worst_map = (s["t"], clearance_lower_bound(s["nominal_clearance_m"], s["bound_m"], 3,
-                                                       max(r["deflection_bound_m"] for r in rows)))
-        if row is rows[0]:
-            top.plot(s["reference_m"][:, 0], s["reference_m"][:, 1], "k--", lw=0.8)
-            clear.plot(s["t"], s["nominal_clearance_m"], "k--", lw=0.8,
-                       label="undeformed truss on the planned path")
+            worst_map = (s["t"], clearance_lower_bound(s["nominal_clearance_m"], s["bound_m"], n_axes,
+                                                       max(r["deflection_bound_m"] for r in rows)),
+                         s["nominal_clearance_m"], s["reference_m"])
+    # The plan's terms from the longest run (a stopped run covers part of it only).
+    times, guaranteed, nominal, planned = worst_map
+    top.plot(planned[:, 0], planned[:, 1], "k--", lw=0.8)
+    clear.plot(times, nominal, "k--", lw=0.8, label="undeformed truss on the planned path")
     final = np.asarray(scenario.path.waypoints_m[-1])
     tip = final + scenario.truss.length_m * np.asarray(scenario.truss.axis) / np.linalg.norm(scenario.truss.axis)
     top.plot([final[0], tip[0]], [final[1], tip[1]], color="tab:brown", lw=4, alpha=0.5)
@@ -190,7 +192,7 @@ def plot_towing(scenario, rows, series_dir, path):
     top.set_ylabel("Y (m)")
     top.set_title("top view: planned (dashed) and flown root paths")
     top.grid(alpha=0.3)
-    clear.plot(*worst_map, color="tab:gray", ls=":",
+    clear.plot(times, guaranteed, color="tab:gray", ls=":",
                label="guaranteed by the clearance map (a-priori deflection bound), worst truss")
     clear.axhline(0.0, color="k", lw=0.6)
     clear.set_yscale("symlog", linthresh=1.0)

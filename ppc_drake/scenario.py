@@ -159,11 +159,12 @@ class Scenario:
     # None: the controllers read the true state; else the camera and Kalman estimate.
     camera: Optional[Camera] = None
     reference: SinusoidReference = dc.field(default_factory=SinusoidReference)
-    # If given, the planned path instead of `reference` (the towing mission's transfer).
+    # If given, the planned path instead of `reference` (the towing mission's transfer), and
+    # `reference` is ignored.
     path: Optional[TransferPath] = None
     # The towed truss (SPEC 7) held by the orbit plant's tug; None: the tug alone.
     truss: Optional[Truss] = None
-    # The trusses `ppc-drake simulate` flies one after another, instead of `truss` alone.
+    # The trusses `ppc-drake simulate` flies (in parallel), instead of `truss` alone; needs a site.
     truss_spread: Optional[TrussSpread] = None
     # The structures the truss must clear; needs a truss.
     site: Optional[Site] = None
@@ -393,18 +394,25 @@ def _validate_towing(s):
             _check(values[0] <= values[1], f"truss_spread.{name}", "must be [low, high] with low <= high")
         _check(MIN_DAMPING_RATIO <= spread.damping_ratio[0] and spread.damping_ratio[1] < 1,
                "truss_spread.damping_ratio", f"must lie in [{MIN_DAMPING_RATIO:g}, 1)")
+    _check(spread is None or s.site is not None, "truss_spread", "needs a site (the study is of its clearance)")
     if s.site is not None:
+        _check(s.path is not None, "site", "needs a path (its clearance is measured against the plan)")
+        _check(len(s.site.boxes) > 0, "site.boxes", "must not be empty")
         _check(s.site.truss_points >= 2, "site.truss_points", "must be at least 2 (root and tip)")
         for i, box in enumerate(s.site.boxes):
             _length(box.center_m, 3, f"site.boxes[{i}].center_m")
             _length(box.size_m, 3, f"site.boxes[{i}].size_m")
             _positive(box.size_m, f"site.boxes[{i}].size_m")
+    heaviest = s.orbit.mass_kg + s.truss.mass_kg()
+    if spread is not None:
+        heaviest = max(heaviest, s.orbit.mass_kg * (1 + spread.mass_ratio[1])
+                       + sum(a.mass_kg for a in s.truss.attached))
+    # SPEC 2: phi_low_2 is a lower bound of the control gain 1/m, so 1/phi_low_2 bounds the mass.
+    _positive(s.ppc.phi_low_2, "ppc.phi_low_2")
+    _check(1.0 / s.ppc.phi_low_2 >= heaviest * (1 - 1e-9), "ppc.phi_low_2",
+           f"1/phi_low_2 = {1.0 / s.ppc.phi_low_2:.6g} kg is below the heaviest tug and truss, {heaviest:.6g} kg")
     if s.path is not None and s.thrusters is not None:
         # The path must be flyable by the heaviest truss tried with the thrusters' side thrust.
-        heaviest = s.orbit.mass_kg + s.truss.mass_kg()
-        if spread is not None:
-            heaviest = max(heaviest, s.orbit.mass_kg * (1 + spread.mass_ratio[1])
-                           + sum(a.mass_kg for a in s.truss.attached))
         need = heaviest * peak_acceleration_m_s2(s.path)
         have = side_thrust_n(s.thrusters).min(axis=1)
         for axis in range(3):
@@ -449,11 +457,12 @@ def validate(s):
     _validate_actuators_and_camera(s, n_axes)
 
     r = s.reference
-    for field in ("amplitude_m", "period_s", "phase_deg", "offset_m"):
-        _length(getattr(r, field), n_axes, f"reference.{field}")
-    _positive(r.period_s, "reference.period_s")
     if s.path is not None:
         _validate_path(s, n_axes)
+    else:  # with a path the sinusoid is not used
+        for field in ("amplitude_m", "period_s", "phase_deg", "offset_m"):
+            _length(getattr(r, field), n_axes, f"reference.{field}")
+        _positive(r.period_s, "reference.period_s")
     _validate_towing(s)
 
     _nonnegative(s.bound.a, "bound.a")

@@ -182,7 +182,7 @@ def make_simulator(scenario, loop):
     if "camera" in loop.systems:
         # The frames held before the first one is latched are the initial position, not 0: a
         # frame of 0 would tell the filter the tug jumped by its whole distance from the origin.
-        _set_initial_frames(loop.systems["camera"], context, plant_config.initial_position_m)
+        loop.systems["camera"].set_frames_before_first(context, plant_config.initial_position_m)
     if "estimator" in loop.systems:
         # As if initialised from the first frames: the estimate starts at the true initial state.
         estimator = loop.systems["estimator"]
@@ -194,15 +194,6 @@ def make_simulator(scenario, loop):
                               scenario.ppc, len(scenario.axis_names()),
                               held_at_zero=loop.controller_name == "ppc-only")
     return simulator
-
-
-def _set_initial_frames(camera, root_context, position_m):
-    for name in ("frames", "delivery"):
-        if camera.HasSubsystemNamed(name):
-            system = camera.GetSubsystemByName(name)
-            system_context = system.GetMyMutableContextFromRoot(root_context)
-            size = system_context.get_discrete_state_vector().size()
-            system_context.SetDiscreteState(np.tile(position_m, size // len(position_m)))
 
 
 # Normal runs take one or two integrator steps per control period; thousands mean the step size

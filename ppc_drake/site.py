@@ -5,9 +5,12 @@ The clearance map (the paper's future work): every truss point sits at its plann
 the tug's tracking error e plus its bending deflection w, and a distance is 1-Lipschitz in the
 point's position, so
     clearance(t) >= nominal_clearance(t) - |e(t)| - max|w|
-                 >= nominal_clearance(t) - sqrt(n) e_h(t) - W,
-with nominal_clearance that of the undeformed truss on the planned path, sqrt(n) e_h the
-corridor's half-diagonal (|e_j| < e_h on each of n axes) and W a bound of the deflection.
+                 >= nominal_clearance(t) - sqrt(N) e_h(t) - W,
+with nominal_clearance that of the undeformed truss on the planned path, sqrt(N) e_h the
+corridor's half-diagonal (|e_j| < e_h on each of N axes) and W a bound of the deflection. It
+assumes the tug's attitude is held exactly (an error d_theta adds up to L d_theta at the tip).
+Against an axis-aligned box a tighter map exists (the box grown by e_h per axis instead of the
+sqrt(N) e_h sphere); this one is the simpler and holds for any shape.
 """
 
 import dataclasses as dc
@@ -112,7 +115,7 @@ def segment_distance(a, b, boxes):
     ab = np.asarray(b, dtype=float)[..., None, :] - a
     f = lambda s: _signed_distance(a + s[..., None] * ab, centers, halves)  # noqa: E731
     ratio = (np.sqrt(5.0) - 1.0) / 2.0
-    lo = np.zeros(a.shape[:-1][:-1] + (len(boxes),))
+    lo = np.zeros(a.shape[:-2] + (len(boxes),))
     hi = np.ones_like(lo)
     s1, s2 = hi - ratio, lo + ratio
     f1, f2 = f(s1), f(s2)
@@ -132,7 +135,7 @@ def truss_clearance(points, boxes, radius_m):
 
     points: (n_times, n_points, 3) positions along the truss, root to tip. The truss is the
     polyline through them inflated by radius_m (its cross-section's half-width); its distance to
-    each box is exact for the polyline, not only at the points.
+    each box is that of the polyline (to 2e-7 of a segment), not only of the points.
     """
     points = np.asarray(points, dtype=float)
     at_points = signed_distance(points, boxes)  # (n_times, n_points, n_boxes)

@@ -10,11 +10,13 @@ from pydrake.common.yaml import yaml_load_typed
 
 from ppc_drake.metrics import run_metrics, force_limits_n
 from ppc_drake.scenario import Scenario, dump_scenario
-from ppc_drake.site import clearance_lower_bound, truss_clearance
+from ppc_drake.prescribed_performance import prescribed_bound
+from ppc_drake.site import clearance_lower_bound, path_at, truss_clearance
 from ppc_drake.truss import cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses, towed_truss
 
 # Standard deviations of the Gaussian disturbance added to the thrust limit in the a-priori
-# deflection bound (the disturbance is unbounded; 4 sigma is exceeded in 6e-5 of its samples).
+# deflection bound. The disturbance is unbounded, so this is a 4-sigma bound: 4 sigma is exceeded
+# in 6e-5 of the samples, about once or twice per 1200 s run on the two bending axes.
 DISTURBANCE_SIGMAS = 4.0
 
 
@@ -34,9 +36,14 @@ def truss_summary(truss):
             "damping_ratio": truss.damping_ratio}
 
 
+def truss_points_m(scenario):
+    """Distances (m) from the root of the points the clearance and the bound are taken at."""
+    return np.linspace(0.0, scenario.truss.length_m, scenario.site.truss_points)
+
+
 def deflection_bound(scenario, model=None):
-    """The a-priori bound (m) of the truss's bending deflection, over its points, for the
-    scenario's actuator limit plus DISTURBANCE_SIGMAS of its disturbance."""
+    """The a-priori (4-sigma) bound (m) of the truss's bending deflection, over its points, for
+    the scenario's actuator limit plus DISTURBANCE_SIGMAS of its disturbance."""
     model = model or towed_truss(scenario.truss, scenario.orbit.mass_kg, 0.0)
     limits = force_limits_n(scenario)
     if limits is None:
@@ -45,8 +52,19 @@ def deflection_bound(scenario, model=None):
     on_axis = limits.max(axis=1) + DISTURBANCE_SIGMAS * scenario.orbit.disturbance_std_n
     # The force along a bending direction e is at most sum |e_i| F_i.
     per_direction = np.abs(model.directions) @ on_axis
-    x = np.linspace(0.0, scenario.truss.length_m, scenario.site.truss_points if scenario.site else 31)
-    return float(deflection_bound_m(model, per_direction, x).max())
+    return float(deflection_bound_m(model, per_direction, truss_points_m(scenario)).max())
+
+
+def planned_clearance(scenario):
+    """On the control grid over the whole duration: times (s), the clearance (m) of the
+    undeformed truss on the planned path, and e_h (m). The map's terms that the plan fixes."""
+    t = np.arange(round(scenario.duration_s / scenario.control_period_s) + 1) * scenario.control_period_s
+    axis = np.asarray(scenario.truss.axis, dtype=float) / np.linalg.norm(scenario.truss.axis)
+    roots = np.array([path_at(scenario.path, tk)[0] for tk in t])
+    planned = roots[:, None, :] + truss_points_m(scenario)[:, None] * axis
+    nominal, _ = truss_clearance(planned, scenario.site.boxes, scenario.truss.radius_m)
+    b = scenario.bound
+    return t, nominal, prescribed_bound(t, b.a, b.T, b.b)
 
 
 def clearance_series(scenario, result):
@@ -55,7 +73,7 @@ def clearance_series(scenario, result):
     truss, site = scenario.truss, scenario.site
     model = towed_truss(truss, scenario.orbit.mass_kg, scenario.orbit.mean_motion_rad_s())
     size = model.mass.shape[0]
-    x = np.linspace(0.0, truss.length_m, site.truss_points)
+    x = truss_points_m(scenario)
     g = result.series["truss_state"][:, :size]
     points = model.points(g, x)
     rigid = g[:, None, :3] + x[:, None] * model.axis
@@ -88,6 +106,10 @@ def run_towing_task(task):
     n_axes = len(scenario.axis_names())
     bound = result.series["bound"][:, 0]
     apriori = deflection_bound(scenario)
+    _, plan_nominal, plan_bound = planned_clearance(scenario)
+    # The map covers the instants the tug is inside its corridor (all of them, unless breached).
+    inside = np.abs(result.series["error"]).max(axis=1) < bound
+    flown_map = clearance_lower_bound(c["nominal_clearance_m"], bound, n_axes, c["deflection_m"].max())
     worst = int(np.argmin(c["clearance_m"]))
     steady = m["steady_max_abs_error_m"]
     row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss),
@@ -101,12 +123,11 @@ def run_towing_task(task):
            "min_nominal_clearance_m": float(c["nominal_clearance_m"].min()),
            "max_deflection_m": float(c["deflection_m"].max()),
            "deflection_bound_m": apriori,
-           # The map with the a-priori deflection bound: what can be promised before flying.
-           "min_clearance_map_m": float(clearance_lower_bound(
-               c["nominal_clearance_m"], bound, n_axes, apriori).min()),
-           # The map with the flown deflection: it holds at every instant the tug is in its corridor.
-           "map_holds": bool(np.all(c["clearance_m"] >= clearance_lower_bound(
-               c["nominal_clearance_m"], bound, n_axes, c["deflection_m"].max()) - 1e-9)),
+           # The map with the a-priori deflection bound over the whole plan: what can be
+           # promised before flying (the same for every controller).
+           "min_clearance_map_m": float(clearance_lower_bound(plan_nominal, plan_bound, n_axes, apriori).min()),
+           # The map with the flown deflection, at every instant the tug was in its corridor.
+           "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
            "propellant_kg": result.extras.get("propellant_kg"),
            "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
            "message": "" if m["breached"] or not m["stopped_early"] else result.status_message}
@@ -161,15 +182,18 @@ def summarize_study(rows):
     summary = {}
     for controller in dict.fromkeys(r["controller"] for r in rows):
         mine = [r for r in rows if r["controller"] == controller]
+        flown = [r for r in mine if r["status"] != "stopped"]  # to the end, breached or not
+        ok = [r for r in mine if r["status"] == "ok"]
         summary[controller] = {
             "trusses": len(mine),
             "breached": sum(r["status"] == "breached" for r in mine),
             "stopped": sum(r["status"] == "stopped" for r in mine),
-            "min_clearance_m": min(r["min_clearance_m"] for r in mine),
+            # Over the runs that flew the whole path: a stopped run's minimum is of its part only.
+            "min_clearance_m": min(r["min_clearance_m"] for r in flown) if flown else None,
             "median_steady_max_abs_error_m": (float(np.median([r["steady_max_abs_error_m"] for r in mine
                                                                if r["steady_max_abs_error_m"] is not None]))
                                               if any(r["steady_max_abs_error_m"] is not None for r in mine)
                                               else None),
-            "map_holds": all(r["map_holds"] for r in mine if r["status"] == "ok"),
+            "map_holds": all(r["map_holds"] for r in ok) if ok else None,
         }
     return summary

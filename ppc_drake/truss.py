@@ -14,6 +14,19 @@ first bending direction), q_2 (r, the second)]. Every mass element at distance x
 sits at P = p + x a + sum_d e_d psi(x)^T q_d = J(x) g + x a, so with the mass points (the tug at
 x = 0, quadrature points of the beam, the attached masses) the mass matrix is sum m J^T J, and the
 Clohessy-Wiltshire field acting on every element gives the generalized forces below.
+
+What the model leaves out, and what that costs:
+- The tug's attitude is held exactly. To hold it the tug must react the root moment, at least
+  (sum m x) a from the truss's inertia: 900 kg x 15 m x 7.7e-4 m/s^2 = 10 N m for the heaviest
+  truss on the towing path, beyond small reaction wheels. An attitude error d_theta would move
+  the tip by L d_theta (3 cm per mrad at 30 m), which the clearance map does not include.
+- Linear bending: no foreshortening and no axial geometric stiffness, fair for deflections of a
+  few per cent of L (the towing study's largest, under PID, is 7 %).
+- r modes per direction: with 3, 13 % of the beam's mass (1 - sum L_r^2 / m_beam) rides rigidly
+  with the root instead of in higher modes.
+- A truss axis off the coordinate axes puts part of the constant CW field force on the bending
+  coordinates: a static sag (below a millimetre for SPEC 7's trusses) that the a-priori
+  deflection bound does not include.
 """
 
 import dataclasses as dc
@@ -106,8 +119,9 @@ def cantilever_mode_shapes(xi, beta_l):
     the mean of phi^2 over the length is 1 (phi(tip) = +-2)."""
     xi = np.asarray(xi, dtype=float)[:, None]
     b = np.asarray(beta_l, dtype=float)[None, :]
-    # phi = cosh - cos - sigma (sinh - sin); cosh and sinh are written with e^{b (xi - 1)} so
-    # that the growing exponentials do not cancel (sigma -> 1 for high modes).
+    # phi = cosh - cos - sigma (sinh - sin) = (1 - sigma) e^{b xi} / 2 + (1 + sigma) e^{-b xi} / 2
+    # - cos + sigma sin, with 1 - sigma in closed form: cosh and sinh, each ~e^{b xi}, would
+    # cancel to nothing for high modes (sigma -> 1).
     sigma = (np.cosh(b) + np.cos(b)) / (np.sinh(b) + np.sin(b))
     one_minus_sigma = (np.sin(b) - np.cos(b) - np.exp(-b)) / (np.sinh(b) + np.sin(b))
     grow = 0.5 * one_minus_sigma * np.exp(b * xi)
@@ -126,7 +140,7 @@ class ModalData:
     length_m: float
 
     def shapes(self, x_m):
-        """Mode shapes psi_r(x) (len(x) x r) at distances x from the root, in m/sqrt(kg)."""
+        """Mode shapes psi_r(x) (len(x) x r) at distances x from the root, in 1/sqrt(kg)."""
         xi = np.asarray(x_m, dtype=float) / self.length_m
         return cantilever_mode_shapes(xi, self.beta_l) @ self.coefficients
 
@@ -211,13 +225,7 @@ class TowedTruss:
 
     def point_jacobians(self, x_m):
         """J(x) (len(x), 3, 3 + 2r): position of the truss point at x from the root = J g + x a."""
-        psi = self.modal.shapes(x_m)
-        r = psi.shape[1]
-        J = np.zeros((len(psi), 3, 3 + 2 * r))
-        J[:, :, :3] = np.eye(3)
-        for d, e in enumerate(self.directions):
-            J[:, :, 3 + d * r:3 + (d + 1) * r] = e[None, :, None] * psi[:, None, :]
-        return J
+        return point_jacobians(self.modal, self.directions, x_m)
 
     def points(self, g, x_m):
         """Positions (len(x), 3) in m of the truss points at x from the root, for coordinates g
@@ -225,6 +233,17 @@ class TowedTruss:
         J = self.point_jacobians(x_m)
         offsets = np.asarray(x_m, dtype=float)[:, None] * self.axis
         return np.einsum("pij,...j->...pi", J, g) + offsets
+
+
+def point_jacobians(modal, directions, x_m):
+    """J(x) (len(x), 3, 3 + 2r) of the points at x (m) from the root, for bending directions (2, 3)."""
+    psi = modal.shapes(x_m)
+    r = psi.shape[1]
+    J = np.zeros((len(psi), 3, 3 + 2 * r))
+    J[:, :, :3] = np.eye(3)
+    for d, e in enumerate(directions):
+        J[:, :, 3 + d * r:3 + (d + 1) * r] = e[None, :, None] * psi[:, None, :]
+    return J
 
 
 def cw_field_matrices(n_rad_s):
@@ -239,25 +258,22 @@ def cw_field_matrices(n_rad_s):
 def towed_truss(truss, tug_mass_kg, n_rad_s):
     """The coupled tug-truss model for a tug of tug_mass_kg on an orbit of rate n_rad_s."""
     modal = modal_data(truss)
-    r = truss.modes
     axis = np.asarray(truss.axis, dtype=float) / np.linalg.norm(truss.axis)
-    model = TowedTruss(mass=None, stiffness=None, damping=None, field_stiffness=None, gyroscopic=None,
-                       field_force=None, modal=modal, axis=axis, directions=bending_directions(axis))
+    directions = bending_directions(axis)
     x, m = _beam_mass_points(truss)
     x, m = np.concatenate([[0.0], x]), np.concatenate([[tug_mass_kg], m])  # the tug at the root
-    J = model.point_jacobians(x)
+    J = point_jacobians(modal, directions, x)
     A_p, A_v = cw_field_matrices(n_rad_s)
-    model.mass = np.einsum("p,pia,pib->ab", m, J, J)
-    model.field_stiffness = np.einsum("p,pia,ij,pjb->ab", m, J, A_p, J)
-    model.gyroscopic = np.einsum("p,pia,ij,pjb->ab", m, J, A_v, J)
-    model.field_force = np.einsum("p,pia,ij,j->a", m * x, J, A_p, axis)
     w = modal.frequencies_rad_s
-    size = 3 + 2 * r
-    model.stiffness = np.zeros((size, size))
-    model.damping = np.zeros((size, size))
-    model.stiffness[3:, 3:] = np.diag(np.tile(w**2, 2))
-    model.damping[3:, 3:] = np.diag(np.tile(2.0 * truss.damping_ratio * w, 2))
-    return model
+    elastic = np.zeros((3 + 2 * truss.modes,) * 2)
+    damping = np.zeros_like(elastic)
+    elastic[3:, 3:] = np.diag(np.tile(w**2, 2))
+    damping[3:, 3:] = np.diag(np.tile(2.0 * truss.damping_ratio * w, 2))
+    return TowedTruss(mass=np.einsum("p,pia,pib->ab", m, J, J), stiffness=elastic, damping=damping,
+                      field_stiffness=np.einsum("p,pia,ij,pjb->ab", m, J, A_p, J),
+                      gyroscopic=np.einsum("p,pia,ij,pjb->ab", m, J, A_v, J),
+                      field_force=np.einsum("p,pia,ij,j->a", m * x, J, A_p, axis),
+                      modal=modal, axis=axis, directions=directions)
 
 
 def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs):
@@ -275,8 +291,11 @@ def deflection_bound_m(model, force_limit_n, x_m, samples_per_period=100, decay=
 
     The peak-to-peak gain of the force-to-deflection system is the L1 norm of its impulse
     response, so this bound holds for every force history, resonant ones included: for one
-    lightly damped mode it is 2 sqrt(mu) / (pi zeta) times the quasi-static deflection, mu the
-    mode's share of the mass. The orbit rate is left out (n / w < 0.01 for SPEC 7's trusses).
+    lightly damped mode it is 2 sqrt(1 - L^2 / M) / (pi zeta) times the quasi-static deflection.
+    The orbit rate is left out. Away from resonance its terms are n / w < 0.01 of the modal ones,
+    but near resonance the Coriolis coupling between the two directions is of order
+    n / (zeta w), up to 0.7 for the softest truss of SPEC 7's spread: there this is an
+    approximation of the bound, not a bound.
     The rectangle rule on |h| undershoots a sinusoid's L1 norm by (pi / samples)^2 / 3; the
     result is raised by 3 times that, so that it stays a bound.
     """

@@ -24,7 +24,8 @@ class CameraSensor(Diagram):
 
     Input `state` [position (n), velocity (n)] (m, m/s); output `measured_position` (n, m).
     Frame k is taken at t = k period (from t = 0) and delivered latency_s later; the output holds
-    it until the next frame is delivered, and is 0 before the first one (t < latency_s).
+    it until the next frame is delivered. Before the first delivery it holds what
+    set_frames_before_first sets (0 by default).
     Drake primitives, so the sensor adds no Python to the loop: a MatrixGain picks the position,
     a RandomSource (Gaussian, redrawn every period: each frame its own noise) scaled by a Gain is
     added, then either a ZeroOrderHold (latency < one period) or a DiscreteTimeDelay of m
@@ -61,6 +62,17 @@ class CameraSensor(Diagram):
         builder.ExportOutput(delivered.get_output_port(), "measured_position")
         builder.BuildInto(self)
         self.set_name("camera_sensor")
+
+
+    def set_frames_before_first(self, root_context, position_m):
+        """Make the frames held before the first delivery read position_m (m), in root_context."""
+        for name in ("frames", "delivery"):
+            if self.HasSubsystemNamed(name):
+                system = self.GetSubsystemByName(name)
+                context = system.GetMyMutableContextFromRoot(root_context)
+                size = context.get_discrete_state_vector().size()
+                # A DiscreteTimeDelay holds its whole buffer: every slot gets the position.
+                context.SetDiscreteState(np.tile(position_m, size // len(position_m)))
 
 
 def make_camera_sensor(noise_std_m, period_s, latency_s, n_axes):

@@ -19,7 +19,7 @@ def make_towed_truss_plant(orbit, truss):
     A, B, f0 = model.state_space()
     size = A.shape[0]
     motion = AffineSystem(A, B, f0, np.eye(size), np.zeros((size, 3)), np.zeros(size))
-    tug = np.zeros((6, size))
+    tug = np.zeros((6, size))  # picks p and p' out of the state [g, g'], g = [p, q_1, q_2]
     tug[:3, :3] = np.eye(3)
     tug[3:, size // 2:size // 2 + 3] = np.eye(3)
     return forced_plant_diagram("towed_truss_plant", "tug_and_truss", motion, 3,
