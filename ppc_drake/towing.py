@@ -29,10 +29,14 @@ def truss_scenarios(scenario):
     return [dc.replace(scenario, truss=t, truss_spread=None) for t in trusses]
 
 
-def truss_summary(truss):
-    """Mass (kg), bare-cantilever first mode (Hz) and damping of a truss, for tables."""
+def truss_summary(truss, tug_mass_kg):
+    """Mass (kg), first mode (Hz) clamped at the root and of the free tug and truss, and damping."""
+    A, _, _ = towed_truss(truss, tug_mass_kg, 0.0).state_space()
+    eigenvalues = np.linalg.eigvals(A)
+    coupled = np.abs(eigenvalues.imag[eigenvalues.imag > 0]).min()  # the tug's own are at 0
     return {"truss_mass_kg": truss.mass_kg(),
             "first_mode_hz": float(cantilever_frequencies_rad_s(truss, 1)[0] / (2 * math.pi)),
+            "coupled_first_mode_hz": float(coupled / (2 * math.pi)),
             "damping_ratio": truss.damping_ratio}
 
 
@@ -112,7 +116,7 @@ def run_towing_task(task):
     flown_map = clearance_lower_bound(c["nominal_clearance_m"], bound, n_axes, c["deflection_m"].max())
     worst = int(np.argmin(c["clearance_m"]))
     steady = m["steady_max_abs_error_m"]
-    row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss),
+    row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss, scenario.orbit.mass_kg),
            "status": "breached" if m["breached"] else ("stopped" if m["stopped_early"] else "ok"),
            "breach_t_s": m["breach"]["t_s"] if m["breach"] else None,
            "max_bound_ratio": m["max_bound_ratio"],
@@ -164,13 +168,14 @@ def run_study(scenario, controllers, out_dir, workers=None, log=None):
 
 def format_study(rows):
     """The study as a text table, one line per truss and controller."""
-    lines = [f"{'truss':>5} {'mass kg':>7} {'f1 Hz':>6} {'zeta':>6} {'controller':>10} {'status':>8} "
+    lines = [f"{'truss':>5} {'mass kg':>7} {'f1 Hz':>6} {'f1 free':>7} {'zeta':>6} {'controller':>10} {'status':>8} "
              f"{'max|e|/e_h':>10} {'steady |e| m':>12} {'clear. m':>8} {'map m':>7} {'defl. m':>8} "
              f"{'bound m':>8} {'prop. kg':>8}"]
     for r in rows:
         steady = f"{r['steady_max_abs_error_m']:.4f}" if r["steady_max_abs_error_m"] is not None else "n/a"
         lines.append(
-            f"{r['truss']:>5} {r['truss_mass_kg']:7.0f} {r['first_mode_hz']:6.3f} {r['damping_ratio']:6.4f} "
+            f"{r['truss']:>5} {r['truss_mass_kg']:7.0f} {r['first_mode_hz']:6.3f} "
+            f"{r['coupled_first_mode_hz']:7.3f} {r['damping_ratio']:6.4f} "
             f"{r['controller']:>10} {r['status']:>8} {r['max_bound_ratio']:10.3f} {steady:>12} "
             f"{r['min_clearance_m']:8.3f} {r['min_clearance_map_m']:7.2f} {r['max_deflection_m']:8.4f} "
             f"{r['deflection_bound_m']:8.3f} {r['propellant_kg'] or 0:8.3f}")
