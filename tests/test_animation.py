@@ -50,3 +50,17 @@ def test_headless_chromium_loads_and_draws_the_scene(animation, tmp_path):
     grey = (red_minus_blue > -0.12) & (red_minus_blue < 0.05)
     assert warm.sum() > 500, f"{warm.sum()} truss pixels"  # a 30 m truss seen from 70 m: thousands
     assert grey.mean() > 0.5  # and it is the scene on its background, not a page of colour
+
+
+@pytest.mark.parametrize("arguments, message", [
+    (["--out", "{tmp}"], "is a folder"),
+    (["--deflection-scale", "inf", "--out", "{tmp}/a.html"], "--deflection-scale"),
+    (["--truss", "8", "--out", "{tmp}/a.html"], "--truss: must be in 0..7"),
+    (["paper-orbit", "--out", "{tmp}/a.html"], "needs a scenario with a truss"),
+])
+def test_bad_animate_input_exits_2_before_simulating(tmp_path, capsys, arguments, message):
+    """One line naming the fault, exit 2, nothing written."""
+    code = main(["animate", *[a.format(tmp=tmp_path) for a in arguments]])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and err.count("\n") == 1
+    assert list(tmp_path.iterdir()) == []

@@ -609,6 +609,12 @@ VALIDATION = [
     ("towing", ["path.times_s=[0, 300, 200]"], "path.times_s"),
     ("towing", ["path.times_s=[0, 30, 90]"], "path"),  # 92 N needed, 2 N per side
     ("towing", ["truss_spread.mass_ratio=[3, 1]"], "truss_spread.mass_ratio"),
+    ("towing", ["site=null"], "truss_spread"),  # the study needs the site
+    ("towing", ["site.boxes=[]"], "site.boxes"),
+    ("towing", ["path=null", "reference.offset_m=[-12, -45, 4]", "reference.amplitude_m=[0, 0, 0]"], "site"),
+    ("towing", ["ppc.phi_low_2=1e-3"], "ppc.phi_low_2"),  # 1000 kg < the 1200 kg of the spread
+    ("towing", ["truss_spread=null", "truss.attached=[{at_fraction: 1.0, mass_kg: 1000.0}]"],
+     "ppc.phi_low_2"),  # 300 + 300 + 1000 kg
 ]
 
 
@@ -687,6 +693,17 @@ def test_cli_simulate_towing_writes_the_study(tmp_path):
     assert summary["scenario"] == "towing"
     assert summary["controllers"]["ppc-ff"]["trusses"] == 1
     assert (out / "series" / "truss0-ppc-ff.npz").exists()
+
+
+def test_study_summary_has_no_verdicts_without_a_finished_run():
+    """A controller none of whose runs flew the whole path has no worst clearance and no map
+    verdict (an empty all() would say the map held)."""
+    from ppc_drake.towing import summarize_study
+
+    stopped = {"controller": "ppc", "status": "stopped", "min_clearance_m": 9.3,
+               "steady_max_abs_error_m": None, "map_holds": True}
+    summary = summarize_study([stopped])["ppc"]
+    assert summary["stopped"] == 1 and summary["min_clearance_m"] is None and summary["map_holds"] is None
 
 
 def test_cli_bad_truss_value_exits_2_and_writes_nothing(tmp_path, capsys):
