@@ -19,7 +19,6 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.primitives import AffineSystem
-from scipy.linalg import expm
 
 from ppc_drake.cli import main
 from ppc_drake.scenario import OrbitPlant, ScenarioError, load_scenario
@@ -237,6 +236,20 @@ def test_undamped_energy_is_conserved(n):
     energies = np.array([model.energy(x) for x in simulate_free(model, x0, times)])
     scale = energy_scale(model, x0)
     assert_allclose(energies, model.energy(x0), rtol=0, atol=1e-8 * scale)
+
+
+def expm(M):
+    """e^M by scaling and squaring a Taylor series: scipy would be a dependency for this alone.
+    With |M / 2^s| <= 0.5 the 20-term series' remainder is below 0.5^21 / 21! ~ 1e-25."""
+    s = max(0, int(np.ceil(np.log2(max(np.abs(M).sum(axis=1).max(), 1e-300) / 0.5))))
+    X = M / 2.0**s
+    term = result = np.eye(M.shape[0])
+    for k in range(1, 21):
+        term = term @ X / k
+        result = result + term
+    for _ in range(s):
+        result = result @ result
+    return result
 
 
 def dissipated_work(model, x0, duration_s, step_s=0.5):
