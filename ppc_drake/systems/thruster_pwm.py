@@ -171,6 +171,9 @@ class ThrusterPwm(LeafSystem):
 
     def switch_off_due(self, context):
         """Close, in this System's context, the pulses whose off instant is at or before now."""
+        start, length = self._pulses(context)
+        if not np.any(_due(start, length, context.get_time())):
+            return  # writing the same state would still invalidate every cache downstream
         on_time, length, carry = self._closed(context, context.get_time())
         context.SetDiscreteState(self._on_time_index, on_time)
         context.SetDiscreteState(self._pulse_length_index, length)
