@@ -1,5 +1,6 @@
-"""A Meshcat recording of one towing run (tug, bending truss, site boxes, the corridor around the
-path), exported as one self-contained HTML file that plays offline."""
+"""A Meshcat recording of one towing run (tug, bending truss, site boxes, the corridor tube along
+the path and the corridor box moving with the plan), exported as one self-contained HTML file
+that plays offline."""
 
 import numpy as np
 from pydrake.geometry import Box, Cylinder, Meshcat, Rgba
@@ -8,8 +9,10 @@ from pydrake.math import RigidTransform, RotationMatrix
 from ppc_drake.truss import towed_truss
 
 TRUSS_SEGMENTS = 12
+TUBE_STEP_S = 10.0
 _GREY, _TUG, _TRUSS = Rgba(0.55, 0.55, 0.6, 1.0), Rgba(0.9, 0.7, 0.2, 1.0), Rgba(0.6, 0.35, 0.2, 1.0)
 _CORRIDOR = Rgba(0.2, 0.5, 1.0, 0.4)
+_TUBE = Rgba(0.2, 0.5, 1.0, 0.08)
 
 
 def _segment_pose(a, b):
@@ -30,6 +33,13 @@ def record_towing(meshcat, scenario, result, frame_step_s=1.0, playback_speed=30
     meshcat.SetLine("path", s["reference"][:, :3].T.copy(), 2.0, Rgba(0.1, 0.1, 0.1, 1.0))
     meshcat.SetObject("tug", Box(1.0, 1.0, 1.0), _TUG)
     meshcat.SetObject("corridor", Box(1.0, 1.0, 1.0), _CORRIDOR)  # scaled to 2 e_h per frame
+    # The tube: the corridor where the plan puts the root every TUBE_STEP_S, at its width then
+    # (the corridor is |e_j| < e_h per axis, a cube around the planned point).
+    tube_step = max(1, int(round(TUBE_STEP_S / scenario.control_period_s)))
+    for k in range(0, s["t"].size, tube_step):
+        width = 2.0 * s["bound"][k, 0]
+        meshcat.SetObject(f"tube/{k}", Box(width, width, width), _TUBE)
+        meshcat.SetTransform(f"tube/{k}", RigidTransform(s["reference"][k, :3]))
     x = np.linspace(0.0, truss.length_m, TRUSS_SEGMENTS + 1)
     segment_length = truss.length_m / TRUSS_SEGMENTS
     for i in range(TRUSS_SEGMENTS):
