@@ -156,8 +156,6 @@ def plot_towing(scenario, rows, series_dir, path):
     """Top view of the site with the flown root paths, and the truss's clearance over time."""
     from matplotlib.patches import Rectangle
 
-    from ppc_drake.site import clearance_lower_bound
-
     fig, (top, clear) = plt.subplots(1, 2, figsize=(13, 6), gridspec_kw={"width_ratios": [0.7, 1.5]})
     for box in scenario.site.boxes:
         (cx, cy, _), (sx, sy, _) = box.center_m, box.size_m
@@ -165,7 +163,6 @@ def plot_towing(scenario, rows, series_dir, path):
         top.annotate(box.name, (cx, cy + sy / 2), ha="center", va="bottom", fontsize=8)
     drawn = set()
     worst_map = None
-    n_axes = len(scenario.axis_names())
     for row in rows:
         s = np.load(Path(series_dir) / f"truss{row['truss']}-{row['controller']}.npz")
         style = dict(_STYLE[row["controller"]])
@@ -175,8 +172,7 @@ def plot_towing(scenario, rows, series_dir, path):
         top.plot(s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style)
         clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **style)
         if worst_map is None or s["t"].size > worst_map[0].size:  # the plan is every run's: take the longest
-            worst_map = (s["t"], clearance_lower_bound(s["nominal_clearance_m"], s["bound_m"], n_axes,
-                                                       max(r["deflection_bound_m"] for r in rows)),
+            worst_map = (s["t"], s["corridor_clearance_m"] - max(r["deflection_bound_m"] for r in rows),
                          s["nominal_clearance_m"], s["reference_m"])
     # The plan's terms from the longest run (a stopped run covers part of it only).
     times, guaranteed, nominal, planned = worst_map

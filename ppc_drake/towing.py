@@ -11,7 +11,7 @@ from pydrake.common.yaml import yaml_load_typed
 from ppc_drake.metrics import run_metrics, force_limits_n
 from ppc_drake.scenario import Scenario, dump_scenario
 from ppc_drake.prescribed_performance import prescribed_bound
-from ppc_drake.site import clearance_lower_bound, path_at, truss_clearance
+from ppc_drake.site import box_corridor_clearance_bound, path_at, truss_clearance
 from ppc_drake.truss import cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses, towed_truss
 
 # Standard deviations of the Gaussian disturbance added to the thrust limit in the a-priori
@@ -59,21 +59,26 @@ def deflection_bound(scenario, model=None):
     return float(deflection_bound_m(model, per_direction, truss_points_m(scenario)).max())
 
 
-def planned_clearance(scenario):
-    """On the control grid over the whole duration: times (s), the clearance (m) of the
-    undeformed truss on the planned path, and e_h (m). The map's terms that the plan fixes."""
-    t = np.arange(round(scenario.duration_s / scenario.control_period_s) + 1) * scenario.control_period_s
+def planned_points(scenario, roots_m):
+    """The undeformed truss's points (n, points, 3) for root positions roots_m (n, 3), in m."""
     axis = np.asarray(scenario.truss.axis, dtype=float) / np.linalg.norm(scenario.truss.axis)
+    return np.asarray(roots_m)[:, None, :] + truss_points_m(scenario)[:, None] * axis
+
+
+def planned_corridor_clearance(scenario):
+    """On the control grid over the whole duration: times (s) and the clearance (m) of the
+    undeformed truss on the plan to the boxes grown by e_h, the map's terms the plan fixes."""
+    t = np.arange(round(scenario.duration_s / scenario.control_period_s) + 1) * scenario.control_period_s
     roots = np.array([path_at(scenario.path, tk)[0] for tk in t])
-    planned = roots[:, None, :] + truss_points_m(scenario)[:, None] * axis
-    nominal, _ = truss_clearance(planned, scenario.site.boxes, scenario.truss.radius_m)
     b = scenario.bound
-    return t, nominal, prescribed_bound(t, b.a, b.T, b.b)
+    return t, box_corridor_clearance_bound(planned_points(scenario, roots), scenario.site.boxes,
+                                           scenario.truss.radius_m, prescribed_bound(t, b.a, b.T, b.b), 0.0)
 
 
 def clearance_series(scenario, result):
     """Per logged instant: the truss's clearance to the site (m), the nearest box, the clearance
-    of the undeformed truss on the planned path, the largest bending deflection (m)."""
+    of the undeformed truss on the planned path, that clearance to the boxes grown by e_h (the
+    map without its deflection term), the largest bending deflection (m)."""
     truss, site = scenario.truss, scenario.site
     model = towed_truss(truss, scenario.orbit.mass_kg, scenario.orbit.mean_motion_rad_s())
     size = model.mass.shape[0]
@@ -81,11 +86,13 @@ def clearance_series(scenario, result):
     g = result.series["truss_state"][:, :size]
     points = model.points(g, x)
     rigid = g[:, None, :3] + x[:, None] * model.axis
-    planned = result.series["reference"][:, None, :3] + x[:, None] * model.axis
+    planned = planned_points(scenario, result.series["reference"][:, :3])
     clearance, nearest = truss_clearance(points, site.boxes, truss.radius_m)
     nominal, _ = truss_clearance(planned, site.boxes, truss.radius_m)
+    corridor = box_corridor_clearance_bound(planned, site.boxes, truss.radius_m,
+                                            result.series["bound"][:, 0], 0.0)
     return {"t": result.series["t"], "clearance_m": clearance, "nearest_box": nearest,
-            "nominal_clearance_m": nominal,
+            "nominal_clearance_m": nominal, "corridor_clearance_m": corridor,
             "deflection_m": np.linalg.norm(points - rigid, axis=2).max(axis=1)}
 
 
@@ -107,13 +114,12 @@ def run_towing_task(task):
     result = simulate(scenario, task.controller)
     m = run_metrics(result, scenario)
     c = clearance_series(scenario, result)
-    n_axes = len(scenario.axis_names())
     bound = result.series["bound"][:, 0]
     apriori = deflection_bound(scenario)
-    _, plan_nominal, plan_bound = planned_clearance(scenario)
+    _, plan_corridor = planned_corridor_clearance(scenario)
     # The map covers the instants the tug is inside its corridor (all of them, unless breached).
     inside = np.abs(result.series["error"]).max(axis=1) < bound
-    flown_map = clearance_lower_bound(c["nominal_clearance_m"], bound, n_axes, c["deflection_m"].max())
+    flown_map = c["corridor_clearance_m"] - c["deflection_m"].max()
     worst = int(np.argmin(c["clearance_m"]))
     steady = m["steady_max_abs_error_m"]
     row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss, scenario.orbit.mass_kg),
@@ -129,7 +135,7 @@ def run_towing_task(task):
            "deflection_bound_m": apriori,
            # The map with the a-priori deflection bound over the whole plan: what can be
            # promised before flying (the same for every controller).
-           "min_clearance_map_m": float(clearance_lower_bound(plan_nominal, plan_bound, n_axes, apriori).min()),
+           "min_clearance_map_m": float((plan_corridor - apriori).min()),
            # The map with the flown deflection, at every instant the tug was in its corridor.
            "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
            "propellant_kg": result.extras.get("propellant_kg"),

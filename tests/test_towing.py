@@ -420,6 +420,21 @@ def test_truss_clearance_takes_the_radius_off_and_names_the_nearest_box():
     assert nearest.tolist() == [1, 1, 0]
 
 
+def test_box_corridor_map_is_exact_in_the_corridor_term():
+    """Against a box face, the worst corridor offset moves the truss e_h toward it (not
+    sqrt(3) e_h); at a box corner the worst offset is the cube's diagonal, sqrt(3) e_h. Hand
+    values; the grown-box distance is exact arithmetic here (1e-12)."""
+    from ppc_drake.site import box_corridor_clearance_bound
+
+    truss = np.array([[[0.0, 0.0, 0.0], [0.0, 10.0, 0.0]]])
+    face = SiteBox(center_m=[3.0, 5.0, 0.0], size_m=[2.0, 20.0, 20.0])  # face at x = 2
+    assert_allclose(box_corridor_clearance_bound(truss, [face], 0.0, [0.3], 0.1), [2.0 - 0.3 - 0.1], atol=1e-12)
+    point = np.array([[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]])
+    corner = SiteBox(center_m=[2.0, 2.0, 2.0], size_m=[2.0, 2.0, 2.0])  # nearest corner (1, 1, 1)
+    assert_allclose(box_corridor_clearance_bound(point, [corner], 0.0, [0.3], 0.0),
+                    [np.sqrt(3.0) * (1.0 - 0.3)], atol=1e-12)
+
+
 def test_truss_clearance_is_that_of_the_polyline_between_the_points():
     """A thin box edge 0.5 m beside the truss, midway between two points 1 m apart: points alone
     would say sqrt(0.5^2 + 0.5^2) = 0.707 m; the segment between them passes at 0.5 m. And a
@@ -532,16 +547,21 @@ def test_clearance_map_holds_in_closed_loop(towing_run):
     assert np.all(np.abs(c["clearance_m"] - c["nominal_clearance_m"]) <= slack + 1e-12)  # (b)
     lower = clearance_lower_bound(c["nominal_clearance_m"], e_h, 3, c["deflection_m"].max())
     assert np.all(c["clearance_m"] >= lower - 1e-12)  # (c)
+    # The boxes' map: at least the sphere's (it is exact in the corridor term), and it holds.
+    box_map = c["corridor_clearance_m"] - c["deflection_m"].max()
+    assert np.all(box_map >= lower - 1e-9)
+    assert np.all(c["clearance_m"] >= box_map - 1e-9)
     assert deflection_bound(scenario) >= c["deflection_m"].max()  # (d)
     # The first 300 s line the truss up 8 m short of the slot: it clears the site throughout.
     assert c["clearance_m"].min() > 0
 
 
 def fake_result(scenario, reference, truss_state):
-    """A RunResult stand-in with the three series clearance_series reads."""
+    """A RunResult stand-in with the four series clearance_series reads (e_h = 0.3 m)."""
     t = np.arange(len(reference), dtype=float)
     reference = np.hstack([reference, np.zeros((len(reference), 6))])
-    return types.SimpleNamespace(series={"t": t, "reference": reference, "truss_state": truss_state})
+    return types.SimpleNamespace(series={"t": t, "reference": reference, "truss_state": truss_state,
+                                         "bound": np.full((len(t), 1), 0.3)})
 
 
 def test_clearance_of_an_undeformed_truss_on_its_path_is_the_nominal_and_the_map_is_tight():
