@@ -83,6 +83,13 @@ def _table(runs):
     return "\n".join(lines)
 
 
+def _controllers(choice, default):
+    """The controllers --controller names: one, both (ppc, pid), all, or None for `default`."""
+    from ppc_drake.simulation import CONTROLLERS
+
+    return {None: default, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(choice, [choice])
+
+
 def cmd_simulate(args):
     """Simulate the scenario with the chosen controllers and write results into --out."""
     scenario = _scenario_from_args(args)
@@ -90,12 +97,11 @@ def cmd_simulate(args):
     _check_writable(out)
     from ppc_drake.metrics import breach_line, run_metrics, versions  # heavy imports after validation
     from ppc_drake.plots import plot_planar_path, plot_tracking_error
-    from ppc_drake.simulation import CONTROLLERS, simulate
+    from ppc_drake.simulation import simulate
 
     if scenario.truss is not None and scenario.site is not None:
         return _simulate_towing(args, scenario, out)
-    controllers = {"both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(args.controller or "both",
-                                                                          [args.controller])
+    controllers = _controllers(args.controller, ["ppc", "pid"])
     results, runs = {}, {}
     for controller in controllers:
         progress = _progress(controller)
@@ -147,11 +153,9 @@ def _simulate_towing(args, scenario, out):
 
     from ppc_drake.metrics import versions
     from ppc_drake.plots import plot_towing
-    from ppc_drake.simulation import CONTROLLERS
     from ppc_drake.towing import format_study, run_study, summarize_study
 
-    controllers = {None: TOWING_CONTROLLERS, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(
-        args.controller, [args.controller])
+    controllers = _controllers(args.controller, TOWING_CONTROLLERS)
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
     print(f"{args.scenario}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
           file=sys.stderr)

@@ -13,6 +13,13 @@ _STYLE = {"ppc": dict(color="tab:blue", label="PPC-RBFNN"), "pid": dict(color="t
           "ppc-ff": dict(color="tab:red", label="PPC-FF (ours)")}
 
 
+def _save(fig, path):
+    """Lay out, write as PNG at 110 dpi, and free the figure."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
+
+
 def plot_tracking_error(results, path, axis_names, steady_from_s=None):
     """The paper's Fig. 9 / 12: the error of each axis for each controller, with +-e_h."""
     fig, axes = plt.subplots(len(axis_names), 2, figsize=(11, 2.7 * len(axis_names) + 0.5),
@@ -50,9 +57,7 @@ def plot_tracking_error(results, path, axis_names, steady_from_s=None):
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     axes[0, 0].legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_planar_path(results, path, table_size_m=3.0):
@@ -76,9 +81,7 @@ def plot_planar_path(results, path, table_size_m=3.0):
     ax.set_ylabel("Y (m)")
     ax.grid(alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_campaign(campaign, summary):
@@ -123,9 +126,7 @@ def plot_campaign(campaign, summary):
     ax_hist.grid(alpha=0.3)
     ax_hist.legend(fontsize=8)
     fig.suptitle(f"{summary['scenario']}: {summary['runs']} runs")
-    fig.tight_layout()
-    fig.savefig(campaign.out / "envelopes.png", dpi=110)
-    plt.close(fig)
+    _save(fig, campaign.out / "envelopes.png")
 
 
 def plot_search_history(path, history, controller):
@@ -147,9 +148,7 @@ def plot_search_history(path, history, controller):
     ax.set_title(f"tune {controller}")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _save(fig, path)
 
 
 def plot_towing(scenario, rows, series_dir, path):
@@ -197,6 +196,4 @@ def plot_towing(scenario, rows, series_dir, path):
     clear.set_title(f"clearance of the truss to the site, {len(rows)} runs")
     clear.legend(fontsize=8)
     clear.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, format="png")
-    plt.close(fig)
+    _save(fig, path)

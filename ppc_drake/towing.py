@@ -29,9 +29,10 @@ def truss_scenarios(scenario):
     return [dc.replace(scenario, truss=t, truss_spread=None) for t in trusses]
 
 
-def truss_summary(truss, tug_mass_kg):
-    """Mass (kg), first mode (Hz) clamped at the root and of the free tug and truss, and damping."""
-    A, _, _ = towed_truss(truss, tug_mass_kg, 0.0).state_space()
+def truss_summary(truss, model):
+    """Mass (kg), first mode (Hz) clamped at the root and of the free tug and truss (model, the
+    TowedTruss without the orbit rate), and damping."""
+    A, _, _ = model.state_space()
     eigenvalues = np.linalg.eigvals(A)
     coupled = np.abs(eigenvalues.imag[eigenvalues.imag > 0]).min()  # the tug's own are at 0
     return {"truss_mass_kg": truss.mass_kg(),
@@ -115,14 +116,15 @@ def run_towing_task(task):
     m = run_metrics(result, scenario)
     c = clearance_series(scenario, result)
     bound = result.series["bound"][:, 0]
-    apriori = deflection_bound(scenario)
+    without_orbit = towed_truss(scenario.truss, scenario.orbit.mass_kg, 0.0)
+    apriori = deflection_bound(scenario, without_orbit)
     _, plan_corridor = planned_corridor_clearance(scenario)
     # The map covers the instants the tug is inside its corridor (all of them, unless breached).
     inside = np.abs(result.series["error"]).max(axis=1) < bound
     flown_map = c["corridor_clearance_m"] - c["deflection_m"].max()
     worst = int(np.argmin(c["clearance_m"]))
     steady = m["steady_max_abs_error_m"]
-    row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss, scenario.orbit.mass_kg),
+    row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss, without_orbit),
            "status": "breached" if m["breached"] else ("stopped" if m["stopped_early"] else "ok"),
            "breach_t_s": m["breach"]["t_s"] if m["breach"] else None,
            "max_bound_ratio": m["max_bound_ratio"],

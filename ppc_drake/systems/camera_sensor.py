@@ -63,7 +63,6 @@ class CameraSensor(Diagram):
         builder.BuildInto(self)
         self.set_name("camera_sensor")
 
-
     def set_frames_before_first(self, root_context, position_m):
         """Make the frames held before the first delivery read position_m (m), in root_context."""
         for name in ("frames", "delivery"):

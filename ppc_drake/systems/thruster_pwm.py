@@ -159,22 +159,29 @@ class ThrusterPwm(LeafSystem):
         return t_off + _STOP_MARGIN_ULPS * np.spacing(t_off) - context.get_time()
 
     def _closed(self, context, t):
+        """(on_time, length, carry) once the pulses due at t are closed, or None if none is due:
+        then nothing is written, as writing the same state would still invalidate every cache
+        downstream."""
         start, length = self._pulses(context)
+        due = _due(start, length, t)
+        if not np.any(due):
+            return None
         return _close(
-            start, length, _due(start, length, t), t,
+            start, length, due, t,
             context.get_discrete_state(self._on_time_index).get_value(),
             context.get_discrete_state(self._carry_index).get_value(), self._thrust)
 
     def _switch_off(self, context, event, state):
-        on_time, length, carry = self._closed(context, context.get_time())
-        self._write(state, on_time, self._pulses(context)[0], length, carry)
+        closed = self._closed(context, context.get_time())
+        if closed is not None:
+            self._write(state, closed[0], self._pulses(context)[0], closed[1], closed[2])
 
     def switch_off_due(self, context):
         """Close, in this System's context, the pulses whose off instant is at or before now."""
-        start, length = self._pulses(context)
-        if not np.any(_due(start, length, context.get_time())):
-            return  # writing the same state would still invalidate every cache downstream
-        on_time, length, carry = self._closed(context, context.get_time())
+        closed = self._closed(context, context.get_time())
+        if closed is None:
+            return
+        on_time, length, carry = closed
         context.SetDiscreteState(self._on_time_index, on_time)
         context.SetDiscreteState(self._pulse_length_index, length)
         context.SetDiscreteState(self._carry_index, carry)
