@@ -51,7 +51,7 @@ def time_closed_loop(scenario, controller):
     return {"wall_s": result.wall_time_s, "cpu_s": time.process_time() - cpu,
             "sim_s": result.sim_time_s, "rtf": result.sim_time_s / result.wall_time_s,
             "steps": result.integrator_steps, "derivatives": result.derivative_evaluations,
-            "breached": result.breach is not None}
+            "status": result.status, "breached": result.breach is not None}
 
 
 def floor_loop(scenario):
@@ -125,9 +125,12 @@ def numpy_peer(scenario, step_s=0.01):
             theta = theta + h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t)
     wall = time.perf_counter() - start
     t = np.arange(len(errors)) * period
-    steady = np.abs(errors[t >= scenario.steady_from()]).max(axis=0) if len(errors) else None
+    # Only a peer that flew the whole run has a steady error; one that stopped has none.
+    complete = len(errors) == samples
+    steady = np.abs(errors[t >= scenario.steady_from()]).max(axis=0) if complete else None
     return {"wall_s": wall, "cpu_s": time.process_time() - cpu, "rtf": scenario.duration_s / wall,
-            "step_s": h, "steady_max_abs_error_m": None if steady is None else steady.tolist()}
+            "step_s": h, "status": "ok" if complete else "failed",
+            "steady_max_abs_error_m": None if steady is None else steady.tolist()}
 
 
 def _mean_time_us(call, repeats=2000):
@@ -215,8 +218,7 @@ def run_bench(quick=False, log=print):
     repeats = 1 if quick else 3
     report = {"machine": machine(), "duration_s": duration, "repeats": repeats, "loops": {}}
     for name in preset_names():
-        scenario = load_scenario(name, assignments=[f"duration_s={duration}",
-                                                    f"steady_from_s={duration / 2}"])
+        scenario = load_scenario(name, assignments=[f"duration_s={duration}"])
         for controller in bench_controllers(name):
             row = _best_of(repeats, lambda: time_closed_loop(scenario, controller))
             report["loops"][f"{name}/{controller}"] = row
@@ -257,13 +259,13 @@ def format_report(report):
     lines = [f"machine: {report['machine']['cpu']}, Python {report['machine']['python']}, "
              f"drake {report['machine']['drake']}; {report['duration_s']:g} s simulated, best of "
              f"{report['repeats']}",
-             f"{'loop':32} {'wall (s)':>9} {'cpu (s)':>8} {'x real time':>11} {'steps':>7} {'derivs':>8}"]
+             f"{'loop':32} {'wall (s)':>9} {'cpu (s)':>8} {'x real time':>11} {'steps':>7} {'derivs':>8} status"]
     rows = dict(report["loops"])
     rows["floor (C++ only)"] = report["floor"]
     rows["peer (numpy RK4 0.01 s)"] = report["peer"]
     for name, r in rows.items():
         lines.append(f"{name:32} {r['wall_s']:9.3f} {r['cpu_s']:8.3f} {r['rtf']:11.0f} "
-                     f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8}")
+                     f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8} {r.get('status', '')}")
     u = report["unit_costs_us"]
     lines.append(f"one update: ppc {u['ppc_update_us']:.1f} us, pid {u['pid_update_us']:.1f} us; "
                  f"one plant derivative {u['plant_derivative_us']:.2f} us")

@@ -20,6 +20,7 @@ import numpy as np
 from pydrake.common import RandomGenerator
 from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscrete
 
+from ppc_drake.run_status import BREACHED, INCOMPLETE, INVALID, NOT_KEPT, status_counts
 from ppc_drake.scenario import (Scenario, ScenarioError, dump_scenario, load_scenario,
                                 load_yaml_file, validate)
 
@@ -85,23 +86,25 @@ def run_task(task):
         scenario = load_scenario(task.scenario_name, (), task.assignments, task.scenario_yaml)
     except ScenarioError as err:
         # A draw outside the valid range (e.g. a negative mass) is a result of the campaign.
-        return {**row, "status": "invalid", "message": str(err)}
+        return {**row, "status": INVALID, "message": str(err)}
     result = simulate(scenario, task.controller)
     m = run_metrics(result, scenario)
-    steady = m["steady_max_abs_error_m"]
+    steady = m["steady_max_abs_error_m"]  # None unless the whole steady window was flown
     row.update({
         "seed": scenario.random_seed,
-        "status": "breached" if m["breached"] else ("stopped" if m["stopped_early"] else "ok"),
+        "status": m["status"],
+        "completed_s": m["completed_s"],
         "breached": int(m["breached"]),
         "breach_t_s": m["breach"]["t_s"] if m["breach"] else "",
         "breach_axis": m["breach"]["axis"] if m["breach"] else "",
         "steady_max_abs_error_m": max(steady) if steady else "",
         "max_bound_ratio": m["max_bound_ratio"],
         "steady_max_bound_ratio": m["steady_max_bound_ratio"] if steady else "",
-        "total_impulse_n_s": m["total_impulse_n_s"],
+        "commanded_impulse_n_s": m["commanded_impulse_n_s"],
+        "delivered_impulse_n_s": m["delivered_impulse_n_s"],
         "sim_time_s": m["sim_time_s"],
         "wall_time_s": m["wall_time_s"],
-        "message": "" if m["breached"] or not m["stopped_early"] else m["status"],
+        "message": m["message"] if m["status"] in INCOMPLETE else "",
     })
     for axis, value in zip(scenario.axis_names(), steady or []):
         row[f"steady_max_abs_error_{axis}_m"] = value
@@ -164,22 +167,49 @@ class Campaign:
                                   controller, str(self.out / "series" / f"{index}-{controller}.npy"))
 
     def manifest(self):
-        """What the rows of this folder depend on: the resolved scenario and the dispersions."""
+        """What the rows of this folder depend on, section by section: the preset, the
+        controllers, the seed rule, the code, the dispersions and the resolved scenario."""
         from pydrake.common.yaml import yaml_dump_typed
 
-        dispersions = yaml_dump_typed(CampaignConfig(dispersions=self.config.dispersions))
-        return f"preset: {self.scenario_name}\n{dispersions.split('scenario:')[0]}scenario:\n" + "".join(
-            f"  {line}\n" for line in self.scenario_yaml.splitlines())
+        from ppc_drake.metrics import versions
 
-    def prepare(self):
-        """Create the folders; refuse a folder made for another scenario or dispersions; rewrite
-        results.csv without a torn last line (a killed writer)."""
+        v = versions()
+        dispersions = yaml_dump_typed(CampaignConfig(dispersions=self.config.dispersions))
+        dispersions = dispersions.split("scenario:")[0].strip() or "dispersions: {}"
+        return "\n".join([
+            "# Everything this folder's rows depend on: reusing the folder with any of it different",
+            "# is refused (the number of runs may grow; runs already done are kept).",
+            f"preset: {self.scenario_name}",
+            f"controllers: [{', '.join(self.controllers)}]",
+            f"seeds: random_seed + run index, random_seed = {self.base.random_seed}",
+            f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, drake: {v['drake']}}}",
+            dispersions,
+            "scenario:",
+            *(f"  {line}" for line in self.scenario_yaml.splitlines()), ""])
+
+    def prepare(self, replace_stale=False):
+        """Create the folders; rewrite results.csv without a torn last line (a killed writer).
+
+        A folder made by another campaign (any section of campaign.yaml different) is refused
+        with a ScenarioError naming the sections, before anything is written; with replace_stale
+        (the report, which owns its folders) its results are deleted instead. Returns the names
+        of the sections that differed (empty for a new or matching folder).
+        """
         manifest_path = self.out / "campaign.yaml"
-        if manifest_path.exists() and manifest_path.read_text() != self.manifest():
-            raise ScenarioError(f"--out {self.out}: its runs come from another scenario or other "
-                                "dispersions (see its campaign.yaml); use another folder")
-        if not manifest_path.exists() and self.csv_path.exists():
-            raise ScenarioError(f"--out {self.out}: results.csv without campaign.yaml; use another folder")
+        differ = []
+        if manifest_path.exists():
+            differ = _differing_sections(manifest_path.read_text(), self.manifest())
+        elif self.csv_path.exists():
+            differ = ["campaign.yaml (missing)"]
+        if differ and not replace_stale:
+            raise ScenarioError(f"--out {self.out}: its runs were made with other {', '.join(differ)} "
+                                "(see its campaign.yaml); use another folder, or delete it")
+        if differ:
+            for name in ("results.csv", "summary.json", "envelopes.png", "campaign.yaml"):
+                (self.out / name).unlink(missing_ok=True)
+            for folder in ("runs", "series"):
+                for path in (self.out / folder).glob("*"):
+                    path.unlink()
         (self.out / "series").mkdir(parents=True, exist_ok=True)
         (self.out / "runs").mkdir(exist_ok=True)
         if not manifest_path.exists():
@@ -187,6 +217,7 @@ class Campaign:
         rows = self.read_rows()
         if self.csv_path.exists():
             self._rewrite(rows)
+        return differ
 
     def read_rows(self):
         """The complete rows of results.csv (a row is complete when it ends with a newline)."""
@@ -206,11 +237,11 @@ class Campaign:
         os.replace(tmp, self.csv_path)
 
     def fieldnames(self):
-        keys = ["run", "controller", "seed", "status", "breached", "breach_t_s", "breach_axis",
-                "steady_max_abs_error_m"]
+        keys = ["run", "controller", "seed", "status", "completed_s", "breached", "breach_t_s",
+                "breach_axis", "steady_max_abs_error_m"]
         keys += [f"steady_max_abs_error_{a}_m" for a in self.base.axis_names()]
-        keys += ["max_bound_ratio", "steady_max_bound_ratio", "total_impulse_n_s", "sim_time_s",
-                 "wall_time_s"]
+        keys += ["max_bound_ratio", "steady_max_bound_ratio", "commanded_impulse_n_s",
+                 "delivered_impulse_n_s", "sim_time_s", "wall_time_s"]
         keys += [f"drawn:{k}" for k in sorted(self.config.dispersions)] + ["message"]
         return keys
 
@@ -227,11 +258,30 @@ class Campaign:
             f.flush()
             os.fsync(f.fileno())
         run_file = self.out / "runs" / f"{task.index}.yaml"
-        if row.get("status") != "invalid" and not run_file.exists():
+        if row.get("status") != INVALID and not run_file.exists():
             scenario = load_scenario(task.scenario_name, (), task.assignments, task.scenario_yaml)
             tmp = run_file.with_suffix(".yaml.tmp")
             tmp.write_text(dump_scenario(scenario))
             os.replace(tmp, run_file)
+
+
+def _sections(text):
+    """campaign.yaml's top-level sections, {key: text}; comments are not part of any."""
+    sections, key = {}, None
+    for line in text.splitlines():
+        if line.startswith("#") or not line.strip():
+            continue
+        if not line[0].isspace():
+            key = line.split(":", 1)[0]
+            sections[key] = ""
+        sections[key] += line + "\n"
+    return sections
+
+
+def _differing_sections(old, new):
+    """The names of the campaign.yaml sections that differ between two manifests."""
+    a, b = _sections(old), _sections(new)
+    return [key for key in dict.fromkeys([*b, *a]) if a.get(key) != b.get(key)]
 
 
 def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None, function=None):
@@ -280,15 +330,16 @@ def execute(campaign, executor="process", workers=None, scheduler=None, log=None
     """Run the campaign's pending tasks; rows are appended as they finish."""
     tasks = list(campaign.tasks())
     total = campaign.runs * len(campaign.controllers)
-    count = {"done": total - len(tasks), "breaches": 0}
+    count = {"done": total - len(tasks), "breaches": 0, "stalls": 0}
     start = time.perf_counter()
     log = log or _progress_printer(total)
 
     def record(task, row):
         campaign.append(task, row)
         count["done"] += 1
-        count["breaches"] += row.get("status") == "breached"
-        log(count["done"], count["breaches"], time.perf_counter() - start, len(tasks))
+        count["breaches"] += row.get("status") == BREACHED
+        count["stalls"] += row.get("status") in INCOMPLETE
+        log(count["done"], count["breaches"], count["stalls"], time.perf_counter() - start, len(tasks))
 
     if tasks:
         map_tasks(tasks, record, executor, workers, scheduler)
@@ -298,10 +349,10 @@ def _progress_printer(total):
     tty = sys.stderr.isatty()
     last = [0.0]
 
-    def report(done, breaches, elapsed, pending):
+    def report(done, breaches, stalls, elapsed, pending):
         finished_now = done - (total - pending)
         left = elapsed / finished_now * (total - done) if finished_now else float("nan")
-        line = f"  {done}/{total} runs, {breaches} breaches so far, {left:.0f} s left"
+        line = f"  {done}/{total} runs, {breaches} breached, {stalls} stalled or failed so far, {left:.0f} s left"
         if tty:
             print("\r" + line, end="" if done < total else "\n", file=sys.stderr, flush=True)
         elif done == total or done / total >= last[0] + 0.1:
@@ -311,7 +362,8 @@ def _progress_printer(total):
 
 
 def summarize(campaign):
-    """Per controller: breach rate with its 95 % interval, steady error percentiles (m)."""
+    """Per controller: every status counted, the breach rate and the breach-or-stall rate with
+    their 95 % intervals, steady error percentiles (m) over the runs that flew the whole window."""
     from ppc_drake.metrics import versions
 
     # Only this campaign's runs: a folder may hold more runs from an earlier, larger command.
@@ -321,35 +373,51 @@ def summarize(campaign):
                "controllers": {}}
     for controller in campaign.controllers:
         mine = [r for r in rows if r["controller"] == controller]
-        valid = [r for r in mine if r["status"] != "invalid"]
-        breached = sum(r["status"] == "breached" for r in valid)
-        stopped = sum(r["status"] == "stopped" for r in valid)
-        errors = np.array([float(r["steady_max_abs_error_m"]) for r in valid
-                           if r["steady_max_abs_error_m"] not in ("", None)])
-        low, high = wilson_interval(breached, len(valid))
+        counts = status_counts(r["status"] for r in mine)
+        simulated = len(mine) - counts[INVALID]
+        breached = counts[BREACHED]
+        not_kept = sum(counts[s] for s in NOT_KEPT)
+        errors = np.array([float(r["steady_max_abs_error_m"]) for r in mine
+                           if r["status"] != INVALID and r["steady_max_abs_error_m"] not in ("", None)])
         summary["controllers"][controller] = {
-            "runs": len(mine), "invalid": len(mine) - len(valid), "breached": breached,
-            "stopped_other": stopped, "breach_rate": breached / len(valid) if valid else None,
-            "breach_rate_95ci": [low, high],
+            "runs": len(mine), "complete": len(mine) == campaign.runs, "simulated": simulated,
+            **counts,
+            "breach_rate": breached / simulated if simulated else None,
+            "breach_rate_95ci": list(wilson_interval(breached, simulated)),
+            # Breached, stalled or failed: the corridor was not kept by finite control to the end.
+            "breach_or_stall_rate": not_kept / simulated if simulated else None,
+            "breach_or_stall_rate_95ci": list(wilson_interval(not_kept, simulated)),
             "steady_max_abs_error_m": None if not errors.size else {
                 "p5": float(np.percentile(errors, 5)), "p50": float(np.percentile(errors, 50)),
                 "p95": float(np.percentile(errors, 95)), "max": float(errors.max()),
                 "runs": int(errors.size)},
-            "mean_wall_time_s": float(np.mean([float(r["wall_time_s"]) for r in valid])) if valid else None,
+            "mean_wall_time_s": (float(np.mean([float(r["wall_time_s"]) for r in mine if r["status"] != INVALID]))
+                                 if simulated else None),
         }
     return summary
 
 
 def format_summary(summary):
-    """The summary as a plain-text table."""
-    lines = [f"{summary['scenario']}: {summary['runs']} runs",
-             f"{'controller':11} {'breaches':>9} {'rate (95% CI)':>22} {'steady max|e| p5 / p50 / p95 (m)':>36}"]
+    """The summary as a plain-text table: every status counted, both rates, the steady error."""
+    lines = [f"{summary['scenario']}: {summary['runs']} runs per controller",
+             f"{'controller':11} {'ok':>4} {'breached':>8} {'stalled':>7} {'failed':>6} {'invalid':>7} "
+             f"{'breach rate (95% CI)':>22} {'breach or stall (95% CI)':>24} "
+             f"{'steady max|e| p5 / p50 / p95 (m)':>34} {'of':>4}"]
+
+    def rate(value, interval):
+        return f"{value:.3f} [{interval[0]:.3f}, {interval[1]:.3f}]" if value is not None else "n/a"
+
     for name, c in summary["controllers"].items():
-        low, high = c["breach_rate_95ci"]
-        rate = f"{c['breach_rate']:.3f} [{low:.3f}, {high:.3f}]" if c["breach_rate"] is not None else "n/a"
         e = c["steady_max_abs_error_m"]
         err = f"{e['p5']:.4f} / {e['p50']:.4f} / {e['p95']:.4f}" if e else "n/a"
-        lines.append(f"{name:11} {c['breached']:>4}/{c['runs'] - c['invalid']:<4} {rate:>22} {err:>36}")
+        lines.append(f"{name:11} {c['ok']:>4} {c['breached']:>8} {c['stalled']:>7} {c['failed']:>6} "
+                     f"{c['invalid']:>7} {rate(c['breach_rate'], c['breach_rate_95ci']):>22} "
+                     f"{rate(c['breach_or_stall_rate'], c['breach_or_stall_rate_95ci']):>24} "
+                     f"{err:>34} {e['runs'] if e else 0:>4}")
+    missing = {n: summary["runs"] - c["runs"] for n, c in summary["controllers"].items() if not c["complete"]}
+    if missing:
+        lines.append("INCOMPLETE: runs missing: " + ", ".join(f"{n} {k}" for n, k in missing.items())
+                     + " (run the same command again to finish)")
     return "\n".join(lines)
 
 

@@ -10,10 +10,12 @@ from pathlib import Path
 
 import numpy as np
 
+from ppc_drake.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES
 from ppc_drake.scenario import (ScenarioError, apply_assignments, dump_scenario, load_scenario,
                                 preset_names)
 
 EXIT_BAD_INPUT = 2
+EXIT_INCOMPLETE = 3  # simulate: a run stalled or failed (its results are written and marked)
 EXIT_INTERRUPTED = 130  # the shell's convention for SIGINT
 
 
@@ -69,17 +71,25 @@ def _progress(controller):
     return report
 
 
-def _table(runs):
-    lines = [f"{'':10} {'breach':>7} {'steady max|e| per axis (m)':>30} {'max |e|/e_h':>11} "
-             f"{'steady':>6} {'impulse (N s)':>13} {'wall (s)':>8}"]
+def _table(runs, axis_names):
+    """The simulate table: one row per controller, every column named with what it holds."""
+    columns = [("controller", "", 10), ("status", "", 8), ("flown", "of (s)", 13),
+               (f"steady max|e| {'/'.join(axis_names)}", "(m)", 22), ("max|e|/e_h", "whole run", 10),
+               ("max|e|/e_h", "steady", 10), ("commanded", "impulse (N s)", 13),
+               ("delivered", "impulse (N s)", 13), ("wall", "(s)", 7)]
+    lines = [" ".join(f"{head:>{width}}" if i else f"{head:<{width}}" for i, (head, _, width) in enumerate(columns)),
+             " ".join(f"{unit:>{width}}" for _, unit, width in columns)]
     for name, m in runs.items():
-        steady = ("  ".join(f"{v:.4f}" for v in m["steady_max_abs_error_m"])
-                  if m["steady_max_abs_error_m"] else "n/a")
-        steady_ratio = m["steady_max_bound_ratio"]
-        steady_ratio = f"{steady_ratio:6.3f}" if steady_ratio is not None else f"{'n/a':>6}"
-        lines.append(f"{name:10} {'yes' if m['breached'] else 'no':>7} {steady:>30} "
-                     f"{m['max_bound_ratio']:11.3f} {steady_ratio} {m['total_impulse_n_s']:13.1f} "
-                     f"{m['wall_time_s']:8.2f}")
+        if m["steady_max_abs_error_m"] is not None:
+            steady = " ".join(f"{v:.4f}" for v in m["steady_max_abs_error_m"])
+        else:  # never a number over part of the window
+            steady = "not flown" if m["completed_s"] <= m["steady_from_s"] else "partial: none"
+        ratio = m["steady_max_bound_ratio"]
+        cells = [name, m["status"], f"{m['completed_s']:g}/{m['duration_s']:g}", steady,
+                 f"{m['max_bound_ratio']:.3f}", f"{ratio:.3f}" if ratio is not None else "-",
+                 f"{m['commanded_impulse_n_s']:.1f}", f"{m['delivered_impulse_n_s']:.1f}",
+                 f"{m['wall_time_s']:.2f}"]
+        lines.append(" ".join(f"{c:>{w}}" if i else f"{c:<{w}}" for i, (c, (_, _, w)) in enumerate(zip(cells, columns))))
     return "\n".join(lines)
 
 
@@ -93,9 +103,9 @@ def _controllers(choice, default):
 def cmd_simulate(args):
     """Simulate the scenario with the chosen controllers and write results into --out."""
     scenario = _scenario_from_args(args)
-    out = Path(args.out or f"results/{args.scenario}")
+    out = Path(args.out or f"results/{scenario.name}")
     _check_writable(out)
-    from ppc_drake.metrics import breach_line, run_metrics, versions  # heavy imports after validation
+    from ppc_drake.metrics import run_metrics, versions  # heavy imports after validation
     from ppc_drake.plots import plot_planar_path, plot_tracking_error
     from ppc_drake.simulation import simulate
 
@@ -110,26 +120,23 @@ def cmd_simulate(args):
               f"{result.wall_time_s:.2f} s", file=sys.stderr)
         results[controller] = result
         runs[controller] = run_metrics(result, scenario)
-        if result.breach:
-            print(f"  {controller}: {breach_line(result.breach)}", file=sys.stderr)
-        elif result.stopped_early:
-            print(f"  {controller}: stopped at t={result.sim_time_s:.6g} s: {result.status_message}",
-                  file=sys.stderr)
 
     out.mkdir(parents=True, exist_ok=True)
     _write_atomic(out / "scenario.yaml", lambda p: Path(p).write_text(dump_scenario(scenario)))
     for controller, result in results.items():
         _write_atomic(out / f"{controller}.npz", lambda p, r=result: np.savez_compressed(
             p, axes=np.array(scenario.axis_names()), **r.series))
-    metrics = {"scenario": args.scenario, "versions": versions(), "runs": runs}
+    metrics = {"scenario": scenario.name, "versions": versions(), "runs": runs}
     _write_atomic(out / "metrics.json", lambda p: Path(p).write_text(json.dumps(metrics, indent=2) + "\n"))
-    _write_atomic(out / "tracking_error.png", lambda p: plot_tracking_error(
-        results, p, scenario.axis_names(), scenario.steady_from()))
+    title = f"{scenario.name}, seed {scenario.random_seed}"
+    _write_atomic(out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title))
     if scenario.table is not None:
-        _write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p))
-    print(f"{args.scenario}: {scenario.duration_s:g} s, seed {scenario.random_seed}")
-    print(_table(runs))
+        _write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title))
+    print(f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
+          f"t >= {scenario.steady_from():g} s")
+    print(_table(runs, scenario.axis_names()))
     for name, m in runs.items():
+        print(_status_line(name, m))
         if m.get("saturated_fraction"):
             first = m["first_saturation"]
             print(f"{name}: warning: the force command exceeded the actuators in "
@@ -137,8 +144,30 @@ def cmd_simulate(args):
                   f"(|e|/e_h = {first['bound_ratio']:.3f}); the corridor guarantee assumes the "
                   "commanded force is delivered")
         if "propellant_kg" in m:
-            print(f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s, "
-                  f"propellant {m['propellant_kg'] * 1000:.1f} g")
+            print(f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s of the "
+                  f"{m['commanded_impulse_n_s']:.2f} N s commanded, propellant "
+                  f"{m['propellant_kg'] * 1000:.1f} g")
+    print(f"results in {out}/")
+    if any(m["status"] in INCOMPLETE for m in runs.values()):
+        print(f"ppc-drake: {', '.join(n for n, m in runs.items() if m['status'] in INCOMPLETE)} did not "
+              f"complete (exit code {EXIT_INCOMPLETE})", file=sys.stderr)
+        return EXIT_INCOMPLETE
+    return 0
+
+
+def _status_line(name, m):
+    """What happened to one run, in words: completed, breached (where), stalled or failed (why)."""
+    from ppc_drake.metrics import breach_line
+
+    flown = f"flew {m['completed_s']:g} of {m['duration_s']:g} s"
+    if m["status"] == OK:
+        return f"{name}: ok: {flown}, inside the corridor throughout"
+    if m["status"] == BREACHED:
+        stopped = "" if m["completed_s"] >= m["duration_s"] else " (the run stops at a PPC breach)"
+        return f"{name}: BREACHED: {breach_line(m['breach'])}; {flown}{stopped}"
+    window = ("its steady statistics are absent (the window t >= "
+              f"{m['steady_from_s']:g} s was not flown to its end)")
+    return f"{name}: {m['status'].upper()}: {m['message']}; {flown}; {window}"
     print(f"results in {out}/")
     return 0
 
@@ -157,7 +186,7 @@ def _simulate_towing(args, scenario, out):
 
     controllers = _controllers(args.controller, TOWING_CONTROLLERS)
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
-    print(f"{args.scenario}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
+    print(f"{scenario.name}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
           file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
     series = out / "series"
@@ -173,16 +202,17 @@ def _simulate_towing(args, scenario, out):
             writer.writerows(rows)
     _write_atomic(out / "towing.csv", write_csv)
     _write_atomic(out / "summary.json", lambda p: Path(p).write_text(json.dumps(
-        {"scenario": args.scenario, "versions": versions(), "controllers": summary}, indent=2) + "\n"))
+        {"scenario": scenario.name, "versions": versions(), "controllers": summary}, indent=2) + "\n"))
     _write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, series, p))
     print(format_study(rows))
     for controller, s in summary.items():
-        worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the runs that flew the whole path"
-                 if s["min_clearance_m"] is not None else "no run flew the whole path")
-        print(f"{controller}: {s['breached']} of {s['trusses']} trusses breached the corridor, "
-              f"{s['stopped']} stopped; {worst}")
+        worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the {s['flew_whole_transfer']} runs "
+                 "that flew the whole transfer" if s["min_clearance_m"] is not None
+                 else "no run flew the whole transfer")
+        counts = ", ".join(f"{s[status]} {status}" for status in RUN_STATUSES)
+        print(f"{controller}: {s['trusses']} trusses: {counts}; {worst}")
     print(f"results in {out}/")
-    return 0
+    return 0  # a study: its stalls are counted results, as in a campaign
 
 
 PLAYBACK_SPEED = 30.0  # the animation plays 30 simulated seconds per second
@@ -192,7 +222,7 @@ def cmd_animate(args):
     """Simulate one truss of a towing scenario and write its Meshcat recording as one HTML file."""
     scenario = _scenario_from_args(args)
     if scenario.truss is None or scenario.site is None or scenario.path is None:
-        raise BadInput(f"{args.scenario}: animate needs a scenario with a truss, a site and a path (towing)")
+        raise BadInput(f"{scenario.name}: animate needs a scenario with a truss, a site and a path (towing)")
     from ppc_drake.towing import truss_scenarios
 
     trusses = truss_scenarios(scenario)
@@ -209,8 +239,11 @@ def cmd_animate(args):
 
     scenario = trusses[args.truss]
     result = simulate(scenario, args.controller, progress=_progress(args.controller))
-    print(f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s"
-          + (f" ({result.status_message})" if result.stopped_early else ""), file=sys.stderr)
+    print(f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
+          file=sys.stderr)
+    if result.status != OK:
+        print(f"{args.controller}: {result.status.upper()}: {result.status_message}; the recording "
+              f"shows the {result.sim_time_s:g} s flown of {scenario.duration_s:g} s")
     html = animation_html(scenario, result, deflection_scale=args.deflection_scale,
                           playback_speed=PLAYBACK_SPEED)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -227,14 +260,21 @@ def cmd_diagram(args):
     _check_writable(args.out)
     from ppc_drake.diagrams import write_diagrams
 
-    for path in write_diagrams(scenario, args.scenario, args.out):
+    import shutil
+
+    for path in write_diagrams(scenario, scenario.name, args.out):
         print(path)
+    if shutil.which("dot") is None:
+        print("diagram: the Graphviz `dot` program is not installed: wrote .dot only, no .svg "
+              "(apt-get install graphviz)", file=sys.stderr)
     return 0
 
 
 def cmd_bench(args):
     """Measure the speed and memory of the closed loops against the floor and the peer."""
     out = Path(args.out)
+    if out.is_dir() or args.out.endswith(("/", os.sep)):
+        out = out / "bench.json"  # a folder: the report goes into it
     _check_writable(out.parent)
     from ppc_drake.bench import format_report, run_bench, write_report
 
@@ -271,7 +311,9 @@ def cmd_campaign(args):
         campaign.prepare()
     except ScenarioError as err:
         raise BadInput(str(err)) from None
-    print(f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, "
+    dispersed = (f"dispersions of {', '.join(sorted(config.dispersions))}" if config.dispersions else
+                 "NO dispersions (no --config file, or none in it): runs differ only by their noise seed")
+    print(f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, {dispersed}; "
           f"{args.executor} executor, results in {out}/", file=sys.stderr)
     try:
         execute(campaign, args.executor, args.workers, args.scheduler)
@@ -366,7 +408,7 @@ def _parser():
 
     camp = commands.add_parser("campaign", help="Monte Carlo runs with dispersions, resumable")
     camp.add_argument("scenario", nargs="?", default="paper-orbit")
-    camp.add_argument("--runs", type=int, default=100)
+    camp.add_argument("--runs", type=int, required=True, help="runs per controller")
     camp.add_argument("--controllers", nargs="+", default=["ppc", "pid"],
                       help="any of ppc, ppc-only, rbfnn-only, ppc-ff, pid (default: ppc pid)")
     camp.add_argument("--config", metavar="FILE", help="campaign file: scenario overlay and dispersions")
@@ -398,7 +440,8 @@ def _parser():
 
     bench = commands.add_parser("bench", help="speed and memory against a C++ floor and a numpy peer")
     bench.add_argument("--quick", action="store_true", help="200 s runs, one repeat (about 15 s)")
-    bench.add_argument("--out", default="results/bench.json", help="JSON report (default results/bench.json)")
+    bench.add_argument("--out", default="results/bench.json",
+                       help="JSON report, or a folder to write bench.json into (default results/bench.json)")
     bench.set_defaults(run=cmd_bench)
     return parser
 

@@ -20,47 +20,94 @@ def _save(fig, path):
     plt.close(fig)
 
 
-def plot_tracking_error(results, path, axis_names, steady_from_s=None):
-    """The paper's Fig. 9 / 12: the error of each axis for each controller, with +-e_h."""
-    fig, axes = plt.subplots(len(axis_names), 2, figsize=(11, 2.7 * len(axis_names) + 0.5),
+def _run_label(name, result):
+    """The legend entry of a run: its controller, and how it ended unless it completed inside."""
+    label = _STYLE[name]["label"]
+    if result.status == "ok":
+        return label
+    if result.status == "breached":
+        stopped = ", run stopped" if result.stopped_early else ""
+        return f"{label} (breached at {result.breach['t_s']:.1f} s{stopped})"
+    return f"{label} ({result.status} at {result.sim_time_s:.1f} s)"
+
+
+RATIO_AXIS_LIMIT = 3.0  # |e|/e_h drawn up to this; a run beyond it is clipped and said so
+
+
+def plot_tracking_error(results, path, scenario, title):
+    """The paper's Fig. 9 / 12 for each axis: e_j/e_h on a linear axis (the corridor is +-1),
+    and e_j in metres over the steady window with the corridor +-e_h drawn."""
+    from ppc_drake.prescribed_performance import prescribed_bound
+
+    axis_names = scenario.axis_names()
+    fig, axes = plt.subplots(len(axis_names), 2, figsize=(11.5, 2.6 * len(axis_names) + 1.2),
                              sharex="col", gridspec_kw={"width_ratios": [1.4, 1]}, squeeze=False)
+    # The corridor over the whole planned run, not over what a run that stopped logged.
+    t_plan = np.linspace(0.0, scenario.duration_s, 2001)
+    e_h = prescribed_bound(t_plan, scenario.bound.a, scenario.bound.T, scenario.bound.b)
+    start = scenario.steady_from()
+    window = t_plan >= start
+    peak = max(float(np.nanmax(np.abs(r.series["error"]).max(axis=1) / r.series["bound"][:, 0]))
+               for r in results.values())
+    limit = 1.25 if peak <= 1.2 else min(1.05 * peak, RATIO_AXIS_LIMIT)
+    handles = {}
     for row, axis_name in enumerate(axis_names):
-        for col, ax in enumerate(axes[row]):
-            bound_drawn = False
-            for name, result in results.items():
-                t, e = result.series["t"], result.series["error"][:, row]
-                if not bound_drawn:
-                    eh = result.series["bound"][:, 0]
-                    ax.fill_between(t, -eh, eh, color="0.92", label="corridor $\\pm e_h$")
-                    ax.plot(t, eh, "k--", lw=0.8)
-                    ax.plot(t, -eh, "k--", lw=0.8)
-                    bound_drawn = True
-                ax.plot(t, e, lw=1.0, **_STYLE[name])
-                if result.breach and result.breach["axis"] == axis_name:
-                    ax.plot(result.breach["t_s"], np.sign(e[-1]) * result.breach["error_m"], "rx",
-                            ms=9, label="breach")
-            ax.grid(alpha=0.3)
-            if col == 0:
-                # symlog shows the transient and the steady error together; linear below a
-                # fifth of the corridor's final width (0.1 m in orbit, 0.01 m on the table).
-                ax.set_yscale("symlog", linthresh=0.2 * float(result.series["bound"][:, 0].min()))
-                ax.set_ylabel(f"$e_{axis_name}$ (m)")
-            elif steady_from_s is not None:
-                # Zoom on the steady window where the two controllers differ.
-                ax.set_xlim(steady_from_s, max(r.series["t"][-1] for r in results.values()))
-                inner = [np.abs(r.series["error"][r.series["t"] >= steady_from_s, row]).max()
-                         for r in results.values() if (r.series["t"] >= steady_from_s).any()]
-                if inner:
-                    ax.set_ylim(-1.3 * max(inner), 1.3 * max(inner))
-    axes[0, 0].set_title("tracking error")
-    axes[0, 1].set_title("steady window (zoom)")
+        ratio_ax, metre_ax = axes[row]
+        corridor = ratio_ax.axhspan(-1.0, 1.0, color="0.93", zorder=0)
+        ratio_ax.axhline(1.0, color="k", ls="--", lw=0.8)
+        ratio_ax.axhline(-1.0, color="k", ls="--", lw=0.8)
+        metre_ax.plot(t_plan[window], e_h[window], "k--", lw=0.8)
+        metre_ax.plot(t_plan[window], -e_h[window], "k--", lw=0.8)
+        handles["corridor: |e| < e_h (dashed: its edges)"] = corridor
+        inner, row_peak = [], 0.0
+        for name, result in results.items():
+            t, e = result.series["t"], result.series["error"][:, row]
+            ratio = e / result.series["bound"][:, 0]
+            row_peak = max(row_peak, float(np.nanmax(np.abs(ratio))))
+            line, = ratio_ax.plot(t, np.clip(ratio, -limit, limit), lw=1.0, color=_STYLE[name]["color"])
+            handles.setdefault(_run_label(name, result), line)
+            steady = t >= start
+            metre_ax.plot(t[steady], e[steady], lw=1.0, color=_STYLE[name]["color"])
+            if steady.any():
+                inner.append(np.abs(e[steady]).max())
+            if result.breach and result.breach["axis"] == axis_name:
+                side = np.sign(e[np.argmin(np.abs(t - result.breach["t_s"]))]) or 1.0
+                mark, = ratio_ax.plot(result.breach["t_s"], side * min(result.breach["error_m"]
+                                      / result.breach["bound_m"], limit), "rx", ms=9, mew=2)
+                handles["first breach"] = mark
+        if row_peak > limit:
+            ratio_ax.text(0.99, 0.03, f"clipped at {limit:g}: max |e|/e_h = {row_peak:.3g}",
+                          transform=ratio_ax.transAxes, ha="right", fontsize=7, color="0.3")
+        ratio_ax.set_ylim(-limit, limit)
+        ratio_ax.set_ylabel(f"$e_{axis_name} / e_h$")
+        ratio_ax.grid(alpha=0.3)
+        metre_ax.set_xlim(start, scenario.duration_s)
+        # Zoomed to the steady errors, where the controllers differ; the corridor is drawn when
+        # it is within 3x of them, else its width is written in (a band beyond the view would
+        # grey the whole panel).
+        largest = max(inner) if inner else float(e_h[window].min())
+        narrowest = float(e_h[window].min())
+        half = 1.1 * narrowest if narrowest <= 3 * largest else 1.3 * largest
+        metre_ax.set_ylim(-half, half)
+        if narrowest > half:
+            metre_ax.text(0.5, 0.97, f"corridor |e| < e_h = {narrowest:.3g}–{float(e_h[window].max()):.3g} m:"
+                          " beyond this view", transform=metre_ax.transAxes, ha="center", va="top",
+                          fontsize=7, color="0.3")
+        metre_ax.set_ylabel(f"$e_{axis_name}$ (m)")
+        metre_ax.grid(alpha=0.3)
+    axes[0, 0].set_title("error relative to the corridor, e / e_h")
+    axes[0, 1].set_title(f"error (m), steady window t >= {start:g} s")
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
-    axes[0, 0].legend(loc="upper right", fontsize=8)
-    _save(fig, path)
+    fig.suptitle(f"{title}: tracking error, {', '.join(_STYLE[n]['label'] for n in results)}")
+    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=min(4, len(handles)),
+               fontsize=8, frameon=False)
+    fig.tight_layout(rect=(0, 0.06, 1, 1))
+    fig.savefig(path, dpi=110, format="png")
+    plt.close(fig)
 
 
-def plot_planar_path(results, path, table_size_m=3.0):
+def plot_planar_path(results, path, title, table_size_m=3.0):
     """The paper's Fig. 11: planned and flown paths in the X-Y plane, on the 3 m x 3 m table."""
     fig, ax = plt.subplots(figsize=(6.5, 6.5))
     first = next(iter(results.values()))
@@ -68,7 +115,9 @@ def plot_planar_path(results, path, table_size_m=3.0):
     ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.0, label="planned $y_r$")
     for name, result in results.items():
         state = result.series["state"]
-        ax.plot(state[:, 0], state[:, 1], lw=1.0, **_STYLE[name])
+        ax.plot(state[:, 0], state[:, 1], lw=1.0, color=_STYLE[name]["color"],
+                label=_run_label(name, result))
+    ax.set_title(f"{title}: planned and flown paths")
     # The paper does not say where the path lies on the table: centre the path's box on it.
     centre = (ref[:, :2].max(axis=0) + ref[:, :2].min(axis=0)) / 2.0
     half = table_size_m / 2.0
@@ -125,7 +174,8 @@ def plot_campaign(campaign, summary):
     ax_hist.set_ylabel("runs")
     ax_hist.grid(alpha=0.3)
     ax_hist.legend(fontsize=8)
-    fig.suptitle(f"{summary['scenario']}: {summary['runs']} runs")
+    fig.suptitle(f"{summary['scenario']}: {summary['runs']} runs per controller "
+                 f"({', '.join(campaign.controllers)}), noise seed random_seed + run")
     _save(fig, campaign.out / "envelopes.png")
 
 

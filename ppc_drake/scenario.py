@@ -1,7 +1,10 @@
 """Scenarios: a tree of dataclasses loaded with Drake's yaml_load_typed, plus their validation."""
 
 import dataclasses as dc
+import difflib
 import math
+import re
+import typing
 from importlib import resources
 from pathlib import Path
 from typing import Optional
@@ -144,12 +147,20 @@ class Scenario:
     """One simulated experiment: plant, planned path, corridor, both controllers, integrator."""
 
     description: str = "Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass."
+    # The preset it was made from (load_scenario sets it); scenario.yaml keeps it, so a rerun of
+    # that file names its results after the same preset whatever preset it is laid over.
+    name: str = ""
     duration_s: float = 1000.0
     # Seeds the disturbance: the same seed gives the same run, always.
     random_seed: int = 0
     control_period_s: float = 0.1  # zero-order hold of both controllers
-    # Steady-state metrics use t >= steady_from_s; None means half the duration.
+    # Steady-state metrics use t >= steady_from_s if it is given; else t >= steady_fraction x
+    # duration_s, so that a shortened run (--duration) keeps the same share of it steady.
     steady_from_s: Optional[float] = None
+    steady_fraction: float = 0.5
+    # RunGuard ends a run whose integrator takes more steps than this within one control period
+    # (normal runs take one to four; thousands mean the step size collapsed, SPEC 5): a stall.
+    max_steps_per_period: int = 5000
     # Exactly one plant: the orbit (paper 5, three axes) or the air-bearing table (paper 6, two).
     orbit: Optional[OrbitPlant] = dc.field(default_factory=OrbitPlant)
     table: Optional[TablePlant] = None
@@ -201,7 +212,9 @@ class Scenario:
 
     def steady_from(self):
         """Start of the steady-state window, in s."""
-        return self.duration_s / 2.0 if self.steady_from_s is None else self.steady_from_s
+        if self.steady_from_s is not None:
+            return self.steady_from_s
+        return self.steady_fraction * self.duration_s
 
 
 MAX_DURATION_S = 1e6
@@ -216,6 +229,40 @@ def preset_names():
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
 
 
+def _field_names(schema, seen=None):
+    """Every field name in the schema tree of `schema` (dataclasses and pydrake's __fields__)."""
+    seen = set() if seen is None else seen
+    if schema in seen:
+        return set()
+    seen.add(schema)
+    if dc.is_dataclass(schema):
+        hints = typing.get_type_hints(schema)
+        names = set(hints)
+        kinds = list(hints.values())
+    elif hasattr(schema, "__fields__"):
+        names = {f.name for f in schema.__fields__}
+        kinds = [f.type for f in schema.__fields__]
+    else:
+        return set()
+    while kinds:
+        kind = kinds.pop()
+        kinds += list(typing.get_args(kind))  # Optional[X], list[X]
+        names |= _field_names(kind, seen)
+    return names
+
+
+def unknown_field_hint(message, schema):
+    """" (did you mean 'K11'?)" for the first unknown field named in a yaml_load_typed message."""
+    found = re.search(r"fields \['([^']+)'", message)
+    if not found:
+        return ""
+    names = sorted(_field_names(schema))
+    wrong = found.group(1)
+    same_case = [n for n in names if n.lower() == wrong.lower()]
+    close = same_case or difflib.get_close_matches(wrong, names, n=1, cutoff=0.6)
+    return f" (did you mean {close[0]!r}?)" if close else ""
+
+
 def _overlay(scenario, text, where):
     try:
         return yaml_load_typed(schema=Scenario, data=text, defaults=scenario)
@@ -223,7 +270,7 @@ def _overlay(scenario, text, where):
         raise ScenarioError(f"{where}: a value is given where a group of fields belongs") from None
     except Exception as err:  # yaml_load_typed raises RuntimeError/ValueError/yaml errors
         msg = " ".join(str(err).split())
-        raise ScenarioError(f"{where}: {msg}") from None
+        raise ScenarioError(f"{where}: {msg}{unknown_field_hint(msg, Scenario)}") from None
 
 
 def _set_to_yaml(assignment):
@@ -252,6 +299,7 @@ def load_scenario(name="paper-orbit", config_files=(), assignments=(), overlay_t
         raise ScenarioError(f"scenario: unknown {name!r}; known: {', '.join(preset_names())}")
     preset = resources.files("ppc_drake") / "scenarios" / f"{name}.yaml"
     scenario = _overlay(Scenario(), preset.read_text(), f"preset {name}")
+    scenario.name = name
     for path in config_files:
         try:
             text = Path(path).read_text()
@@ -272,12 +320,40 @@ def load_yaml_file(schema, path, defaults):
     try:
         return yaml_load_typed(schema=schema, data=text, defaults=defaults)
     except Exception as err:  # yaml_load_typed raises RuntimeError/ValueError/yaml errors
-        raise ScenarioError(f"--config {path}: {' '.join(str(err).split())}") from None
+        msg = " ".join(str(err).split())
+        raise ScenarioError(f"--config {path}: {msg}{unknown_field_hint(msg, schema)}") from None
+
+
+def _with_nulls(value, data):
+    """`data` (the plain YAML tree of dataclass `value`) with every None field written as null.
+
+    yaml_dump_typed leaves out fields that are None; loaded over a preset, such a file would
+    keep the preset's value (its plant, its steady_from_s) instead of None.
+    """
+    out = {}
+    for field in dc.fields(value):
+        item = getattr(value, field.name)
+        if item is None:
+            out[field.name] = None
+        elif field.name not in data:
+            continue
+        elif dc.is_dataclass(item):
+            out[field.name] = _with_nulls(item, data[field.name])
+        elif isinstance(item, list) and item and dc.is_dataclass(item[0]):
+            out[field.name] = [_with_nulls(x, d) for x, d in zip(item, data[field.name])]
+        else:
+            out[field.name] = data[field.name]
+    return out
 
 
 def dump_scenario(scenario):
-    """The fully resolved scenario as YAML text, loadable again with --config."""
-    return yaml_dump_typed(scenario)
+    """The fully resolved scenario as YAML text: laid over any preset with --config, it gives
+    this scenario exactly (every field written, None as null, floats to the last bit)."""
+    import yaml  # PyYAML, which pydrake's own YAML support requires
+
+    data = yaml.safe_load(yaml_dump_typed(scenario))
+    return yaml.safe_dump(_with_nulls(scenario, data), sort_keys=False, default_flow_style=None,
+                          width=100)
 
 
 def _check(ok, field, message):
@@ -436,7 +512,11 @@ def validate(s):
         _nonnegative(s.steady_from_s, "steady_from_s")
         _check(s.steady_from_s < s.duration_s, "steady_from_s",
                f"must be < duration_s ({s.steady_from_s:g} >= {s.duration_s:g}); "
-               "set steady_from_s too, or null for half the duration")
+               "or null for the last (1 - steady_fraction) of the run")
+    _finite(s.steady_fraction, "steady_fraction")
+    _check(0 <= s.steady_fraction < 1, "steady_fraction", f"must be in [0, 1), got {s.steady_fraction}")
+    _check(1 <= s.max_steps_per_period <= 10**7, "max_steps_per_period",
+           f"must be in 1..1e7, got {s.max_steps_per_period}")
 
     _check((s.orbit is None) != (s.table is None), "orbit",
            "exactly one of orbit and table must be given (the other null)")

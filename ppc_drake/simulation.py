@@ -9,6 +9,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorS
 from pydrake.systems.framework import DiagramBuilder, EventStatus
 from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
 
+from ppc_drake import run_status
 from ppc_drake.systems.camera_sensor import make_camera_sensor
 from ppc_drake.systems.corridor_monitor import (AXIS, BOUND_M, BREACHED, ERROR_M, T_S,
                                                 CorridorMonitor, make_tracking_error)
@@ -56,6 +57,7 @@ class RunResult:
     breach: dict | None  # {"t_s", "axis", "error_m", "bound_m"} of the first breach
     stopped_early: bool
     status_message: str
+    status: str  # ok | breached | stalled | failed (see run_status)
     wall_time_s: float
     sim_time_s: float
     integrator_steps: int
@@ -196,11 +198,6 @@ def make_simulator(scenario, loop):
     return simulator
 
 
-# Normal runs take one or two integrator steps per control period; thousands mean the step size
-# collapsed (a stiff approach to the corridor, SPEC 5), and the run is ended, not left to hang.
-MAX_STEPS_PER_PERIOD = 5000
-
-
 class RunGuard:
     """A Simulator monitor that ends a run, with a message saying where, when its integrator
     takes more than `max_steps` steps within one control period (a stall) or when a continuous
@@ -212,6 +209,7 @@ class RunGuard:
         self._period = period_s
         self._max_steps = max_steps
         self._period_index, self._steps_at_start = -1, 0
+        self.status = None  # STALLED or FAILED once the guard has ended the run
 
     def _non_finite_system(self, root_context):
         for system in _leaf_systems(self._diagram):
@@ -228,10 +226,12 @@ class RunGuard:
             self._period_index, self._steps_at_start = index, steps
             # Once per control period, not per step: this runs in Python at every step.
             if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
+                self.status = run_status.FAILED
                 return EventStatus.ReachedTermination(
                     self._diagram, f"non-finite continuous state in "
                     f"{self._non_finite_system(root_context)} at t={t:.6g} s")
         elif steps - self._steps_at_start > self._max_steps:
+            self.status = run_status.STALLED
             return EventStatus.ReachedTermination(
                 self._diagram, f"integrator stalled: more than {self._max_steps} steps within the "
                 f"control period starting at t={index * self._period:.6g} s")
@@ -246,17 +246,19 @@ def _leaf_systems(diagram):
             yield system
 
 
-def simulate(scenario, controller, loop=None, progress=None, max_steps_per_period=MAX_STEPS_PER_PERIOD):
+def simulate(scenario, controller, loop=None, progress=None):
     """Simulate one controller on the scenario; stops at a PPC corridor breach (see CorridorMonitor)
-    or when the integrator stalls or a state turns non-finite (RunGuard).
+    or when the integrator stalls (more than scenario.max_steps_per_period steps in one period)
+    or a state turns non-finite (RunGuard). The result's status says which (run_status).
 
     progress, if given, is called as progress(t_s, duration_s) about 20 times during the run.
     """
     loop = loop or build_closed_loop(scenario, controller)
     simulator = make_simulator(scenario, loop)
     context = simulator.get_mutable_context()
-    simulator.set_monitor(RunGuard(simulator, loop.diagram, scenario.control_period_s,
-                                   max_steps_per_period))
+    guard = RunGuard(simulator, loop.diagram, scenario.control_period_s,
+                     scenario.max_steps_per_period)
+    simulator.set_monitor(guard)
 
     start = time.perf_counter()
     status = simulator.Initialize()
@@ -307,6 +309,14 @@ def simulate(scenario, controller, loop=None, progress=None, max_steps_per_perio
                       "error_m": float(error[axis]), "bound_m": float(bound)}
         else:  # stopped for another reason (a stall): say how close to the corridor it was
             message += f" (|e|/e_h = {error[axis] / bound:.6g} on {scenario.axis_names()[axis]})"
+    if breach is not None:
+        status = run_status.BREACHED  # a PID run goes on after it: sim_time_s says how far it flew
+    elif not stopped_early:
+        status = run_status.OK
+    elif failure is None and guard.status is not None:
+        status = guard.status
+    else:  # the integrator threw, or the run ended for a reason nothing here foresaw
+        status = run_status.FAILED
     extras = {}
     if pwm:
         pwm_context = pwm[0].GetMyContextFromRoot(context)
@@ -314,7 +324,7 @@ def simulate(scenario, controller, loop=None, progress=None, max_steps_per_perio
         extras["propellant_kg"] = float(pwm[0].GetOutputPort("propellant_kg").Eval(pwm_context)[0])
     integrator = simulator.get_integrator()
     return RunResult(controller=controller, series=series, breach=breach,
-                     stopped_early=stopped_early, status_message=message,
+                     stopped_early=stopped_early, status_message=message, status=status,
                      wall_time_s=wall, sim_time_s=context.get_time(),
                      integrator_steps=integrator.get_num_steps_taken(),
                      derivative_evaluations=integrator.get_num_derivative_evaluations(),

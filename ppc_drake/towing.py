@@ -11,6 +11,7 @@ from pydrake.common.yaml import yaml_load_typed
 from ppc_drake.metrics import run_metrics, force_limits_n
 from ppc_drake.scenario import Scenario, dump_scenario
 from ppc_drake.prescribed_performance import prescribed_bound
+from ppc_drake.run_status import INCOMPLETE, OK, RUN_STATUSES, status_counts
 from ppc_drake.site import box_corridor_clearance_bound, path_at, truss_clearance
 from ppc_drake.truss import cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses, towed_truss
 
@@ -125,7 +126,8 @@ def run_towing_task(task):
     worst = int(np.argmin(c["clearance_m"]))
     steady = m["steady_max_abs_error_m"]
     row = {"truss": task.truss_index, "controller": task.controller, **truss_summary(scenario.truss, without_orbit),
-           "status": "breached" if m["breached"] else ("stopped" if m["stopped_early"] else "ok"),
+           "status": m["status"],
+           "completed_s": m["completed_s"], "duration_s": m["duration_s"],
            "breach_t_s": m["breach"]["t_s"] if m["breach"] else None,
            "max_bound_ratio": m["max_bound_ratio"],
            "steady_max_abs_error_m": max(steady) if steady else None,
@@ -142,7 +144,7 @@ def run_towing_task(task):
            "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
            "propellant_kg": result.extras.get("propellant_kg"),
            "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
-           "message": "" if m["breached"] or not m["stopped_early"] else result.status_message}
+           "message": result.status_message if m["status"] in INCOMPLETE else ""}
     np.savez_compressed(task.series_path, position_m=result.series["state"][:, :3],
                         reference_m=result.series["reference"][:, :3], bound_m=bound, **c)
     return row
@@ -191,22 +193,21 @@ def format_study(rows):
 
 
 def summarize_study(rows):
-    """Per controller: trusses flown, corridor breaches or stops, and the worst clearance (m)."""
+    """Per controller: trusses flown, each run status counted, and the worst clearance (m) over
+    the runs that flew the whole transfer (a run that ended early covers part of it only)."""
     summary = {}
     for controller in dict.fromkeys(r["controller"] for r in rows):
         mine = [r for r in rows if r["controller"] == controller]
-        flown = [r for r in mine if r["status"] != "stopped"]  # to the end, breached or not
-        ok = [r for r in mine if r["status"] == "ok"]
+        whole = [r for r in mine if r["completed_s"] >= r["duration_s"]]  # breached or not
+        ok = [r for r in mine if r["status"] == OK]
+        steady = [r["steady_max_abs_error_m"] for r in mine if r["steady_max_abs_error_m"] is not None]
+        counts = status_counts(r["status"] for r in mine)
         summary[controller] = {
             "trusses": len(mine),
-            "breached": sum(r["status"] == "breached" for r in mine),
-            "stopped": sum(r["status"] == "stopped" for r in mine),
-            # Over the runs that flew the whole path: a stopped run's minimum is of its part only.
-            "min_clearance_m": min(r["min_clearance_m"] for r in flown) if flown else None,
-            "median_steady_max_abs_error_m": (float(np.median([r["steady_max_abs_error_m"] for r in mine
-                                                               if r["steady_max_abs_error_m"] is not None]))
-                                              if any(r["steady_max_abs_error_m"] is not None for r in mine)
-                                              else None),
+            **{status: counts[status] for status in RUN_STATUSES},
+            "flew_whole_transfer": len(whole),
+            "min_clearance_m": min(r["min_clearance_m"] for r in whole) if whole else None,
+            "median_steady_max_abs_error_m": float(np.median(steady)) if steady else None,
             "map_holds": all(r["map_holds"] for r in ok) if ok else None,
         }
     return summary

@@ -88,7 +88,7 @@ def test_air_bearing_ppc_keeps_the_corridor_and_reaches_millimetres(seed):
 def test_orbit_pwm_runs_the_thrusters_and_reports_propellant():
     """Real thrusters, camera noise and the estimator in the loop for 300 s: the applied force
     only takes the thruster levels, and the propellant is the delivered impulse / (Isp g0)."""
-    scenario = load_scenario("orbit-pwm", assignments=["duration_s=300", "steady_from_s=150"])
+    scenario = load_scenario("orbit-pwm", assignments=["duration_s=300"])
     result = simulate(scenario, "ppc")
     metrics = run_metrics(result, scenario)
     assert result.breach is None and not result.stopped_early, result.status_message

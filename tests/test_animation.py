@@ -20,7 +20,7 @@ FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftsh
 @pytest.fixture(scope="module")
 def animation(tmp_path_factory):
     out = tmp_path_factory.mktemp("animation") / "towing.html"
-    code = main(["animate", "towing", "--duration", "200", "--set", "steady_from_s=100", "--out", str(out)])
+    code = main(["animate", "towing", "--duration", "200", "--out", str(out)])
     assert code == 0
     return out
 

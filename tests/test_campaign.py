@@ -131,7 +131,8 @@ def test_process_and_dask_executors_give_identical_rows(tmp_path, campaign_file)
 ])
 def test_campaign_bad_input(tmp_path, capsys, argv, field):
     out = tmp_path / "bad"
-    assert main(["campaign", *argv, "--out", str(out)]) == 2
+    runs = [] if "--runs" in argv else ["--runs", "2"]
+    assert main(["campaign", *runs, *argv, "--out", str(out)]) == 2
     assert field in capsys.readouterr().err
     assert not out.exists()
 

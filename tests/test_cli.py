@@ -27,7 +27,10 @@ def test_simulate_writes_results_that_rerun_identically(tmp_path, capsys):
         run = metrics["runs"][name]
         assert run["seed"] == 3 and run["sim_time_s"] == 30.0 and run["breached"] is False
         assert len(run["steady_max_abs_error_m"]) == 3 and run["steady_from_s"] == 15.0
-        assert 0 < run["max_bound_ratio"] < 1 and run["total_impulse_n_s"] > 0
+        assert 0 < run["max_bound_ratio"] < 1 and run["commanded_impulse_n_s"] > 0
+        assert run["status"] == "ok" and run["completed_s"] == 30.0
+        # An ideal force: what was delivered is what was commanded.
+        assert run["delivered_impulse_n_s"] == run["commanded_impulse_n_s"]
     with np.load(out / "ppc.npz") as data:
         assert data["t"].shape == (301,) and data["theta_hat"].shape == (301, 6)
         first = {k: data[k] for k in data.files}
@@ -47,7 +50,11 @@ def test_breach_is_a_result_not_an_error(tmp_path, capsys):
     assert main(["simulate", "paper-orbit-literal", "--controller", "ppc", "--out", str(out)]) == 0
     run = json.loads((out / "metrics.json").read_text())["runs"]["ppc"]
     assert run["breached"] and run["breach"]["axis"] in "xyz" and run["steady_max_abs_error_m"] is None
-    assert "corridor breached at t=" in capsys.readouterr().err
+    assert run["status"] == "breached" and run["completed_s"] == run["breach"]["t_s"] < 1000
+    out_text = capsys.readouterr().out
+    assert "ppc: BREACHED: corridor breached at t=" in out_text
+    row = next(line for line in out_text.splitlines() if line.startswith("ppc "))
+    assert row.split()[1] == "breached" and "not flown" in row
 
 
 BAD_INPUT = [
@@ -112,4 +119,6 @@ def test_dataclass_defaults_are_the_paper_orbit_preset():
     """One source of truth: a field left out of a YAML file takes the paper-orbit value."""
     from ppc_drake.scenario import Scenario, dump_scenario, load_scenario
 
-    assert dump_scenario(Scenario()) == dump_scenario(load_scenario("paper-orbit"))
+    defaults = Scenario()
+    defaults.name = "paper-orbit"  # the one field load_scenario fills in: the preset's name
+    assert dump_scenario(defaults) == dump_scenario(load_scenario("paper-orbit"))

@@ -203,11 +203,13 @@ def test_a_stalling_integrator_ends_the_run_with_a_message():
     """RunGuard: with a cap of one step per period (normal runs take one or two), the run ends
     early, says why, and leaves only finite logs; no breach is invented."""
     scenario = load_scenario("paper-orbit", assignments=["duration_s=50"])
-    result = simulate(scenario, "ppc", max_steps_per_period=1)
-    assert result.stopped_early and result.breach is None
+    capped = load_scenario("paper-orbit", assignments=["duration_s=50", "max_steps_per_period=1"])
+    result = simulate(capped, "ppc")
+    assert result.stopped_early and result.breach is None and result.status == "stalled"
     assert "integrator stalled" in result.status_message
     assert all(np.all(np.isfinite(v)) for v in result.series.values())
-    assert simulate(scenario, "ppc").stopped_early is False  # the default cap leaves it alone
+    uncapped = simulate(scenario, "ppc")  # the default cap leaves it alone
+    assert uncapped.stopped_early is False and uncapped.status == "ok"
 
 
 def test_one_built_loop_serves_many_runs():

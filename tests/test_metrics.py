@@ -40,7 +40,8 @@ FORCE = [
 ]
 
 
-def make_result(t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_early=False):
+def make_result(t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_early=False,
+                status=None):
     n = len(t)
     series = {
         "t": np.array(t, dtype=float),
@@ -51,8 +52,10 @@ def make_result(t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_e
         "force": np.array(force[:n], dtype=float),
         "theta_hat": np.full((n, 6), 0.1),
     }
+    status = status or ("breached" if breach else "stalled" if stopped_early else "ok")
     return RunResult(controller="ppc", series=series, breach=breach, stopped_early=stopped_early,
                      status_message="Simulator successfully reached the boundary time (0.5).",
+                     status=status,
                      wall_time_s=0.25, sim_time_s=float(t[-1]), integrator_steps=17,
                      derivative_evaluations=123)
 
@@ -78,11 +81,13 @@ def test_steady_window_max_and_rms_per_axis(scenario):
 
 
 def test_steady_window_defaults_to_half_the_duration():
-    """steady_from_s unset: the window starts at duration/2 = 0.4, rows 4-5:
+    """steady_from_s unset, steady_fraction 0.5: the window starts at 0.4 of 0.8, rows 4-5:
     max|e| = (0.5, 0.6, 0.05), RMS x sqrt((0.25 + 0.01)/2)."""
     scenario = load_scenario("paper-orbit", assignments=("duration_s=0.8",))
-    assert scenario.steady_from_s is None
-    m = run_metrics(make_result(T_FULL), scenario)
+    assert scenario.steady_from_s is None and scenario.steady_fraction == 0.5
+    result = make_result(T_FULL)
+    result.sim_time_s = 0.8  # the run flew to its end; the logs below stop at 0.5
+    m = run_metrics(result, scenario)
     assert m["steady_from_s"] == 0.4
     assert m["steady_max_abs_error_m"] == pytest.approx([0.5, 0.6, 0.05], rel=RTOL)
     assert m["steady_rms_error_m"][0] == pytest.approx(math.sqrt(0.26 / 2), rel=RTOL)
@@ -96,8 +101,10 @@ def test_bound_ratio_impulse_and_max_force_of_a_full_run(scenario):
     m = run_metrics(make_result(T_FULL), scenario)
     assert m["breached"] is False and m["breach"] is None
     assert m["max_bound_ratio"] == pytest.approx(0.6, rel=RTOL)
-    assert m["total_impulse_n_s"] == pytest.approx(2.05, rel=RTOL)
+    assert m["commanded_impulse_n_s"] == pytest.approx(2.05, rel=RTOL)
+    assert m["delivered_impulse_n_s"] == m["commanded_impulse_n_s"]  # an ideal force
     assert m["max_force_n"] == 4.0
+    assert m["status"] == "ok" and m["completed_s"] == 0.5 and m["steady_window"]["complete"]
 
 
 def test_impulse_weights_each_logged_force_by_the_interval_before_it(scenario):
@@ -105,8 +112,31 @@ def test_impulse_weights_each_logged_force_by_the_interval_before_it(scenario):
     axes) counts for 0.07 s: 12.5 * 0.1 + 8.0 * 0.07 = 1.81 N s. (Holding each force over the
     interval after it would give (10.5 + 3.5 + 4.5 + 1.5) 0.1 + 3.0 0.07 = 2.21.)"""
     t = [0.0, 0.1, 0.2, 0.3, 0.4, 0.47]
-    m = run_metrics(make_result(t), scenario)
-    assert m["total_impulse_n_s"] == pytest.approx(1.81, rel=RTOL)
+    m = run_metrics(make_result(t, stopped_early=True), scenario)
+    assert m["commanded_impulse_n_s"] == pytest.approx(1.81, rel=RTOL)
+
+
+def test_a_run_that_ended_inside_its_steady_window_has_no_steady_numbers(scenario):
+    """Stalled at t = 0.47 of 0.5: the window [0.3, 0.5] was flown to 0.47 only. Its max over
+    t = 0.3, 0.4, 0.47 would be a number that looks complete: it is None, and the window says
+    how far it was flown."""
+    t = [0.0, 0.1, 0.2, 0.3, 0.4, 0.47]
+    m = run_metrics(make_result(t, stopped_early=True), scenario)
+    assert m["status"] == "stalled" and m["completed_s"] == 0.47 and m["duration_s"] == 0.5
+    assert m["steady_max_abs_error_m"] is None and m["steady_rms_error_m"] is None
+    assert m["steady_max_bound_ratio"] is None
+    assert m["steady_window"] == {"from_s": 0.3, "to_s": 0.5, "flown_to_s": 0.47, "complete": False}
+
+
+def test_delivered_impulse_of_logged_actuator_thrust_is_trapezoidal(scenario):
+    """Servo fans: the applied thrust is continuous, logged at t_k; |f| summed over axes at
+    t = 0..0.5 is 1, 2, 3, 3, 1, 0 N: trapezoids (1.5 + 2.5 + 3 + 2 + 0.5) 0.1 = 0.95 N s."""
+    result = make_result(T_FULL)
+    per_axis = np.array([1.0, 2.0, 3.0, 3.0, 1.0, 0.0])
+    result.series["applied_force"] = np.column_stack([per_axis / 2, -per_axis / 2, 0 * per_axis])
+    m = run_metrics(result, scenario)
+    assert m["delivered_impulse_n_s"] == pytest.approx(0.95, rel=RTOL)
+    assert m["commanded_impulse_n_s"] == pytest.approx(2.05, rel=RTOL)
 
 
 def test_breach_record_enters_the_bound_ratio(scenario):
@@ -138,7 +168,7 @@ def test_run_stopped_before_the_steady_window_has_no_steady_error(scenario):
     assert m["steady_rms_error_m"] is None
     assert m["breached"] is True
     assert m["max_bound_ratio"] == pytest.approx(1.0, rel=RTOL)
-    assert m["total_impulse_n_s"] == pytest.approx(0.875, rel=RTOL)
+    assert m["commanded_impulse_n_s"] == pytest.approx(0.875, rel=RTOL)
     assert m["max_force_n"] == 3.5
 
 
@@ -150,7 +180,7 @@ def test_run_bookkeeping_is_passed_through_and_json_serialisable(scenario):
     assert m["sim_time_s"] == 0.5 and m["wall_time_s"] == 0.25
     assert m["integrator_steps"] == 17 and m["derivative_evaluations"] == 123
     assert m["stopped_early"] is False
-    assert m["status"] == result.status_message
+    assert m["message"] == result.status_message and m["status"] == "ok"
     assert json.loads(json.dumps(m)) == m
 
 

@@ -34,7 +34,7 @@ def test_results_record_the_versions(tmp_path):
     out = tmp_path / "v"
     assert main(["simulate", "--duration", "2", "--controller", "pid", "--out", str(out)]) == 0
     versions = json.loads((out / "metrics.json").read_text())["versions"]
-    assert set(versions) == {"python", "drake", "numpy", "ppc_drake"}
+    assert set(versions) == {"python", "drake", "numpy", "ppc_drake", "ppc_drake_source"}
     assert versions["numpy"] == np.__version__
 
 
@@ -82,6 +82,9 @@ def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, 
                               if line.startswith("duration_s:")))
         assert run["stopped_early"] or run["sim_time_s"] == duration
         assert run["stopped_early"] == (run["sim_time_s"] < duration)
+        # A run that ended early says why; a complete one is ok or breached.
+        assert run["status"] in (("breached", "stalled", "failed") if run["stopped_early"]
+                                 else ("ok", "breached"))
 
 
 def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):
@@ -102,7 +105,7 @@ def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):
     scenario = load_scenario("paper-orbit", assignments=["duration_s=20",
                                                           "simulator_config.accuracy=1e-12"])
     result = simulation.simulate(scenario, "ppc")
-    assert result.stopped_early and result.breach is None
+    assert result.stopped_early and result.breach is None and result.status == "failed"
     assert result.status_message.startswith("simulation failed at t=")
     assert "minimum" in result.status_message
     assert all(np.all(np.isfinite(v)) for v in result.series.values())

@@ -520,8 +520,7 @@ def test_peak_acceleration_is_the_sampled_maximum(path):
 @pytest.fixture(scope="module")
 def towing_run():
     """The nominal truss (no spread) flown by ppc-ff for 300 s: the lining-up segment."""
-    scenario = load_scenario("towing", assignments=["truss_spread=null", "duration_s=300",
-                                                     "steady_from_s=null"])
+    scenario = load_scenario("towing", assignments=["truss_spread=null", "duration_s=300"])
     return scenario, simulate(scenario, "ppc-ff")
 
 
@@ -709,10 +708,8 @@ def test_draw_trusses_reproducible_and_within_ranges():
 
 def test_cli_simulate_towing_writes_the_study(tmp_path):
     """One drawn truss, ppc-ff, 60 s: exit 0, the table, summary and figure, one row."""
-    # The preset's steady_from_s is 900 s: a 60 s run must move it inside the run, or the
-    # scenario is refused ("steady_from_s: must be < duration_s").
     out = tmp_path / "towing"
-    code = main(["simulate", "towing", "--set", "truss_spread.count=1", "--set", "steady_from_s=30",
+    code = main(["simulate", "towing", "--set", "truss_spread.count=1",
                  "--duration", "60", "--controller", "ppc-ff", "--out", str(out)])
     assert code == 0
     for name in ("towing.csv", "summary.json", "towing.png", "scenario.yaml"):
@@ -733,16 +730,31 @@ def test_study_summary_has_no_verdicts_without_a_finished_run():
     verdict (an empty all() would say the map held)."""
     from ppc_drake.towing import summarize_study
 
-    stopped = {"controller": "ppc", "status": "stopped", "min_clearance_m": 9.3,
-               "steady_max_abs_error_m": None, "map_holds": True}
-    summary = summarize_study([stopped])["ppc"]
-    assert summary["stopped"] == 1 and summary["min_clearance_m"] is None and summary["map_holds"] is None
+    stalled = {"controller": "ppc", "status": "stalled", "min_clearance_m": 9.3, "completed_s": 400.0,
+               "duration_s": 1200.0, "steady_max_abs_error_m": None, "map_holds": True}
+    summary = summarize_study([stalled])["ppc"]
+    assert summary["stalled"] == 1 and summary["ok"] == 0 and summary["flew_whole_transfer"] == 0
+    assert summary["min_clearance_m"] is None and summary["map_holds"] is None
+
+
+def test_a_ppc_run_stopped_at_its_breach_did_not_fly_the_whole_transfer():
+    """A PPC run ends at its breach: its clearance minimum is of part of the path, so the worst
+    clearance is over the runs that flew to the end (a PID run that breached and went on)."""
+    from ppc_drake.towing import summarize_study
+
+    rows = [{"controller": "ppc", "status": "breached", "min_clearance_m": 0.1, "completed_s": 300.0,
+             "duration_s": 1200.0, "steady_max_abs_error_m": None, "map_holds": True},
+            {"controller": "ppc", "status": "breached", "min_clearance_m": 0.7, "completed_s": 1200.0,
+             "duration_s": 1200.0, "steady_max_abs_error_m": 0.02, "map_holds": True}]
+    summary = summarize_study(rows)["ppc"]
+    assert summary["breached"] == 2 and summary["flew_whole_transfer"] == 1
+    assert summary["min_clearance_m"] == 0.7
 
 
 def test_cli_bad_truss_value_exits_2_and_writes_nothing(tmp_path, capsys):
     """A truss without modes is refused before any work: exit 2, no output folder, the field."""
     out = tmp_path / "towing"
-    code = main(["simulate", "towing", "--set", "truss.modes=0", "--set", "steady_from_s=30",
+    code = main(["simulate", "towing", "--set", "truss.modes=0",
                  "--duration", "60", "--controller", "ppc-ff", "--out", str(out)])
     assert code == 2
     assert not out.exists()

@@ -4,7 +4,7 @@ description: "Paper section 6 air-bearing experiment: PPC-RBFNN vs PID on the 3 
 duration_s: 2000.0  # 3.5 loops of the 570 s circle
 random_seed: 0
 control_period_s: 0.1
-steady_from_s: 1000.0  # the paper's claim: about 5 mm after 1000 s
+steady_fraction: 0.5  # t >= 1000 s of 2000: the paper's claim is about 5 mm after 1000 s
 orbit: null
 table:
   mass_kg: 300.0

@@ -5,7 +5,7 @@ description: "Along-track station keeping with the paper's 0.01 N thrusters, PWM
 duration_s: 4000.0
 random_seed: 0
 control_period_s: 0.1
-steady_from_s: 2000.0
+steady_fraction: 0.5  # the second half of the run
 orbit:
   mass_kg: 300.0
   gravitational_parameter_m3_s2: 3.9860044e14

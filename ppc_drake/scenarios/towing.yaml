@@ -6,7 +6,7 @@ description: "A tug tows a flexible truss into a slot between two assembled trus
 duration_s: 1200.0
 random_seed: 0
 control_period_s: 0.1
-steady_from_s: 900.0  # the hold at the assembly point
+steady_fraction: 0.75  # t >= 900 s of 1200: the hold at the assembly point
 orbit:
   mass_kg: 300.0  # the tug
   gravitational_parameter_m3_s2: 3.9860044e14
