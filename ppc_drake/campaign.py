@@ -40,6 +40,13 @@ class CampaignConfig:
     dispersions: typing.Dict[str, Distribution] = dc.field(default_factory=dict)
 
 
+@dc.dataclass
+class _Dispersions:
+    """The dispersions alone, so that the manifest writes them with their distribution tags."""
+
+    dispersions: typing.Dict[str, Distribution] = dc.field(default_factory=dict)
+
+
 def load_campaign_config(path, scenario):
     """Read a campaign file over `scenario` (the preset); ScenarioError names what is wrong."""
     defaults = CampaignConfig(scenario=scenario)
@@ -174,8 +181,7 @@ class Campaign:
         from ppc_drake.metrics import versions
 
         v = versions()
-        dispersions = yaml_dump_typed(CampaignConfig(dispersions=self.config.dispersions))
-        dispersions = dispersions.split("scenario:")[0].strip() or "dispersions: {}"
+        dispersions = yaml_dump_typed(_Dispersions(self.config.dispersions)).strip()
         return "\n".join([
             "# Everything this folder's rows depend on: reusing the folder with any of it different",
             "# is refused (the number of runs may grow; runs already done are kept).",

@@ -173,7 +173,11 @@ def plot_campaign(campaign, summary):
     ax_hist.set_xlabel("steady max|e| (m)")
     ax_hist.set_ylabel("runs")
     ax_hist.grid(alpha=0.3)
-    ax_hist.legend(fontsize=8)
+    if ax_hist.get_legend_handles_labels()[0]:
+        ax_hist.legend(fontsize=8)
+    else:
+        ax_hist.text(0.5, 0.5, "no run flew its whole steady window", ha="center",
+                     transform=ax_hist.transAxes)
     fig.suptitle(f"{summary['scenario']}: {summary['runs']} runs per controller "
                  f"({', '.join(campaign.controllers)}), noise seed random_seed + run")
     _save(fig, campaign.out / "envelopes.png")

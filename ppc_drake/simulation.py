@@ -209,7 +209,7 @@ class RunGuard:
         self._period = period_s
         self._max_steps = max_steps
         self._period_index, self._steps_at_start = -1, 0
-        self.status = None  # STALLED or FAILED once the guard has ended the run
+        self.status = self.message = None  # STALLED or FAILED, and why, once it ended the run
 
     def _non_finite_system(self, root_context):
         for system in _leaf_systems(self._diagram):
@@ -226,16 +226,16 @@ class RunGuard:
             self._period_index, self._steps_at_start = index, steps
             # Once per control period, not per step: this runs in Python at every step.
             if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
-                self.status = run_status.FAILED
-                return EventStatus.ReachedTermination(
-                    self._diagram, f"non-finite continuous state in "
-                    f"{self._non_finite_system(root_context)} at t={t:.6g} s")
+                return self._end(run_status.FAILED, f"non-finite continuous state in "
+                                 f"{self._non_finite_system(root_context)} at t={t:.6g} s")
         elif steps - self._steps_at_start > self._max_steps:
-            self.status = run_status.STALLED
-            return EventStatus.ReachedTermination(
-                self._diagram, f"integrator stalled: more than {self._max_steps} steps within the "
-                f"control period starting at t={index * self._period:.6g} s")
+            return self._end(run_status.STALLED, f"integrator stalled: more than {self._max_steps} "
+                             f"steps within the control period starting at t={index * self._period:.6g} s")
         return EventStatus.DidNothing()
+
+    def _end(self, status, message):
+        self.status, self.message = status, message
+        return EventStatus.ReachedTermination(self._diagram, message)
 
 
 def _leaf_systems(diagram):
@@ -281,7 +281,7 @@ def simulate(scenario, controller, loop=None, progress=None):
     wall = time.perf_counter() - start
     simulator.clear_monitor()  # the guard refers to the simulator: a cycle Python cannot collect
     stopped_early = context.get_time() < scenario.duration_s
-    message = failure or status.FormatMessage()
+    message = failure or guard.message or status.FormatMessage()
     last_logged = loop.loggers["state"].FindLog(context).sample_times()
     if stopped_early and (last_logged.size == 0 or last_logged[-1] < context.get_time()):
         loop.diagram.ForcedPublish(context)  # log the state at the instant the run ended

@@ -66,7 +66,7 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     assert main(argv) == 0
     assert (out / "results.csv").read_text() == before
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["controllers"]["ppc"]["breached"] == 0
+    assert summary["controllers"]["ppc"]["breached"] == 0 and summary["controllers"]["ppc"]["ok"] == 4
     assert summary["controllers"]["ppc"]["breach_rate_95ci"][1] == pytest.approx(
         wilson_interval(0, 4)[1])
     assert (out / "envelopes.png").exists()
@@ -171,3 +171,49 @@ def test_interrupted_campaign_says_so_and_resumes(tmp_path, campaign_file):
     assert subprocess.run(argv, capture_output=True, timeout=300).returncode == 0
     keys = [(r["run"], r["controller"]) for r in _rows(csv_path)]
     assert len(keys) == len(set(keys)) == 24
+
+
+OTHER_DISPERSIONS = CAMPAIGN_FILE.replace("mean: 0.1, stddev: 0.02", "mean: 0.55, stddev: 0.02")
+
+
+@pytest.mark.parametrize("change, differs", [
+    (["--config", "other"], "dispersions"),  # the same scenario, a disturbance of 0.5-0.6 N
+    ([], "dispersions, scenario"),  # no campaign file: no dispersions, and 1000 s runs
+    (["--controllers", "ppc", "pid"], "controllers"),
+    (["--set", "ppc.K11=4"], "scenario"),
+])
+def test_a_campaign_folder_reused_with_anything_different_is_refused(tmp_path, campaign_file,
+                                                                     capsys, change, differs):
+    """One identity per folder: any section of campaign.yaml that differs is named in one line,
+    exit 2, and nothing is appended or rewritten."""
+    other = tmp_path / "other.yaml"
+    other.write_text(OTHER_DISPERSIONS)
+    out = tmp_path / "c"
+    base = ["campaign", "--runs", "1", "--out", str(out), "--workers", "1"]
+    assert main([*base, "--controllers", "ppc", "--config", str(campaign_file)]) == 0
+    before = {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    capsys.readouterr()
+    change = [str(other) if a == "other" else a for a in change]
+    if "--config" not in change:
+        change += [] if change == [] else ["--config", str(campaign_file)]
+    if "--controllers" not in change:
+        change += ["--controllers", "ppc"]
+    assert main([*base[:2], "2", *base[3:], *change]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and f"made with other {differs}" in err, err
+    assert {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_a_campaign_folder_grows_with_more_runs_of_the_same_campaign(tmp_path, campaign_file):
+    out = tmp_path / "c"
+    argv = ["campaign", "--controllers", "pid", "--config", str(campaign_file), "--out", str(out),
+            "--workers", "1", "--runs"]
+    assert main([*argv, "1"]) == 0
+    assert main([*argv, "2"]) == 0
+    assert [r["run"] for r in _rows(out / "results.csv")] == ["0", "1"]
+
+
+def test_campaign_needs_runs(capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main(["campaign"])
+    assert exit_info.value.code == 2 and "--runs" in capsys.readouterr().err

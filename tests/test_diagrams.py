@@ -28,3 +28,14 @@ def test_diagram_shows_the_loop_structure():
     # Independent of what was built before in this process.
     build_closed_loop(load_scenario("paper-orbit"), "pid")
     assert stable_graphviz(build_closed_loop(load_scenario("paper-orbit"), "ppc").diagram) == text
+
+
+def test_diagram_without_dot_says_the_svg_was_skipped(tmp_path, capsys, monkeypatch):
+    import shutil
+
+    monkeypatch.setattr(shutil, "which", lambda name: None)
+    from ppc_drake.cli import main
+
+    assert main(["diagram", "paper-orbit", "--out", str(tmp_path)]) == 0
+    assert sorted(p.suffix for p in tmp_path.iterdir()) == [".dot", ".dot"]
+    assert "no .svg" in capsys.readouterr().err

@@ -120,3 +120,15 @@ def test_other_commands_refuse_bad_input_before_work(tmp_path, capsys, command):
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1
     assert ("--campaign-runs" in err) if "--campaign-runs" in command else ("--out" in err)
+
+
+@pytest.mark.parametrize("given", ["folder", "folder/"])
+def test_bench_out_an_existing_folder_writes_bench_json_into_it(tmp_path, monkeypatch, given):
+    """The measurement itself is replaced by a stub: what is tested is where the report goes."""
+    import ppc_drake.bench as bench
+
+    (tmp_path / "folder").mkdir()
+    monkeypatch.setattr(bench, "run_bench", lambda quick, log: {"stub": True})
+    monkeypatch.setattr(bench, "format_report", lambda report: "stub report")
+    assert main(["bench", "--out", str(tmp_path / given)]) == 0
+    assert json.loads((tmp_path / "folder" / "bench.json").read_text()) == {"stub": True}
