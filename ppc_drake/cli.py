@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ppc_drake.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES
+from ppc_drake.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
 from ppc_drake.scenario import (ScenarioError, apply_assignments, dump_scenario, load_scenario,
                                 preset_names)
 
@@ -207,8 +207,8 @@ def _simulate_towing(args, scenario, out):
     print(format_study(rows))
     for controller, s in summary.items():
         worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the {s['flew_whole_transfer']} runs "
-                 "that flew the whole transfer" if s["min_clearance_m"] is not None
-                 else "no run flew the whole transfer")
+                 f"that flew to the end ({scenario.duration_s:g} s)" if s["min_clearance_m"] is not None
+                 else "no run flew to the end")
         counts = ", ".join(f"{s[status]} {status}" for status in RUN_STATUSES)
         print(f"{controller}: {s['trusses']} trusses: {counts}; {worst}")
     print(f"results in {out}/")
@@ -355,13 +355,16 @@ def cmd_tune(args):
                                    log=lambda line: print(line, file=sys.stderr))
     except ScenarioError as err:
         raise BadInput(str(err)) from None
+    counts = status_counts(status for h in history for status in h["statuses"].split())
     if best is None:
-        print(f"tune: no candidate of {len(history)} kept the corridor on every seed; "
-              f"no best.yaml written (see {out}/history.csv)", file=sys.stderr)
+        print(f"tune: no candidate of {len(history)} was ok on every seed (runs: "
+              + ", ".join(f"{k} {v}" for k, v in counts.items())
+              + f"); no best.yaml written (see {out}/history.csv)", file=sys.stderr)
         return 1
     own = history[0]
     print(f"tune {args.scenario} {args.controller}: {args.budget} drawn candidates and the own gains x "
-          f"{len(config.seeds)} seeds; feasible {sum(h['feasible'] for h in history)}")
+          f"{len(config.seeds)} seeds; feasible (every seed ok) {sum(h['feasible'] for h in history)}; runs "
+          + ", ".join(f"{k} {v}" for k, v in counts.items()))
     print(f"  own gains: worst steady max|e| {own['objective_m']:.6g} m")
     print(f"  best (candidate {best['candidate']}): {best['objective_m']:.6g} m, "
           + ", ".join(f"{k}={best[k]:.4g}" for k in sorted(config.ranges)))

@@ -11,7 +11,7 @@ import numpy as np
 
 from ppc_drake.campaign import (Campaign, execute, format_summary, load_campaign_config,
                                 summarize, write_summary)
-from ppc_drake.metrics import run_metrics
+from ppc_drake.metrics import run_metrics, versions
 from ppc_drake.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.run_status import BREACHED, NOT_KEPT, OK
 from ppc_drake.scenario import load_scenario
@@ -322,7 +322,7 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     ]
     (out / "README.md").write_text("\n".join(lines))
     (out / "report.json").write_text(json.dumps(
-        {"claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
+        {"versions": versions(), "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
          "beyond_the_paper": [dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond],
          "campaign": summary, "campaign_tuned": tuned_summary}, indent=2) + "\n")
     return out / "README.md"

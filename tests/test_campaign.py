@@ -217,3 +217,19 @@ def test_campaign_needs_runs(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["campaign"])
     assert exit_info.value.code == 2 and "--runs" in capsys.readouterr().err
+
+
+def test_a_finished_campaign_without_its_series_keeps_its_figure(tmp_path, campaign_file, capsys):
+    """The per-run series are not committed: resuming a finished folder without them must not
+    redraw the envelopes from none of the runs."""
+    out = tmp_path / "c"
+    argv = ["campaign", "--runs", "2", "--controllers", "pid", "--config", str(campaign_file),
+            "--out", str(out), "--workers", "1"]
+    assert main(argv) == 0
+    figure = (out / "envelopes.png").read_bytes()
+    for path in (out / "series").iterdir():
+        path.unlink()
+    capsys.readouterr()
+    assert main(argv) == 0
+    assert (out / "envelopes.png").read_bytes() == figure
+    assert "envelopes.png kept" in capsys.readouterr().err
