@@ -1,8 +1,11 @@
-description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains
-  per unit mass.
+description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
+name: paper-orbit
 duration_s: 1000.0
 random_seed: 97
 control_period_s: 0.1
+steady_from_s: null
+steady_fraction: 0.5
+max_steps_per_period: 5000
 orbit:
   mass_kg: 267.15754689579444
   gravitational_parameter_m3_s2: 398600440000000.0
@@ -11,15 +14,20 @@ orbit:
   disturbance_period_s: 0.1
   initial_position_m: [0.0, 0.0, 0.0]
   initial_velocity_m_s: [0.0, 0.0, 0.0]
+table: null
+thrusters: null
+servo_fans: null
+camera: null
 reference:
   amplitude_m: [10.0, 10.0, 10.0]
   period_s: [100.0, 100.0, 100.0]
   phase_deg: [0.0, 90.0, 0.0]
   offset_m: [0.0, 0.0, 0.0]
-bound:
-  a: 30.0
-  T: 100.0
-  b: 0.5
+path: null
+truss: null
+truss_spread: null
+site: null
+bound: {a: 30.0, T: 100.0, b: 0.5}
 ppc:
   K11: 2.8205861344130274
   K12: 0.0001
@@ -43,16 +51,7 @@ ppc:
   rbf2_low: [-13.5, -5.5, -10.0, -0.7, 1.0, 0.0]
   rbf2_high: [13.5, 5.5, 10.0, 0.7, 1.5, 0.2]
   rbf_width: 0.5
-pid:
-  kp: 3.6902605988126993
-  ki: 0.12383889113118066
-  kd: 1.6481229099440449
-  nominal_mass_kg: 300.0
-simulator_config:
-  integration_scheme: runge_kutta3
-  max_step_size: 0.1
-  accuracy: 0.0001
-  use_error_control: true
-  start_time: 0.0
-  target_realtime_rate: 0.0
-  publish_every_time_step: false
+  feedforward_mass_kg: null
+pid: {kp: 3.6902605988126993, ki: 0.12383889113118066, kd: 1.6481229099440449, nominal_mass_kg: 300.0}
+simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
+  start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}
