@@ -87,7 +87,7 @@ def numpy_peer(scenario, step_s=0.01):
 
     Returns its timing and its steady max|e| per axis, to show it did the same work.
     """
-    p, c, b = scenario.orbit, scenario.ppc, scenario.bound
+    p, c, b = scenario.orbit, scenario.resolved_ppc(), scenario.bound
     A, B = clohessy_wiltshire_matrices(p.mean_motion_rad_s(), p.mass_kg)
     law = PpcRbfnnLaw(c)
     sigma = np.repeat([c.sigma1, c.sigma2], 3)

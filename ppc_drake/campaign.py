@@ -290,6 +290,15 @@ def _differing_sections(old, new):
     return [key for key in dict.fromkeys([*b, *a]) if a.get(key) != b.get(key)]
 
 
+class WorkerDied(RuntimeError):
+    """A worker process ended abruptly (a crash inside the simulation, or killed)."""
+
+    def __init__(self, task):
+        super().__init__(f"a worker process died while running {getattr(task, 'controller', '')} "
+                         f"task {getattr(task, 'index', '?')} (a crash in the simulation, or it was "
+                         "killed); the rows finished before it are kept")
+
+
 def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None, function=None):
     """Run tasks in parallel with `function` (default run_task, for RunTasks; any picklable
     module-level function of one task), calling on_result(task, row) in the parent as each
@@ -301,6 +310,7 @@ def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None
     function = function or run_task
     if executor == "process":
         from concurrent.futures import ProcessPoolExecutor, as_completed
+        from concurrent.futures.process import BrokenProcessPool
         import multiprocessing
 
         # Fresh spawned workers every RUNS_PER_WORKER runs each: pydrake 1.51 never frees a
@@ -313,7 +323,11 @@ def map_tasks(tasks, on_result, executor="process", workers=None, scheduler=None
                                      mp_context=multiprocessing.get_context("spawn")) as pool:
                 futures = {pool.submit(function, t): t for t in tasks[first:first + batch]}
                 for future in as_completed(futures):
-                    on_result(futures[future], future.result())
+                    try:
+                        row = future.result()
+                    except BrokenProcessPool:
+                        raise WorkerDied(futures[future]) from None
+                    on_result(futures[future], row)
     elif executor == "dask":
         try:
             from dask.distributed import Client, LocalCluster, as_completed

@@ -326,16 +326,42 @@ def cmd_campaign(args):
 
 
 def cmd_report(args):
-    """Run the claims' scenarios and campaign; write one markdown page with the verdicts."""
+    """Run the claims' scenarios and campaign; write one markdown page with the verdicts.
+    --check: say whether the committed report (and the README's generated numbers) is what this
+    code makes; --readme: only rewrite the README's generated blocks from the report's files."""
+    readme = Path("README.md")
+    if args.check:
+        from ppc_drake.readme import render
+        from ppc_drake.report import check
+
+        problems = check(args.out)
+        if readme.exists() and (args.out / Path("report.json")).exists() and "begin generated" in readme.read_text():
+            if render(readme.read_text(), args.out) != readme.read_text():
+                problems.append("README.md: its generated numbers differ from the report's files "
+                                "(ppc-drake report --readme)")
+        for line in problems:
+            print(f"report --check: {line}")
+        print("report --check: " + ("stale" if problems else f"{args.out}/ is what this code makes"))
+        return 1 if problems else 0
     if args.campaign_runs < 1:
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
     _check_writable(args.out)
-    from ppc_drake.report import build_report
+    if not args.readme:
+        from ppc_drake.report import build_report
 
-    page = build_report(args.out, args.campaign_runs, args.workers,
-                        log=lambda line: print(line, file=sys.stderr))
-    print(page.read_text())
-    print(f"written {page}")
+        page = build_report(args.out, args.campaign_runs, args.workers,
+                            log=lambda line: print(line, file=sys.stderr))
+        print(page.read_text())
+        print(f"written {page}")
+    if readme.exists() and "begin generated" in readme.read_text():
+        from ppc_drake.readme import render
+
+        try:
+            text = render(readme.read_text(), args.out)
+        except (OSError, ValueError, KeyError) as err:
+            raise BadInput(f"README.md: cannot render its generated blocks from {args.out}/ ({err})") from None
+        _write_atomic(readme, lambda p: Path(p).write_text(text))
+        print(f"written the generated blocks of {readme}")
     return 0
 
 
@@ -439,6 +465,10 @@ def _parser():
     rep.add_argument("--campaign-runs", type=int, default=100,
                      help="runs of the paper-orbit campaign (resumed if the folder has some)")
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    rep.add_argument("--check", action="store_true",
+                     help="only say whether the committed report was made by this code (exit 1 if not)")
+    rep.add_argument("--readme", action="store_true",
+                     help="only rewrite README.md's generated blocks from the report's files")
     rep.set_defaults(run=cmd_report)
 
     bench = commands.add_parser("bench", help="speed and memory against a C++ floor and a numpy peer")
@@ -457,6 +487,13 @@ def main(argv=None):
     except BadInput as err:
         print(f"ppc-drake: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except RuntimeError as err:
+        from ppc_drake.campaign import WorkerDied  # heavy: imported only on this path
+
+        if not isinstance(err, WorkerDied):
+            raise
+        print(f"ppc-drake: {err}; the same command resumes a campaign", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         # Results are written atomically and campaigns append each finished run, so nothing
         # finished is lost: say so instead of a traceback.

@@ -13,7 +13,9 @@ def source_hash():
     when any code, preset or overlay that could change a result does."""
     package = Path(__file__).parent
     digest = hashlib.sha256()
-    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".yaml") and p.is_file()):
+    # readme.py only renders the README from result files: it changes no result.
+    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".yaml") and p.is_file()
+                       and p.name != "readme.py"):
         digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
     return digest.hexdigest()[:16]
 
@@ -115,6 +117,10 @@ def run_metrics(result, scenario):
         **{k: v for k, v in result.extras.items() if k != "delivered_impulse_n_s"},
         # With force limits: how often the command was clipped.
         **saturation(force, force_limits_n(scenario), t, ratios),
+        # The PPC family's network input boxes, as given or placed by the rule: what it rests on.
+        **({"rbf_boxes": {k: getattr(ppc, k) for k in ("rbf1_low", "rbf1_high", "rbf2_low", "rbf2_high")},
+            "rbf_width": ppc.rbf_width, "adaptive_drive": ppc.adaptive_drive}
+           if "theta_hat" in s and (ppc := scenario.resolved_ppc()) else {}),
     }
 
 

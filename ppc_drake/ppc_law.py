@@ -75,11 +75,15 @@ class PpcRbfnnLaw:
         u = -z2 * a2t**2 / (c.phi_low_2 * np.sqrt(z2**2 * a2t**2 + c.eps2**2))
         if self.variant == "ppc-ff":
             u = u + y_r_ddot * (c.feedforward_mass_kg or 1.0 / c.phi_low_2)
-        adapt = 0.0 if self.variant == "ppc-only" else 1.0
+        if self.variant == "ppc-only":  # no adaptation: zero, not 0 x a NaN outside the corridor
+            drive1, drive2 = np.zeros_like(x1), np.zeros_like(x1)
+        else:
+            drive1 = c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1
+            drive2 = c.r2 / (2.0 * c.l2) * z2**2 * s2
         return PpcSample(
             force_n=u,
-            theta1_drive=adapt * c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1,
-            theta2_drive=adapt * c.r2 / (2.0 * c.l2) * z2**2 * s2,
+            theta1_drive=drive1,
+            theta2_drive=drive2,
             z1=z1,
             z2=z2,
         )

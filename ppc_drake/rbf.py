@@ -1,4 +1,7 @@
-"""Gaussian radial-basis-function networks: node placement and the basis energy S'S."""
+"""Gaussian radial-basis-function networks: node placement, the basis energy S'S, and the rule
+that places each network's input box from the scenario's plan and corridor."""
+
+import math
 
 import numpy as np
 
@@ -49,3 +52,53 @@ class GaussianRbf:
         Xs = (np.asarray(X, dtype=float) - self.low) * self._inv_scale
         d2 = (Xs * Xs).sum(axis=1)[:, None] - Xs @ self._centres_t + self._centre_norms
         return np.exp(-d2).sum(axis=1)
+
+
+def transformation_gain(reach):
+    """lam = dz1/de at |e| = reach e_h: (1 + reach^2) / (1 - reach^2)^2 (dimensionless)."""
+    return (1.0 + reach**2) / (1.0 - reach**2) ** 2
+
+
+def _span(values, margin):
+    """[min - margin, max + margin] of values; a zero span is opened to +-(1e-6 + 1 % of |value|)."""
+    low, high = float(np.min(values)) - margin, float(np.max(values)) + margin
+    if high - low <= 0.0:
+        pad = 1e-6 + 0.01 * abs(low)
+        low, high = low - pad, high + pad
+    return low, high
+
+
+def _balance(drive, sigma, cubic):
+    """The theta > 0 where sigma theta + cubic theta^3 = drive (inf if neither term acts)."""
+    if cubic > 0:  # the left side increases: one real positive root
+        roots = np.roots([cubic, 0.0, sigma, -drive])
+        return float(max(r.real for r in roots if abs(r.imag) <= 1e-9 * abs(r)))
+    return drive / sigma if sigma > 0 else math.inf
+
+
+def plan_boxes(y_r, y_r_dot, e_h, corridor_time_s, ppc, reach):
+    """The input boxes of both networks, from the plan and the corridor (docs/rbf-design.md).
+
+    y_r, y_r_dot: the planned path on the control grid, (samples, axes), m and m/s; e_h: the
+    corridor there, (samples,), m; corridor_time_s: its time constant T. reach: the boxes
+    cover the law up to |e| = reach e_h. Returns {rbf1_low, rbf1_high, rbf2_low, rbf2_high}.
+
+    - x1: the corridor around the path, y_r -+ e_h; y_r, y_r': their planned ranges.
+    - x2: y_r' widened by e_h(0)/T, the speed at which the corridor closes its first width.
+    - lam: from 1 (e = 0) to its value at |e| = reach e_h.
+    - theta1_hat: from 0 to where its law balances its largest drive there, (r1/2)(z1 lam)^2
+      (S1'S1 <= l1), against sigma1 theta + (b1/r1) theta^3, at the widest corridor e_h(0).
+    """
+    e_h = np.asarray(e_h, dtype=float)
+    x1 = _span(np.concatenate([(y_r - e_h[:, None]).ravel(), (y_r + e_h[:, None]).ravel()]), 0.0)
+    ref, speed = _span(y_r, 0.0), _span(y_r_dot, 0.0)
+    x2 = _span(y_r_dot, float(e_h.max()) / corridor_time_s)
+    lam = transformation_gain(reach)
+    z1 = float(e_h.max()) * reach / (1.0 - reach**2)
+    theta1_max = _balance(ppc.r1 / 2.0 * (z1 * lam) ** 2, ppc.sigma1, ppc.b1 / ppc.r1)
+    # Without decay (sigma1 = b1 = 0) the estimate has no bound: the box then spans 10x its start.
+    theta1_max = max(theta1_max, ppc.theta_hat0[0]) if math.isfinite(theta1_max) else \
+        10.0 * max(1.0, ppc.theta_hat0[0])
+    return {"rbf1_low": [x1[0], ref[0], speed[0]], "rbf1_high": [x1[1], ref[1], speed[1]],
+            "rbf2_low": [x1[0], x2[0], ref[0], speed[0], 1.0, 0.0],
+            "rbf2_high": [x1[1], x2[1], ref[1], speed[1], lam, theta1_max]}

@@ -9,12 +9,17 @@ from pathlib import Path
 
 import numpy as np
 
+from ppc_drake.design_choices import (TUNED_SEEDS, drive_markdown, drive_table, rbf_json,
+                                      rbf_markdown, rbf_table, run_studies)
 from ppc_drake.campaign import (Campaign, execute, format_summary, load_campaign_config,
                                 summarize, write_summary)
 from ppc_drake.metrics import run_metrics, versions
 from ppc_drake.plots import plot_planar_path, plot_tracking_error
-from ppc_drake.run_status import BREACHED, NOT_KEPT, OK
-from ppc_drake.scenario import load_scenario
+from ppc_drake.run_status import OK
+from ppc_drake.verdicts import (ablation_verdict, about_verdict, accuracy_verdict, corridor_verdict,
+                                outcome, same_as_full_law_verdict, single_run_corridor_verdict,
+                                transient_verdict)
+from ppc_drake.scenario import dump_scenario, load_scenario
 from ppc_drake.simulation import CONTROLLERS, simulate
 
 CAMPAIGN_FILE = Path(__file__).parent / "campaigns" / "paper-orbit.yaml"
@@ -47,13 +52,9 @@ def _markdown_table(header, rows):
         "| " + " | ".join(x.replace("|", "\\|") for x in row) + " |" for row in rows]
 
 
-def _outcome(metrics):
-    """How one run ended, in words: "no breach", "breach at 231.2 s", "stalled at 267.3 s"."""
-    if metrics["status"] == OK:
-        return "no breach"
-    if metrics["status"] == BREACHED:
-        return f"breach at {metrics['breach']['t_s']:.1f} s"
-    return f"{metrics['status']} at {metrics['completed_s']:.1f} s"
+# The table preset re-tunes the law and feeds the commanded force to the Kalman filter; without
+# that filter input the best tuning held 13-18 mm (README): every table verdict rests on both.
+TABLE_RESTS_ON = "; rests on our table tuning (K11 0.5, eps 1e-5 / 1e-6) and the force-fed Kalman filter"
 
 
 def _worst_mm(metrics):
@@ -63,55 +64,6 @@ def _worst_mm(metrics):
 
 def _verdict(ok):
     return "**reproduced**" if ok else "**refuted**"
-
-
-def not_flown(*named_metrics):
-    """An "inconclusive" verdict naming the runs that did not fly their steady window (stalled,
-    failed, or stopped at a breach before it), or None when all did. Accuracy claims read it:
-    a run with no steady error is neither more nor less accurate."""
-    missing = [f"{name} {_outcome(m)}" for name, m in named_metrics if m["steady_max_abs_error_m"] is None]
-    return f"**inconclusive**: {', '.join(missing)}, before the end of its steady window" if missing else None
-
-
-def corridor_verdict(summary_entry, expected_runs):
-    """The PPC family's corridor claim over a campaign: reproduced only if every run of a
-    complete campaign flew to its end inside the corridor; a stall or failure refutes it like a
-    breach (the law did not keep the error inside by finite control)."""
-    c = summary_entry
-    if c["runs"] < expected_runs or c["simulated"] == 0:
-        return f"**inconclusive**: {c['runs']} of {expected_runs} runs present, {c['simulated']} simulated"
-    if c["breached"] + c["stalled"] + c["failed"] == 0:
-        return "**reproduced**"
-    return (f"**refuted**: {c['breached']} breached, {c['stalled']} stalled, {c['failed']} failed "
-            f"of {c['simulated']}")
-
-
-def single_run_corridor_verdict(metrics):
-    """The corridor claim on one run: reproduced only if it is ok; a stall refutes it too."""
-    if metrics["status"] == OK:
-        return "**reproduced**"
-    return f"**refuted** ({metrics['status']})"
-
-
-def ablation_verdict(ablation_literal, full_literal, ablation_tuned, full_tuned):
-    """The claim is that the ablation fails where the full law does not. A run "fails" if it
-    breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign)."""
-    def fails(metrics):
-        return metrics["status"] in NOT_KEPT
-
-    def failures(entry):
-        return entry["breached"] + entry["stalled"] + entry["failed"]
-
-    if failures(ablation_tuned) > 0 and failures(full_tuned) == 0:
-        return "**reproduced**"
-    if failures(ablation_tuned) > 0:
-        return "**not supported**: the full PPC fails too"
-    if fails(ablation_literal) and fails(full_literal):
-        return ("**not supported**: with the paper's gains the full PPC fails too; "
-                "with ours the ablation never fails")
-    if fails(ablation_literal):
-        return "**reproduced** with the paper's gains only"
-    return "**refuted**"
 
 
 def _campaign(folder, config, controllers, runs, workers, log):
@@ -125,6 +77,73 @@ def _campaign(folder, config, controllers, runs, workers, log):
     summary = summarize(campaign)
     write_summary(campaign, summary)
     return summary
+
+
+REPORTED_SCENARIOS = ("paper-orbit", "paper-orbit-literal", "air-bearing", "orbit-pwm")
+
+
+def provenance():
+    """What made a report: the git commit (and whether the tree had changes), the package's
+    source hash, and a hash of each scenario it flew, resolved (tuned overlays included)."""
+    import hashlib
+    import subprocess
+
+    def git(*args):
+        try:
+            return subprocess.run(["git", *args], cwd=Path(__file__).parent, capture_output=True,
+                                  text=True, timeout=10).stdout.strip() or None
+        except OSError:
+            return None
+
+    scenarios = {name: load_scenario(name) for name in REPORTED_SCENARIOS}
+    scenarios["paper-orbit (tuned overlays)"] = load_scenario(
+        "paper-orbit", [TUNED / "paper-orbit-ppc-ff.yaml", TUNED / "paper-orbit-pid.yaml"])
+    return {"commit": git("rev-parse", "HEAD"),
+            "uncommitted_changes": bool(git("status", "--porcelain", "--", ".")),
+            "source": versions()["ppc_drake_source"],
+            "scenarios": {name: hashlib.sha256(dump_scenario(s).encode()).hexdigest()[:16]
+                          for name, s in scenarios.items()}}
+
+
+def check(report_dir):
+    """Lines saying how the committed report differs from what this code would make (none: current)."""
+    path = Path(report_dir) / "report.json"
+    if not path.exists():
+        return [f"{path}: missing (run ppc-drake report)"]
+    made, now = json.loads(path.read_text()).get("provenance"), provenance()
+    if made is None:
+        return [f"{path}: records no provenance (made by an older ppc-drake)"]
+    problems = []
+    if made["source"] != now["source"]:
+        problems.append(f"made by other code: source {made['source']}, this code {now['source']}")
+    for name, digest in now["scenarios"].items():
+        if made["scenarios"].get(name) != digest:
+            problems.append(f"scenario {name} differs from the one the report flew")
+    return problems
+
+
+def _headline(summary, tuned_summary, literal_m, table_m):
+    """The numbers the project README quotes, each from this report's own runs."""
+    c, t = summary["controllers"], tuned_summary["controllers"]
+
+    def median(entry):
+        return entry["steady_max_abs_error_m"]["p50"] if entry["steady_max_abs_error_m"] else None
+
+    return {
+        "campaign_runs": summary["runs"],
+        "campaign": {k: {"ok": v["ok"], "breached": v["breached"], "stalled": v["stalled"],
+                         "failed": v["failed"], "simulated": v["simulated"],
+                         "breach_or_stall_rate_95ci": v["breach_or_stall_rate_95ci"],
+                         "median_steady_max_abs_error_m": median(v)} for k, v in c.items()},
+        "tuned_campaign": {k: {"ok": v["ok"], "simulated": v["simulated"],
+                               "median_steady_max_abs_error_m": median(v),
+                               "p95_steady_max_abs_error_m": v["steady_max_abs_error_m"]["p95"]
+                               if v["steady_max_abs_error_m"] else None} for k, v in t.items()},
+        "literal": {k: {"status": m["status"], "breach": m["breach"], "completed_s": m["completed_s"]}
+                    for k, m in literal_m.items()},
+        "air_bearing": {k: {"status": m["status"], "steady_max_abs_error_m": m["steady_max_abs_error_m"],
+                            "steady_from_s": m["steady_from_s"]} for k, m in table_m.items()},
+    }
 
 
 def build_report(out_dir, campaign_runs=100, workers=None, log=print):
@@ -167,13 +186,9 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         "... with the paper's printed gains",
         "paper-orbit-literal",
         (f"breach at t = {lit['breach']['t_s']:.2f} s on {lit['breach']['axis']}" if lit["breached"]
-         else _outcome(lit)),
+         else outcome(lit)),
         single_run_corridor_verdict(lit)))
-    accuracy = not_flown(("PPC", ppc), ("PID", pid))
-    if accuracy is None:
-        accuracy = (_verdict(all(a < b for a, b in zip(ppc["steady_max_abs_error_m"],
-                                                       pid["steady_max_abs_error_m"]))
-                             and p50("ppc") < p50("pid")) + f" ({p50('pid') / p50('ppc'):.1f}x)")
+    accuracy = accuracy_verdict(ppc, pid, p50("ppc"), p50("pid")) + " with our tuning"
     rows.append((
         "PPC more accurate than PID (Fig. 9)",
         "paper-orbit, seed 0, and the campaign",
@@ -185,13 +200,13 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     rows.append((
         "Ablation: PPC only reaches the bound and breaks down (paper 5)",
         "paper-orbit-literal; campaign (tuned gains)",
-        f"literal gains: {_outcome(only)} (full PPC: {_outcome(literal_m['ppc'])}); "
+        f"literal gains: {outcome(only)} (full PPC: {outcome(literal_m['ppc'])}); "
         f"tuned: {ci('ppc-only')}, "
         f"median {1000 * p50('ppc-only'):.1f} mm vs full PPC {1000 * p50('ppc'):.1f} mm",
         ablation_verdict(only, literal_m["ppc"], c["ppc-only"], c["ppc"])))
     rb = literal_m["rbfnn-only"]
     rb_literal = (f"breach at {rb['breach']['t_s']:.1f} s, then max |e|/e_h = {rb['max_bound_ratio']:.0f}"
-                  if rb["breached"] else _outcome(rb))
+                  if rb["breached"] else outcome(rb))
     rows.append((
         "Ablation: RBFNN only does not converge safely (paper 5)",
         "paper-orbit-literal; campaign (tuned gains)",
@@ -206,19 +221,11 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     plot_planar_path(shown, out / "air-bearing-path.png", "air-bearing, seed 0")
     tp = table_m["ppc"]
     rows.append(("Air-bearing: within e_h throughout (paper 6, Fig. 12)", "air-bearing, seed 0",
-                 f"{_outcome(tp)}; max |e|/e_h = {tp['max_bound_ratio']:.3f}",
-                 single_run_corridor_verdict(tp)))
+                 f"{outcome(tp)}; max |e|/e_h = {tp['max_bound_ratio']:.3f}",
+                 single_run_corridor_verdict(tp) + TABLE_RESTS_ON))
     early, later = _window_max(table_results["ppc"], 0, 200), _window_max(table_results["ppc"], 200, 2001)
     pid_early = _window_max(table_results["pid"], 0, 200)
-    transient = not_flown(("PPC", tp), ("PID", table_m["pid"]))
-    if transient is not None:
-        pass
-    elif early <= 3 * later:
-        transient = "**refuted** (no large early error)"
-    elif pid_early > 0.5 * early:
-        transient = "transient reproduced; its cause, learning: **not supported** (PID has it too)"
-    else:
-        transient = "**reproduced**"
+    transient = transient_verdict(tp, table_m["pid"], early, later, pid_early)
     rows.append(("Air-bearing: large error before 200 s while the network learns",
                  "air-bearing, seed 0",
                  f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
@@ -227,17 +234,13 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
                  f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
                  f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "
                  f"(PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm)",
-                 not_flown(("PPC", tp)) or _verdict(_worst_mm(tp) <= 0.005)))
+                 about_verdict(tp, 0.005) + TABLE_RESTS_ON))
 
     worst = {k: _worst_mm(table_m[k]) for k in ("ppc", "ppc-only", "rbfnn-only")}
-    ablations = not_flown(*((k, table_m[k]) for k in worst))
-    if ablations is None:
-        ablations = ("**not supported**: the ablations do as well as the full law"
-                     if all(table_m[k]["status"] == OK for k in worst)
-                     and max(worst.values()) <= 1.05 * worst["ppc"] else "see the numbers")
+    ablations = same_as_full_law_verdict({k: table_m[k] for k in worst}) + TABLE_RESTS_ON
     rows.append(("Air-bearing: the ablations (paper 5's claim, on the table)", "air-bearing, seed 0",
                  "steady max |e|: " + ", ".join(f"{k} {1000 * v:.2f} mm" for k, v in worst.items())
-                 + "; " + ", ".join(f"{k} {_outcome(table_m[k])}" for k in worst), ablations))
+                 + "; " + ", ".join(f"{k} {outcome(table_m[k])}" for k in worst), ablations))
 
     # Ours: the orbit with the paper's own thrusters (not simulated in the paper).
     _, _, pwm_m = _runs("orbit-pwm", ("ppc", "pid"), log)
@@ -246,7 +249,7 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         steady = m["steady_max_abs_error_m"]
         rows.append((f"(ours) orbit with the 0.01 N thrusters, PWM, 1 cm camera: {name}",
                      "orbit-pwm, seed 0",
-                     f"{_outcome(m)}; "
+                     f"{outcome(m)}; "
                      + (f"steady max |e| {_mm(steady)} mm; " if steady else "")
                      + f"{m['propellant_kg'] * 1000:.0f} g of propellant in {m['completed_s']:.0f} s",
                      "not a claim of the paper"))
@@ -276,10 +279,13 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
          f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
          "met" if pid_t50 >= 3 * ff_p50 else "**missed**"),
     ]
+    log("  design choices: the RBF grid and the two adaptive-drive readings")
+    choice_rows = run_studies(out / "design-choices.csv", workers, log)
+    rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
     table_ff = table_m["ppc-ff"]
     beyond.append(("air-bearing: ppc-ff no worse than PID, inside the corridor",
                    "air-bearing, seed 0 (preset gains; PID with the paper's gains, not tuned)",
-                   f"ppc-ff {_mm(table_ff['steady_max_abs_error_m'] or [])} mm ({_outcome(table_ff)}), "
+                   f"ppc-ff {_mm(table_ff['steady_max_abs_error_m'] or [])} mm ({outcome(table_ff)}), "
                    f"PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm",
                    "met" if table_ff["status"] == OK and _worst_mm(table_ff) <= _worst_mm(table_m["pid"])
                    else "**missed**"))
@@ -303,6 +309,26 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         format_summary(tuned_summary),
         "```",
         "",
+        "## RBF design: does the choice of centres decide the ablation verdicts?",
+        "",
+        "The paper gives no RBF centres; ours follow the rule of `docs/rbf-design.md`. Each row "
+        "flies one design: the boxes reach |e| = r e_h (r = 0.95 is the presets'), the Gaussian "
+        "width, the node counts. The literal runs are paper-orbit-literal, seed 0; the tuned "
+        f"runs are paper-orbit, seeds {', '.join(map(str, TUNED_SEEDS))}. The verdicts use the "
+        "same rule as the table above, with the tuned runs in place of the campaign. "
+        "Rows: `design-choices.csv`.",
+        "",
+        rbf_markdown(rbf),
+        "",
+        "## Held or continuous adaptive-law drives",
+        "",
+        "The paper's adaptive laws are continuous in time. Our default computes their drives at each "
+        "0.1 s sample and holds them, as a digital controller would (`ppc.adaptive_drive: held`); "
+        "`continuous` evaluates them from the live state inside the integrator (the force stays a "
+        "0.1 s hold in both). The same runs under both readings:",
+        "",
+        drive_markdown(drives),
+        "",
         "## The paper-orbit campaign",
         "",
         "```",
@@ -322,7 +348,10 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     ]
     (out / "README.md").write_text("\n".join(lines))
     (out / "report.json").write_text(json.dumps(
-        {"versions": versions(), "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
+        {"provenance": provenance(), "versions": versions(),
+         "headline": _headline(summary, tuned_summary, literal_m, table_m),
+         "rbf_design": rbf_json(rbf), "adaptive_drive": {d: list(r.values()) for d, r in drives.items()},
+         "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
          "beyond_the_paper": [dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond],
          "campaign": summary, "campaign_tuned": tuned_summary}, indent=2) + "\n")
     return out / "README.md"

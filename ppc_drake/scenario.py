@@ -122,11 +122,18 @@ class PpcRbfnn:
     theta_hat0: list[float] = dc.field(default_factory=lambda: [0.2, 0.1])
     # RBF inputs X1 = [x1, y_r, y_r'], X2 = [x1, x2, y_r, y_r', lam, theta1_hat]: each is
     # normalised to [0, 1] over [low, high] (its expected range), where the Halton centres lie.
-    rbf1_low: list[float] = dc.field(default_factory=lambda: [-13.5, -10.0, -0.7])
-    rbf1_high: list[float] = dc.field(default_factory=lambda: [13.5, 10.0, 0.7])
-    rbf2_low: list[float] = dc.field(default_factory=lambda: [-13.5, -5.5, -10.0, -0.7, 1.0, 0.0])
-    rbf2_high: list[float] = dc.field(default_factory=lambda: [13.5, 5.5, 10.0, 0.7, 1.5, 0.2])
+    # None (all four): placed from the scenario's plan and corridor by rbf.plan_boxes, so that
+    # they cover the law up to |e| = rbf_box_reach e_h (docs/rbf-design.md).
+    rbf1_low: Optional[list[float]] = None
+    rbf1_high: Optional[list[float]] = None
+    rbf2_low: Optional[list[float]] = None
+    rbf2_high: Optional[list[float]] = None
+    rbf_box_reach: float = 0.95
     rbf_width: float = 0.5  # eta, in the normalised units
+    # How the adaptive laws are driven between samples: "held", the drives computed at each
+    # sample and held (a digital controller), or "continuous", from the live state inside the
+    # derivative (the paper's continuous-time laws). The force is a zero-order hold in both.
+    adaptive_drive: str = "held"
     # ppc-ff's acceleration feed-forward is y_r'' times this mass (kg); None: 1 / phi_low_2, the
     # upper bound, which over-pushes a light system by the ratio of the bound to its mass.
     feedforward_mass_kg: Optional[float] = None
@@ -210,6 +217,21 @@ class Scenario:
 
         return reference_at(self.reference, t)
 
+    def resolved_ppc(self):
+        """The PPC gains with the RBF input boxes filled in: as given, or placed by the rule
+        (rbf.plan_boxes) from the planned path and corridor on the control grid."""
+        if self.ppc.rbf1_low is not None:
+            return self.ppc
+        from ppc_drake.rbf import plan_boxes
+
+        t = np.arange(0.0, self.duration_s + 0.5 * self.control_period_s, self.control_period_s)
+        plan = [self.planned_path_at(tk) for tk in t]
+        y_r = np.array([p[0] for p in plan])
+        y_r_dot = np.array([p[1] for p in plan])
+        e_h = prescribed_bound(t, self.bound.a, self.bound.T, self.bound.b)
+        return dc.replace(self.ppc, **plan_boxes(y_r, y_r_dot, e_h, self.bound.T, self.ppc,
+                                                 self.ppc.rbf_box_reach))
+
     def steady_from(self):
         """Start of the steady-state window, in s."""
         if self.steady_from_s is not None:
@@ -221,6 +243,8 @@ MAX_DURATION_S = 1e6
 MAX_SAMPLES = 2e6  # logged control samples in one run (200,000 s at 0.1 s)
 MIN_MAX_STEP_S = 1e-4
 MAX_RBF_NODES = 4096
+RBF_BOX_FIELDS = ("rbf1_low", "rbf1_high", "rbf2_low", "rbf2_high")
+ADAPTIVE_DRIVES = ("held", "continuous")
 
 
 def preset_names():
@@ -557,16 +581,24 @@ def validate(s):
         _nonnegative(getattr(c, field), f"ppc.{field}")
     if c.feedforward_mass_kg is not None:
         _positive(c.feedforward_mass_kg, "ppc.feedforward_mass_kg")
+    _check(c.adaptive_drive in ADAPTIVE_DRIVES, "ppc.adaptive_drive",
+           f"must be one of {', '.join(ADAPTIVE_DRIVES)}, got {c.adaptive_drive!r}")
     for field in ("l1", "l2"):
         nodes = getattr(c, field)
         _check(1 <= nodes <= MAX_RBF_NODES, f"ppc.{field}", f"must be in 1..{MAX_RBF_NODES}, got {nodes}")
     _length(c.theta_hat0, 2, "ppc.theta_hat0")
     _nonnegative(c.theta_hat0, "ppc.theta_hat0")
-    for net, dim in (("rbf1", 3), ("rbf2", 6)):
-        low, high = getattr(c, f"{net}_low"), getattr(c, f"{net}_high")
-        _length(low, dim, f"ppc.{net}_low")
-        _length(high, dim, f"ppc.{net}_high")
-        _check(all(h > lo for lo, h in zip(low, high)), f"ppc.{net}_high", "must exceed the low entries")
+    boxes = [getattr(c, f) for f in RBF_BOX_FIELDS]
+    _check(all(b is None for b in boxes) or all(b is not None for b in boxes), "ppc.rbf1_low",
+           "give all four of rbf1_low, rbf1_high, rbf2_low, rbf2_high, or none (placed by the rule)")
+    _finite(c.rbf_box_reach, "ppc.rbf_box_reach")
+    _check(0 < c.rbf_box_reach < 1, "ppc.rbf_box_reach", f"must be in (0, 1), got {c.rbf_box_reach}")
+    if boxes[0] is not None:
+        for net, dim in (("rbf1", 3), ("rbf2", 6)):
+            low, high = getattr(c, f"{net}_low"), getattr(c, f"{net}_high")
+            _length(low, dim, f"ppc.{net}_low")
+            _length(high, dim, f"ppc.{net}_high")
+            _check(all(h > lo for lo, h in zip(low, high)), f"ppc.{net}_high", "must exceed the low entries")
 
     for field in ("kp", "ki", "kd"):
         _nonnegative(getattr(s.pid, field), f"pid.{field}")

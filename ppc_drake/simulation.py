@@ -106,7 +106,8 @@ def build_closed_loop(scenario, controller):
         "corridor", CorridorMonitor(scenario.bound, n,
                                     stop_on_breach=controller != "rbfnn-only" and controller != "pid"))
     if controller in PPC_FAMILY:
-        control = make_ppc_rbfnn_controller(scenario.ppc, scenario.bound, n, period, controller)
+        control = make_ppc_rbfnn_controller(scenario.resolved_ppc(), scenario.bound, n, period,
+                                            controller)
     else:
         control = DiscretePid(scenario.pid, n, period)
         control.set_name("pid_controller")

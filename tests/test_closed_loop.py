@@ -41,9 +41,14 @@ def test_literal_preset_breach_is_reported_at_the_crossing(run):
     assert result.breach is not None and result.stopped_early
     breach = result.breach
     assert breach["t_s"] == pytest.approx(result.sim_time_s)
-    # A reference run (runge_kutta5, accuracy 1e-10) breaches at 231.09 s on x; the approach is
-    # sensitive, so allow 2 s (radau3 at 1e-4: 231.15 s; runge_kutta3 at 1e-4: 231.92 s).
-    assert breach["axis"] == "x" and abs(breach["t_s"] - 231.09) < 2.0
+    # Against a reference run of the same loop at runge_kutta5, accuracy 1e-10: the same axis,
+    # and a time within 2 s (1 % of it). The approach to the bound is sensitive to integration
+    # error because the transformed error's gain grows like 1/(e_h^2 - e^2)^2.
+    _, reference = run("paper-orbit-literal", "ppc", ("simulator_config.integration_scheme=runge_kutta5",
+                                                      "simulator_config.accuracy=1e-10"))
+    assert reference.status == "breached"
+    assert breach["axis"] == reference.breach["axis"]
+    assert abs(breach["t_s"] - reference.breach["t_s"]) < 2.0
     # Located by the witness function: |e| equals e_h to the isolation tolerance (accuracy 1e-4).
     assert breach["error_m"] == pytest.approx(breach["bound_m"], rel=1e-3)
     b = scenario.bound
@@ -105,7 +110,7 @@ def test_force_at_t0_is_the_law_at_the_initial_state(run):
     b, p = scenario.bound, scenario.orbit
     y_r, y_r_dot, _ = reference_at(scenario.reference, 0.0)
     theta0 = np.array(scenario.ppc.theta_hat0)
-    expected = PpcRbfnnLaw(scenario.ppc).evaluate(
+    expected = PpcRbfnnLaw(scenario.resolved_ppc()).evaluate(
         np.array(p.initial_position_m), np.array(p.initial_velocity_m_s), y_r, y_r_dot,
         prescribed_bound(0.0, b.a, b.T, b.b), prescribed_bound_rate(0.0, b.a, b.T, b.b),
         np.full(3, theta0[0]), np.full(3, theta0[1])).force_n

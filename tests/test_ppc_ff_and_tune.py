@@ -12,7 +12,7 @@ from ppc_drake.scenario import load_scenario
 
 
 def _laws():
-    config = load_scenario("paper-orbit").ppc
+    config = load_scenario("paper-orbit").resolved_ppc()
     paper, ff = PpcRbfnnLaw(config), PpcRbfnnLaw(config, "ppc-ff")
     for law in (paper, ff):  # a known basis energy, so that x2's shift below changes nothing else
         law.net1.energy = lambda X: np.full(len(X), 2.5)

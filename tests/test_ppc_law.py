@@ -31,7 +31,9 @@ TWO_POW_M34 = 2.0 ** -0.75  # 0.5946035575013605
 
 # Distinct gains: no two are equal, none is 1 (phi_low_1 = 1 would hide a dropped phi_low_1).
 CONFIG = PpcRbfnn(K11=1.3, K12=0.37, K21=0.71, K22=0.23, eps1=0.45, eps2=0.83,
-                  r1=0.017, r2=0.029, l1=3, l2=7, phi_low_1=1.7, phi_low_2=0.41)
+                  r1=0.017, r2=0.029, l1=3, l2=7, phi_low_1=1.7, phi_low_2=0.41,
+                  rbf1_low=[-13.5, -10.0, -0.7], rbf1_high=[13.5, 10.0, 0.7],
+                  rbf2_low=[-13.5, -5.5, -10.0, -0.7, 1.0, 0.0], rbf2_high=[13.5, 5.5, 10.0, 0.7, 1.5, 0.2])
 
 # Stub energies: S(X) = c + (w . X)^2, positive and not symmetric in the inputs, so an input
 # fed in the wrong slot changes the value.
@@ -52,13 +54,21 @@ def sig(z):
     return math.copysign(math.sqrt(abs(z)), z)
 
 
-def hand(c, x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, S1=_S1, S2=_S2):
-    """SPEC 3 for one axis, in floats. S1, S2: functions of the network inputs X1, X2."""
+def hand(c, x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, S1=_S1, S2=_S2, variant="ppc"):
+    """SPEC 3 for one axis, in floats. S1, S2: functions of the network inputs X1, X2.
+
+    variant: the paper's ablations (SPEC 6) as the README defines them: "ppc-only" takes
+    theta_hat = 0 and adapts nothing; "rbfnn-only" drops the transformation (z1 = e, lam = 1,
+    Psi = 0)."""
     e = x1 - y_r
     D = e_h**2 - e**2
     z1 = e_h**2 * e / D
     lam = e_h**2 * (e_h**2 + e**2) / D**2
     psi = -2.0 * e_h * e**3 * e_h_dot / D**2
+    if variant == "rbfnn-only":
+        z1, lam, psi = e, 1.0, 0.0
+    if variant == "ppc-only":
+        th1 = th2 = 0.0
     s1 = S1([x1, y_r, y_r_dot])
     a1t_terms = (c.K11 * TWO_POW_M34 * sig(z1), (c.K12 / 4.0) * z1**3,
                  z1 * lam**2 * th1 * s1 / (2.0 * c.l1), psi)
@@ -70,10 +80,11 @@ def hand(c, x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, S1=_S1, S2=_S2):
                  z2 * th2 * s2 / (2.0 * c.l2))
     a2t = sum(a2t_terms)
     u = -z2 * a2t**2 / (c.phi_low_2 * math.sqrt(z2**2 * a2t**2 + c.eps2**2))
+    adapt = 0.0 if variant == "ppc-only" else 1.0
     return dict(e=e, z1=z1, lam=lam, psi=psi, s1=s1, a1t=a1t, a1t_terms=a1t_terms,
                 alpha1=alpha1, z2=z2, s2=s2, a2t=a2t, a2t_terms=a2t_terms, u=u,
-                drive1=c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1,
-                drive2=c.r2 / (2.0 * c.l2) * z2**2 * s2)
+                drive1=adapt * c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1,
+                drive2=adapt * c.r2 / (2.0 * c.l2) * z2**2 * s2)
 
 
 class _Stub:
@@ -88,8 +99,8 @@ class _Stub:
         return np.array([self.fn(list(row)) for row in X])
 
 
-def stubbed_law(config=CONFIG):
-    law = PpcRbfnnLaw(config)
+def stubbed_law(config=CONFIG, variant="ppc"):
+    law = PpcRbfnnLaw(config, variant)
     law.net1.energy = _Stub(_S1)
     law.net2.energy = _Stub(_S2)
     return law
@@ -371,3 +382,27 @@ def test_outside_the_corridor_is_nan(law_maker):
         assert float(out.force_n[0]) == pytest.approx(inside["u"], rel=RTOL)
     single = _evaluate(law, {k: (v[1:2] if isinstance(v, list) else v) for k, v in case.items()})
     assert np.isnan(single.force_n).all() and np.isnan(single.z2).all()
+
+
+@pytest.mark.parametrize("variant", ["ppc-only", "rbfnn-only"])
+@pytest.mark.parametrize("name", CASE_IDS)
+def test_ablations_against_hand_values(name, variant):
+    """The two ablations behind the report's ablation verdicts, term by term: force, z1, z2,
+    drives and what the second network is fed (lam = 1 for rbfnn-only, theta1 = 0 for
+    ppc-only), against the hand derivation with the ablation's substitutions."""
+    law = stubbed_law(variant=variant)
+    out = _evaluate(law, CASES[name])
+    hands = [hand(CONFIG, **ax, variant=variant) for ax in _axes(CASES[name])]
+    assert_allclose(out.force_n, [h["u"] for h in hands], rtol=RTOL)
+    assert_allclose(out.z1, [h["z1"] for h in hands], rtol=RTOL)
+    assert_allclose(out.z2, [h["z2"] for h in hands], rtol=RTOL)
+    assert_allclose(out.theta1_drive, [h["drive1"] for h in hands], rtol=RTOL, atol=0)
+    assert_allclose(out.theta2_drive, [h["drive2"] for h in hands], rtol=RTOL, atol=0)
+    X2 = law.net2.energy.calls[-1]
+    if variant == "rbfnn-only":
+        assert_array_equal(X2[:, 4], 1.0)
+    else:
+        assert_array_equal(X2[:, 5], 0.0)
+    # And they differ from the full law on these cases (an ablation that is the law is no test).
+    full = _evaluate(stubbed_law(), CASES[name])
+    assert np.all(np.abs(out.force_n - full.force_n) > 1e-6 * np.abs(full.force_n))

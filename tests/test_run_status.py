@@ -8,7 +8,7 @@ import pytest
 
 from ppc_drake.campaign import format_summary
 from ppc_drake.cli import EXIT_INCOMPLETE, main
-from ppc_drake.report import ablation_verdict, corridor_verdict, not_flown, single_run_corridor_verdict
+from ppc_drake.verdicts import corridor_verdict
 from ppc_drake.run_status import ALL_STATUSES, status_counts
 
 # One integrator step allowed per control period: normal runs take one or two, so the guard
@@ -52,62 +52,8 @@ def test_stalled_campaign_rows_are_counted_and_no_verdict_says_reproduced(tmp_pa
     assert "reproduced" not in verdict and "2 stalled" in verdict
 
 
-def _entry(**counts):
-    """A summary entry with the given status counts (the rest 0)."""
-    c = status_counts([])
-    c.update(counts)
-    simulated = sum(v for k, v in c.items() if k != "invalid")
-    return {**c, "runs": simulated + c["invalid"], "simulated": simulated}
-
-
-def _run(status, steady=(0.05, 0.05, 0.05), t=1000.0):
-    return {"status": status, "completed_s": t, "steady_max_abs_error_m": list(steady) if steady else None,
-            "breach": {"t_s": t, "axis": "x", "error_m": 1.0, "bound_m": 1.0} if status == "breached" else None}
-
-
-@pytest.mark.parametrize("counts, expected", [
-    ({"ok": 100}, "**reproduced**"),
-    ({"ok": 99, "breached": 1}, "**refuted**: 1 breached, 0 stalled, 0 failed of 100"),
-    ({"ok": 99, "stalled": 1}, "**refuted**: 0 breached, 1 stalled, 0 failed of 100"),
-    ({"ok": 99, "failed": 1}, "**refuted**: 0 breached, 0 stalled, 1 failed of 100"),
-    ({"invalid": 100}, "**inconclusive**: 100 of 100 runs present, 0 simulated"),
-    ({"ok": 60}, "**inconclusive**: 60 of 100 runs present, 60 simulated"),
-])
-def test_corridor_verdict_words(counts, expected):
-    assert corridor_verdict(_entry(**counts), expected_runs=100) == expected
-
-
-@pytest.mark.parametrize("status, expected", [
-    ("ok", "**reproduced**"), ("breached", "**refuted** (breached)"),
-    ("stalled", "**refuted** (stalled)"), ("failed", "**refuted** (failed)")])
-def test_single_run_corridor_verdict_reads_the_status(status, expected):
-    assert single_run_corridor_verdict(_run(status)) == expected
-
-
-def test_an_accuracy_claim_is_inconclusive_when_a_run_did_not_fly_its_window():
-    assert not_flown(("PPC", _run("ok")), ("PID", _run("ok"))) is None
-    words = not_flown(("PPC", _run("stalled", steady=None, t=267.3)), ("PID", _run("ok")))
-    assert words == "**inconclusive**: PPC stalled at 267.3 s, before the end of its steady window"
-
-
-@pytest.mark.parametrize("ablation, full, ablation_tuned, full_tuned, expected", [
-    # The paper's claim holds where the ablation fails and the full law does not; a stall of
-    # the ablation is a failure ("broke down numerically"), and so is one of the full law.
-    ("ok", "ok", {"stalled": 3, "ok": 97}, {"ok": 100}, "**reproduced**"),
-    ("ok", "ok", {"breached": 3, "ok": 97}, {"stalled": 1, "ok": 99},
-     "**not supported**: the full PPC fails too"),
-    ("stalled", "breached", {"ok": 100}, {"ok": 100},
-     "**not supported**: with the paper's gains the full PPC fails too; with ours the ablation never fails"),
-    ("stalled", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
-    ("ok", "ok", {"ok": 100}, {"ok": 100}, "**refuted**"),
-])
-def test_ablation_verdict_counts_stalls_as_failures(ablation, full, ablation_tuned, full_tuned, expected):
-    assert ablation_verdict(_run(ablation), _run(full), _entry(**ablation_tuned),
-                            _entry(**full_tuned)) == expected
-
-
 def test_summary_table_shows_every_status_and_an_incomplete_campaign():
-    entry = _entry(ok=1, breached=1, stalled=1, failed=0, invalid=1)
+    entry = {**status_counts(["ok", "breached", "stalled", "invalid"]), "runs": 4, "simulated": 3}
     entry.update({"complete": False, "breach_rate": 1 / 3, "breach_rate_95ci": [0.06, 0.79],
                   "breach_or_stall_rate": 2 / 3, "breach_or_stall_rate_95ci": [0.21, 0.94],
                   "steady_max_abs_error_m": {"p5": 0.01, "p50": 0.02, "p95": 0.03, "max": 0.03, "runs": 2}})

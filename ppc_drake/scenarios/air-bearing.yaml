@@ -46,8 +46,3 @@ ppc:
   K22: 1.0e-3
   eps1: 1.0e-5
   eps2: 1.0e-6
-  # Boxes of the inputs: the 1 m circle, speeds up to pi/285 = 0.011 m/s.
-  rbf1_low: [-1.2, -2.0, -0.012]
-  rbf1_high: [1.2, 1.0, 0.012]
-  rbf2_low: [-1.2, -0.05, -2.0, -0.012, 1.0, 0.0]
-  rbf2_high: [1.2, 0.05, 1.0, 0.012, 1.5, 0.2]

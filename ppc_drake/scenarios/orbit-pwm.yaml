@@ -39,10 +39,6 @@ ppc:
   K22: 1.0e-3
   eps1: 1.0e-6
   eps2: 1.0e-8
-  rbf1_low: [-6.0, -6.0, -0.003]
-  rbf1_high: [6.0, 6.0, 0.003]
-  rbf2_low: [-6.0, -0.01, -6.0, -0.003, 1.0, 0.0]
-  rbf2_high: [6.0, 0.01, 6.0, 0.003, 1.5, 0.2]
 # RK3: the run stays away from the corridor (steady |e|/e_h about 0.36); it matches radau3 to
 # 1e-6 m in the steady error and 0.002 N s in the delivered impulse, 1.4x faster.
 simulator_config:

@@ -39,13 +39,6 @@ ppc:
   phi_low_1: 1.0
   phi_low_2: 0.0033333333333333335  # 1/300 kg: the bare spacecraft
   theta_hat0: [0.2, 0.1]
-  # Boxes of the inputs, from their spans in the default run (seed 0), rounded out: x1 reaches
-  # -10.0..13.1 m, x2 -3.1..5.2 m/s in the first 30 s (then +-0.63 m/s), lam 1..1.39,
-  # theta1_hat 0..0.2; y_r' is 10 pi/50 = 0.63 m/s at most.
-  rbf1_low: [-13.5, -10.0, -0.7]
-  rbf1_high: [13.5, 10.0, 0.7]
-  rbf2_low: [-13.5, -5.5, -10.0, -0.7, 1.0, 0.0]
-  rbf2_high: [13.5, 5.5, 10.0, 0.7, 1.5, 0.2]
   rbf_width: 0.5
 # Error-controlled RK3: this run stays far from the corridor (steady |e|/e_h = 0.10), where it
 # matches a runge_kutta5 accuracy-1e-10 reference to 6e-6 m, 1.45x faster than radau3.

@@ -84,10 +84,6 @@ ppc:
   # off by at most 1.83x either way. With the bound (1200 kg) the lightest trusses are pushed
   # 3.3x too hard: one of 32 rode to |e|/e_h = 0.97 and stopped (README, towing).
   feedforward_mass_kg: 657.0
-  rbf1_low: [-50.0, -50.0, -0.15]
-  rbf1_high: [10.0, 10.0, 0.15]
-  rbf2_low: [-50.0, -0.15, -50.0, -0.15, 1.0, 0.0]
-  rbf2_high: [10.0, 0.15, 10.0, 0.15, 1.5, 0.2]
 pid:  # the paper's gains per unit mass, on the same mass bound as the PPC's phi_low_2
   nominal_mass_kg: 1200.0
 simulator_config:

@@ -1,0 +1,167 @@
+"""The numbers of the project README, generated from the files the commands wrote.
+
+Each generated block sits between two marker comments,
+
+    <!-- begin generated: NAME -->
+    ...
+    <!-- end generated: NAME -->
+
+and is rendered from report/report.json (written by `ppc-drake report`), report/bench.json
+(`ppc-drake bench --out report/bench.json`) or report/towing/summary.json
+(`ppc-drake simulate towing --out report/towing`). `ppc-drake report --readme` rewrites the
+blocks; a test checks that the committed README equals what the committed files give.
+"""
+
+import json
+import re
+from pathlib import Path
+
+from ppc_drake.verdicts import outcome
+
+BLOCK = re.compile(r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end generated: (?P=name) -->)",
+                   re.S)
+
+
+def _mm(value):
+    return f"{1000 * value:.1f}" if value is not None else "none"
+
+
+def _table(header, rows):
+    return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+                     + ["| " + " | ".join(str(x).replace("|", "\\|") for x in row) + " |" for row in rows])
+
+
+def _breach_words(run):
+    if run["status"] == "breached":
+        return f"breach at {run['breach']['t_s']:.2f} s on {run['breach']['axis']}"
+    return outcome({**run, "steady_max_abs_error_m": None})
+
+
+def headline(report):
+    """The README's headline bullets."""
+    h = report["headline"]
+    c, t, lit, ab = h["campaign"], h["tuned_campaign"], h["literal"], h["air_bearing"]
+    ppc, pid = c["ppc"], c["pid"]
+    low, high = ppc["breach_or_stall_rate_95ci"]
+    lines = [
+        f"- In a {h['campaign_runs']}-run paper-orbit campaign (dispersions in "
+        "`ppc_drake/campaigns/paper-orbit.yaml`), the tuned PPC: "
+        f"{ppc['ok']} of {ppc['simulated']} runs ok, {ppc['breached']} breached, {ppc['stalled']} stalled, "
+        f"{ppc['failed']} failed; the breach-or-stall rate's 95 % Wilson interval is "
+        f"{100 * low:.1f}–{100 * high:.1f} %.",
+        f"- Its median steady max|e| is {_mm(ppc['median_steady_max_abs_error_m'])} mm against PID's "
+        f"{_mm(pid['median_steady_max_abs_error_m'])} mm "
+        f"({pid['median_steady_max_abs_error_m'] / ppc['median_steady_max_abs_error_m']:.1f}x).",
+        f"- The paper's printed gains: {_breach_words(lit['ppc'])}.",
+        f"- Ablations with the paper's gains: PPC only {_breach_words(lit['ppc-only'])}, RBFNN only "
+        f"{_breach_words(lit['rbfnn-only'])}, and the full law too. With ours, campaign medians: "
+        f"PPC only {_mm(c['ppc-only']['median_steady_max_abs_error_m'])} mm, RBFNN only "
+        f"{_mm(c['rbfnn-only']['median_steady_max_abs_error_m'])} mm, full law "
+        f"{_mm(ppc['median_steady_max_abs_error_m'])} mm.",
+        f"- On the air-bearing table, over t ≥ {ab['ppc']['steady_from_s']:g} s: PPC "
+        f"{' / '.join(_mm(v) for v in ab['ppc']['steady_max_abs_error_m'] or [None])} mm on x / y "
+        f"(the paper: about 5 mm); the same PID with the same camera "
+        f"{' / '.join(_mm(v) for v in ab['pid']['steady_max_abs_error_m'] or [None])} mm.",
+        f"- ppc-ff (ours, tuned): median {_mm(t['ppc-ff']['median_steady_max_abs_error_m'])} mm "
+        f"(p95 {_mm(t['ppc-ff']['p95_steady_max_abs_error_m'])} mm), {t['ppc-ff']['ok']} of "
+        f"{t['ppc-ff']['simulated']} ok; the tuned PID {_mm(t['pid']['median_steady_max_abs_error_m'])} mm.",
+    ]
+    return "\n".join(lines)
+
+
+def claims(report):
+    """The report's claims table, as the report has it."""
+    return _table(("claim", "tested by", "measured", "verdict"),
+                  [(r["claim"], r["tested_by"], r["measured"], r["verdict"]) for r in report["claims"]])
+
+
+def beyond(report):
+    """The report's beyond-the-paper targets."""
+    return _table(("target", "tested by", "measured", "result"),
+                  [(r["target"], r["tested_by"], r["measured"], r["result"]) for r in report["beyond_the_paper"]])
+
+
+def rbf_design(report):
+    """How the ablation verdicts fare over the RBF grid, and the literal breach per design."""
+    grid = report["rbf_design"]
+    lines = []
+    for key, name in (("ppc_only_verdict", "PPC only"), ("rbfnn_only_verdict", "RBFNN only")):
+        counts = {}
+        for d in grid:
+            counts[d[key]] = counts.get(d[key], 0) + 1
+        lines.append(f"- {name}, over {len(grid)} designs: "
+                     + "; ".join(f"{v} ({k})" for v, k in counts.items()) + ".")
+    times = [d["literal"]["ppc"]["breach_t_s"] for d in grid if d["literal"]["ppc"]["breach_t_s"] is not None]
+    statuses = sorted({d["literal"]["ppc"]["status"] for d in grid})
+    lines.append(f"- The literal full law ends {', '.join(statuses)} in every design"
+                 + (f"; its breach comes between {min(times):.1f} and {max(times):.1f} s." if times else "."))
+    return "\n".join(lines)
+
+
+def adaptive_drive(report):
+    """Held against continuous drives, per run of the comparison."""
+    drives = report["adaptive_drive"]
+    continuous = {(r["scenario"], r["controller"]): r for r in drives["continuous"]}
+
+    def words(r):
+        m = {"status": r["status"], "completed_s": float(r["completed_s"] or 0),
+             "breach": {"t_s": float(r["breach_t_s"]), "axis": r["breach_axis"]} if r["breach_t_s"] else None}
+        text = _breach_words(m)
+        if r["steady_max_abs_error_m"]:
+            text += f", steady max\\|e\\| {_mm(float(r['steady_max_abs_error_m']))} mm"
+        return text
+
+    rows = [(f"{r['scenario']} / {r['controller']}", words(r),
+             words(continuous[(r["scenario"], r["controller"])])) for r in drives["held"]]
+    return _table(("run", "held drives (default)", "continuous drives"), rows)
+
+
+def bench(data):
+    """The bench table, from bench.json."""
+    rows = [(name, f"{r['wall_s']:.2f}", f"{r['rtf']:,.0f}", f"{r.get('steps', ''):,}" if r.get("steps") else "",
+             r.get("status", "")) for name, r in data["loops"].items()]
+    rows.append(("floor (C++ systems only)", f"{data['floor']['wall_s']:.3f}", f"{data['floor']['rtf']:,.0f}",
+                 f"{data['floor'].get('steps', 0):,}", ""))
+    rows.append(("peer (numpy RK4)", f"{data['peer']['wall_s']:.2f}", f"{data['peer']['rtf']:,.0f}", "",
+                 data["peer"].get("status", "")))
+    m = data["machine"]
+    head = (f"{m['cpu']}, Python {m['python']}, drake {m['drake']}, {data['duration_s']:g} s simulated per "
+            f"loop, best of {data['repeats']}.\n\n")
+    targets = "\n".join(f"- {'met' if ok else '**missed**'}: {name}" for name, ok in data["targets"].items())
+    r = data["ratios"]
+    ratios = (f"\n\nRatios in the same run: paper-orbit PPC / floor {r['ppc_over_floor']:.1f}, "
+              f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}.\n\n")
+    return head + _table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows) + ratios + targets
+
+
+def towing(summary):
+    """The towing study's per-controller summary."""
+    rows = []
+    for name, s in summary["controllers"].items():
+        clearance = f"{s['min_clearance_m']:.3f} m" if s["min_clearance_m"] is not None else "none flew to the end"
+        steady = _mm(s["median_steady_max_abs_error_m"]) + " mm" if s["median_steady_max_abs_error_m"] else "none"
+        rows.append((name, s["trusses"], s["ok"], s["breached"], s["stalled"], s["failed"], clearance, steady))
+    return _table(("controller", "trusses", "ok", "breached", "stalled", "failed",
+                   "worst clearance (runs that flew to the end)", "median steady max\\|e\\|"), rows)
+
+
+RENDERERS = {"headline": ("report.json", headline), "claims": ("report.json", claims),
+             "beyond": ("report.json", beyond), "rbf-design": ("report.json", rbf_design),
+             "adaptive-drive": ("report.json", adaptive_drive), "bench": ("bench.json", bench),
+             "towing": ("towing/summary.json", towing)}
+
+
+def render(text, report_dir):
+    """The README text with every generated block rendered from the files in report_dir."""
+    cache = {}
+
+    def block(match):
+        name = match.group("name")
+        if name not in RENDERERS:
+            raise ValueError(f"README: unknown generated block {name!r}; known: {', '.join(RENDERERS)}")
+        filename, renderer = RENDERERS[name]
+        if filename not in cache:
+            cache[filename] = json.loads((Path(report_dir) / filename).read_text())
+        return match.group(1) + renderer(cache[filename]) + "\n" + match.group(4)
+
+    return BLOCK.sub(block, text)
