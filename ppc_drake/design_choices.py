@@ -143,7 +143,7 @@ def drive_table(rows):
                     if r["study"] == "drive" and r["drive"] == drive} for drive in DRIVES}
 
 
-def _row_outcome(row):
+def row_outcome(row):
     """How a study row ended, in words, with the breach axis or how close to the bound it was."""
     words = outcome(_literal_metrics(row))
     if row["breach_axis"]:
@@ -190,8 +190,8 @@ def drive_markdown(drives):
     lines = ["| run | held drives (default) | continuous drives |", "|---|---|---|"]
     for key in drives["held"]:
         scenario, controller = key
-        cells = [f"{scenario} / {controller}", _row_outcome(drives["held"][key]),
-                 _row_outcome(drives["continuous"][key]) if key in drives["continuous"] else "not run"]
+        cells = [f"{scenario} / {controller}", row_outcome(drives["held"][key]),
+                 row_outcome(drives["continuous"][key]) if key in drives["continuous"] else "not run"]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     return "\n".join(lines)
 

@@ -16,6 +16,7 @@ import json
 import re
 from pathlib import Path
 
+from ppc_drake.design_choices import row_outcome
 from ppc_drake.verdicts import outcome
 
 BLOCK = re.compile(r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end generated: (?P=name) -->)",
@@ -102,17 +103,8 @@ def adaptive_drive(report):
     """Held against continuous drives, per run of the comparison."""
     drives = report["adaptive_drive"]
     continuous = {(r["scenario"], r["controller"]): r for r in drives["continuous"]}
-
-    def words(r):
-        m = {"status": r["status"], "completed_s": float(r["completed_s"] or 0),
-             "breach": {"t_s": float(r["breach_t_s"]), "axis": r["breach_axis"]} if r["breach_t_s"] else None}
-        text = _breach_words(m)
-        if r["steady_max_abs_error_m"]:
-            text += f", steady max\\|e\\| {_mm(float(r['steady_max_abs_error_m']))} mm"
-        return text
-
-    rows = [(f"{r['scenario']} / {r['controller']}", words(r),
-             words(continuous[(r["scenario"], r["controller"])])) for r in drives["held"]]
+    rows = [(f"{r['scenario']} / {r['controller']}", row_outcome(r),
+             row_outcome(continuous[(r["scenario"], r["controller"])])) for r in drives["held"]]
     return _table(("run", "held drives (default)", "continuous drives"), rows)
 
 
