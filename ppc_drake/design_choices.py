@@ -160,7 +160,7 @@ def rbf_markdown(table):
     header = ("boxes reach", "width", "l1 / l2", "literal: PPC", "literal: PPC only",
               "literal: RBFNN only", "tuned (3 seeds): worst steady max |e|, PPC / PPC only / RBFNN only",
               "PPC-only verdict", "RBFNN-only verdict")
-    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines = ["| " + " | ".join(h.replace("|", "\\|") for h in header) + " |", "|" + "---|" * len(header)]
     for d in table:
         lit = d["literal"]
         worst = " / ".join(f"{1000 * v:.1f}" if v is not None else "none" for v in d["tuned_worst_steady_m"].values())

@@ -55,7 +55,8 @@ def headline(report):
         f"({pid['median_steady_max_abs_error_m'] / ppc['median_steady_max_abs_error_m']:.1f}x).",
         f"- The paper's printed gains: {_breach_words(lit['ppc'])}.",
         f"- Ablations with the paper's gains: PPC only {_breach_words(lit['ppc-only'])}, RBFNN only "
-        f"{_breach_words(lit['rbfnn-only'])}, and the full law too. With ours, campaign medians: "
+        f"{_breach_words(lit['rbfnn-only'])}, the full law {_breach_words(lit['ppc'])}. With ours, "
+        "campaign medians: "
         f"PPC only {_mm(c['ppc-only']['median_steady_max_abs_error_m'])} mm, RBFNN only "
         f"{_mm(c['rbfnn-only']['median_steady_max_abs_error_m'])} mm, full law "
         f"{_mm(ppc['median_steady_max_abs_error_m'])} mm.",
@@ -93,8 +94,12 @@ def rbf_design(report):
         lines.append(f"- {name}, over {len(grid)} designs: "
                      + "; ".join(f"{v} ({k})" for v, k in counts.items()) + ".")
     times = [d["literal"]["ppc"]["breach_t_s"] for d in grid if d["literal"]["ppc"]["breach_t_s"] is not None]
-    statuses = sorted({d["literal"]["ppc"]["status"] for d in grid})
-    lines.append(f"- The literal full law ends {', '.join(statuses)} in every design"
+    ends = {}
+    for d in grid:
+        ends[d["literal"]["ppc"]["status"]] = ends.get(d["literal"]["ppc"]["status"], 0) + 1
+    how = (f"{next(iter(ends))} in every design" if len(ends) == 1 else
+           ", ".join(f"{status} in {k}" for status, k in ends.items()) + f" of {len(grid)} designs")
+    lines.append(f"- The literal full law ends {how}"
                  + (f"; its breach comes between {min(times):.1f} and {max(times):.1f} s." if times else "."))
     return "\n".join(lines)
 
@@ -120,9 +125,14 @@ def bench(data):
     head = (f"{m['cpu']}, Python {m['python']}, drake {m['drake']}, {data['duration_s']:g} s simulated per "
             f"loop, best of {data['repeats']}.\n\n")
     targets = "\n".join(f"- {'met' if ok else '**missed**'}: {name}" for name, ok in data["targets"].items())
-    r = data["ratios"]
+    r, u, mem = data["ratios"], data["unit_costs_us"], data["memory"]
     ratios = (f"\n\nRatios in the same run: paper-orbit PPC / floor {r['ppc_over_floor']:.1f}, "
-              f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}.\n\n")
+              f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}. One update through Drake's event path: "
+              f"PPC {u['ppc_update_us']:.0f} µs, PID {u['pid_update_us']:.0f} µs; one plant derivative "
+              f"{u['plant_derivative_us']:.1f} µs. Peak RSS: {mem['one_run']['after_first_mib']:.0f} MiB "
+              f"after one {mem['one_run']['duration_s']:g} s run; {mem['campaign']['after_first_mib']:.0f} → "
+              f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
+              "Diagram.\n\nTargets:\n\n")
     return head + _table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows) + ratios + targets
 
 

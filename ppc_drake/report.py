@@ -1,4 +1,4 @@
-"""`ppc-drake report`: the paper's claims (SPEC 6), the runs that test them, measured verdicts.
+"""`ppc-drake report`: the paper's claims, the runs that test them, measured verdicts.
 
 Every number on the page is computed here from simulations run (or a campaign resumed) by this
 command; every verdict is a comparison of those numbers, so the page changes when the code does.
@@ -186,7 +186,7 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         "... with the paper's printed gains",
         "paper-orbit-literal",
         (f"breach at t = {lit['breach']['t_s']:.2f} s on {lit['breach']['axis']}" if lit["breached"]
-         else outcome(lit)),
+         else outcome(lit)) + " (its time depends on the RBF design: see below)",
         single_run_corridor_verdict(lit)))
     accuracy = accuracy_verdict(ppc, pid, p50("ppc"), p50("pid")) + " with our tuning"
     rows.append((
@@ -229,7 +229,7 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     rows.append(("Air-bearing: large error before 200 s while the network learns",
                  "air-bearing, seed 0",
                  f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
-                 f"{1000 * pid_early:.0f} mm before 200 s", transient))
+                 f"{1000 * pid_early:.0f} mm before 200 s", transient + TABLE_RESTS_ON))
     rows.append(("Air-bearing: about 5 mm on both axes after 1000 s (Fig. 12)",
                  f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
                  f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "

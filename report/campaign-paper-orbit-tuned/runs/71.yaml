@@ -46,11 +46,13 @@ ppc:
   phi_low_1: 1.0
   phi_low_2: 0.0033333333333333335
   theta_hat0: [0.2, 0.1]
-  rbf1_low: [-13.5, -10.0, -0.7]
-  rbf1_high: [13.5, 10.0, 0.7]
-  rbf2_low: [-13.5, -5.5, -10.0, -0.7, 1.0, 0.0]
-  rbf2_high: [13.5, 5.5, 10.0, 0.7, 1.5, 0.2]
+  rbf1_low: null
+  rbf1_high: null
+  rbf2_low: null
+  rbf2_high: null
+  rbf_box_reach: 0.95
   rbf_width: 0.5
+  adaptive_drive: held
   feedforward_mass_kg: null
 pid: {kp: 3.6902605988126993, ki: 0.12383889113118066, kd: 1.6481229099440449, nominal_mass_kg: 300.0}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
