@@ -112,6 +112,8 @@ def run_task(task):
         "sim_time_s": m["sim_time_s"],
         "wall_time_s": m["wall_time_s"],
         "message": m["message"] if m["status"] in INCOMPLETE else "",
+        "assumptions_broken": " ".join(m["assumptions_broken"]),
+        **_assumption_measures(m["assumptions"]),
     })
     for axis, value in zip(scenario.axis_names(), steady or []):
         row[f"steady_max_abs_error_{axis}_m"] = value
@@ -122,6 +124,18 @@ def run_task(task):
     np.save(task.envelope_path, np.column_stack([
         s["t"][keep], np.abs(s["error"][keep]).max(axis=1), s["bound"][keep, 0]]))
     return row
+
+
+ASSUMPTION_COLUMNS = ("mass_ratio", "saturated_fraction", "rbf1_outside_fraction",
+                      "rbf2_outside_fraction", "sensing_share", "hold_lam_t")
+
+
+def _assumption_measures(assumptions):
+    """The assumptions' measures as CSV columns ("" where one does not apply)."""
+    a, boxes = assumptions, assumptions.get("rbf_boxes", {})
+    values = (a.get("mass"), a.get("saturation"), boxes.get("rbf1"), boxes.get("rbf2"),
+              a.get("sensing"), a.get("hold"))
+    return {k: (v["measure"] if v is not None else "") for k, v in zip(ASSUMPTION_COLUMNS, values)}
 
 
 def wilson_interval(successes, trials, z=1.959964):
@@ -248,6 +262,7 @@ class Campaign:
         keys += [f"steady_max_abs_error_{a}_m" for a in self.base.axis_names()]
         keys += ["max_bound_ratio", "steady_max_bound_ratio", "commanded_impulse_n_s",
                  "delivered_impulse_n_s", "sim_time_s", "wall_time_s"]
+        keys += ["assumptions_broken", *ASSUMPTION_COLUMNS]
         keys += [f"drawn:{k}" for k in sorted(self.config.dispersions)] + ["message"]
         return keys
 
@@ -413,8 +428,19 @@ def summarize(campaign):
                 "runs": int(errors.size)},
             "mean_wall_time_s": (float(np.mean([float(r["wall_time_s"]) for r in mine if r["status"] != INVALID]))
                                  if simulated else None),
+            # How many runs broke each of the guarantee's assumptions (assumptions.py).
+            "assumptions_broken": _count_words(r.get("assumptions_broken", "") for r in mine
+                                               if r["status"] != INVALID),
         }
     return summary
+
+
+def _count_words(texts):
+    counts = {}
+    for text in texts:
+        for word in text.split():
+            counts[word] = counts.get(word, 0) + 1
+    return dict(sorted(counts.items()))
 
 
 def format_summary(summary):
@@ -434,6 +460,10 @@ def format_summary(summary):
                      f"{c['invalid']:>7} {rate(c['breach_rate'], c['breach_rate_95ci']):>22} "
                      f"{rate(c['breach_or_stall_rate'], c['breach_or_stall_rate_95ci']):>24} "
                      f"{err:>34} {e['runs'] if e else 0:>4}")
+    for name, c in summary["controllers"].items():
+        if c.get("assumptions_broken"):
+            lines.append(f"{name}: assumptions broken (runs): "
+                         + ", ".join(f"{k} {v}" for k, v in c["assumptions_broken"].items()))
     missing = {n: summary["runs"] - c["runs"] for n, c in summary["controllers"].items() if not c["complete"]}
     if missing:
         lines.append("INCOMPLETE: runs missing: " + ", ".join(f"{n} {k}" for n, k in missing.items())

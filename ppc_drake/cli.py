@@ -76,7 +76,7 @@ def _table(runs, axis_names):
     columns = [("controller", "", 10), ("status", "", 8), ("flown", "of (s)", 13),
                (f"steady max|e| {'/'.join(axis_names)}", "(m)", 22), ("max|e|/e_h", "whole run", 10),
                ("max|e|/e_h", "steady", 10), ("commanded", "impulse (N s)", 13),
-               ("delivered", "impulse (N s)", 13), ("wall", "(s)", 7)]
+               ("delivered", "impulse (N s)", 13), ("wall", "(s)", 7), ("assumptions", "broken", 12)]
     lines = [" ".join(f"{head:>{width}}" if i else f"{head:<{width}}" for i, (head, _, width) in enumerate(columns)),
              " ".join(f"{unit:>{width}}" for _, unit, width in columns)]
     for name, m in runs.items():
@@ -88,7 +88,7 @@ def _table(runs, axis_names):
         cells = [name, m["status"], f"{m['completed_s']:g}/{m['duration_s']:g}", steady,
                  f"{m['max_bound_ratio']:.3f}", f"{ratio:.3f}" if ratio is not None else "-",
                  f"{m['commanded_impulse_n_s']:.1f}", f"{m['delivered_impulse_n_s']:.1f}",
-                 f"{m['wall_time_s']:.2f}"]
+                 f"{m['wall_time_s']:.2f}", " ".join(m["assumptions_broken"]) or "none"]
         lines.append(" ".join(f"{c:>{w}}" if i else f"{c:<{w}}" for i, (c, (_, _, w)) in enumerate(zip(cells, columns))))
     return "\n".join(lines)
 
@@ -135,14 +135,12 @@ def cmd_simulate(args):
     print(f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
           f"t >= {scenario.steady_from():g} s")
     print(_table(runs, scenario.axis_names()))
+    from ppc_drake.assumptions import describe
+
     for name, m in runs.items():
         print(_status_line(name, m))
-        if m.get("saturated_fraction"):
-            first = m["first_saturation"]
-            print(f"{name}: warning: the force command exceeded the actuators in "
-                  f"{100 * m['saturated_fraction']:.1f} % of the samples, first at t={first['t_s']:.1f} s "
-                  f"(|e|/e_h = {first['bound_ratio']:.3f}); the corridor guarantee assumes the "
-                  "commanded force is delivered")
+        for assumption in m["assumptions_broken"]:
+            print(f"{name}: assumption broken: {assumption}: {describe(assumption, m['assumptions'])}")
         if "propellant_kg" in m:
             print(f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s of the "
                   f"{m['commanded_impulse_n_s']:.2f} N s commanded, propellant "

@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ppc_drake.assumptions import assess, broken
+
 
 def source_hash():
     """SHA-256 (first 16 hex digits) of the package's own sources and data files: what changes
@@ -40,24 +42,6 @@ def force_limits_n(scenario):
     if scenario.servo_fans is not None:
         return np.full((len(scenario.axis_names()), 2), scenario.servo_fans.thrust_limit_n)
     return None
-
-
-def saturation(force, limits, t, ratio):
-    """How often the command exceeded what the actuators deliver, and the first time it did.
-
-    The corridor guarantee assumes the commanded force is applied; while it is clipped the error
-    can grow past e_h. ratio is max_j |e_j| / e_h at each sample, reported at that first time.
-    """
-    if limits is None:
-        return {}
-    # The force logged at t_k was commanded at t_{k-1} (see run_metrics): pair it with that time.
-    force, t, ratio = force[1:], t[:-1], ratio[:-1]
-    over = (force < -limits[:, 0]) | (force > limits[:, 1])
-    any_over = over.any(axis=1)
-    first = int(np.argmax(any_over)) if any_over.any() else None
-    return {"saturated_fraction": float(any_over.mean()),
-            "first_saturation": None if first is None else {
-                "t_s": float(t[first]), "bound_ratio": float(ratio[first])}}
 
 
 def steady_window(scenario, completed_s):
@@ -115,8 +99,9 @@ def run_metrics(result, scenario):
         "stopped_early": bool(result.stopped_early),
         # With thrusters: the propellant used (kg).
         **{k: v for k, v in result.extras.items() if k != "delivered_impulse_n_s"},
-        # With force limits: how often the command was clipped.
-        **saturation(force, force_limits_n(scenario), t, ratios),
+        # Which of the guarantee's assumptions the run broke, by how much, first when.
+        "assumptions": (checked := assess(s, scenario, result.controller, force_limits_n(scenario))),
+        "assumptions_broken": broken(checked),
         # The PPC family's network input boxes, as given or placed by the rule: what it rests on.
         **({"rbf_boxes": {k: getattr(ppc, k) for k in ("rbf1_low", "rbf1_high", "rbf2_low", "rbf2_high")},
             "rbf_width": ppc.rbf_width, "adaptive_drive": ppc.adaptive_drive}

@@ -60,12 +60,16 @@ def transformation_gain(reach):
 
 
 def _span(values, margin):
-    """[min - margin, max + margin] of values; a zero span is opened to +-(1e-6 + 1 % of |value|)."""
+    """[min - margin, max + margin] of values, widened by 1e-9 of the span; a zero span is opened
+    to +-(1e-6 + 1 % of |value|) first."""
     low, high = float(np.min(values)) - margin, float(np.max(values)) + margin
     if high - low <= 0.0:
         pad = 1e-6 + 0.01 * abs(low)
         low, high = low - pad, high + pad
-    return low, high
+    # The run's samples lie on the same grid, but a time computed another way lands a rounding
+    # error beyond an extreme: 1e-9 of the span keeps them inside.
+    pad = 1e-9 * (high - low)
+    return low - pad, high + pad
 
 
 def _balance(drive, sigma, cubic):

@@ -113,6 +113,13 @@ def adaptive_drive(report):
     return _table(("run", "held drives (default)", "continuous drives"), rows)
 
 
+def assumptions(report):
+    """The report's per-run assumptions table."""
+    rows = report["assumptions"]
+    header = tuple(rows[0]) if rows else ("run",)
+    return _table(header, [tuple(r[h] for h in header) for r in rows])
+
+
 def bench(data):
     """The bench table, from bench.json."""
     rows = [(name, f"{r['wall_s']:.2f}", f"{r['rtf']:,.0f}", f"{r.get('steps', ''):,}" if r.get("steps") else "",
@@ -149,7 +156,8 @@ def towing(summary):
 
 RENDERERS = {"headline": ("report.json", headline), "claims": ("report.json", claims),
              "beyond": ("report.json", beyond), "rbf-design": ("report.json", rbf_design),
-             "adaptive-drive": ("report.json", adaptive_drive), "bench": ("bench.json", bench),
+             "adaptive-drive": ("report.json", adaptive_drive), "assumptions": ("report.json", assumptions),
+             "bench": ("bench.json", bench),
              "towing": ("towing/summary.json", towing)}
 
 

@@ -17,8 +17,8 @@ from ppc_drake.metrics import run_metrics, versions
 from ppc_drake.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.run_status import OK
 from ppc_drake.verdicts import (ablation_verdict, about_verdict, accuracy_verdict, corridor_verdict,
-                                outcome, same_as_full_law_verdict, single_run_corridor_verdict,
-                                transient_verdict)
+                                outcome, outside_assumptions, same_as_full_law_verdict,
+                                single_run_corridor_verdict, transient_verdict)
 from ppc_drake.scenario import dump_scenario, load_scenario
 from ppc_drake.simulation import CONTROLLERS, simulate
 
@@ -55,6 +55,23 @@ def _markdown_table(header, rows):
 # The table preset re-tunes the law and feeds the commanded force to the Kalman filter; without
 # that filter input the best tuning held 13-18 mm (README): every table verdict rests on both.
 TABLE_RESTS_ON = "; rests on our table tuning (K11 0.5, eps 1e-5 / 1e-6) and the force-fed Kalman filter"
+
+
+ASSUMPTION_HEADER = ("run", "mass (m phi_low_2 <= 1)", "saturation (fraction)", "rbf1 outside",
+                     "rbf2 outside", "sensing (share of e_h)", "hold (max lam T < 1)")
+
+
+def _assumption_row(label, metrics):
+    """One run's assumptions as table cells: "held", the broken measure, or "-"."""
+    a = metrics["assumptions"]
+    boxes = a.get("rbf_boxes", {})
+
+    def cell(entry, digits=3):
+        if entry is None:
+            return "-"
+        return "held" if entry["held"] else f"**{entry['measure']:.{digits}g}**"
+    return (label, cell(a.get("mass")), cell(a.get("saturation")), cell(boxes.get("rbf1")),
+            cell(boxes.get("rbf2")), cell(a.get("sensing")), cell(a.get("hold")))
 
 
 def _worst_mm(metrics):
@@ -180,15 +197,16 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         "PPC-RBFNN always within e_h (paper 5, Fig. 9)",
         f"paper-orbit campaign, {campaign_runs} runs (mass 200–300 kg, disturbance 0.05–0.2 N)",
         ci("ppc"),
-        corridor_verdict(c["ppc"], campaign_runs) + " with our tuning"))
+        corridor_verdict(c["ppc"], campaign_runs) + " with our tuning" + outside_assumptions(campaigns=[c["ppc"]])))
     lit = literal_m["ppc"]
     rows.append((
         "... with the paper's printed gains",
         "paper-orbit-literal",
         (f"breach at t = {lit['breach']['t_s']:.2f} s on {lit['breach']['axis']}" if lit["breached"]
          else outcome(lit)) + " (its time depends on the RBF design: see below)",
-        single_run_corridor_verdict(lit)))
-    accuracy = accuracy_verdict(ppc, pid, p50("ppc"), p50("pid")) + " with our tuning"
+        single_run_corridor_verdict(lit) + outside_assumptions([lit])))
+    accuracy = (accuracy_verdict(ppc, pid, p50("ppc"), p50("pid")) + " with our tuning"
+                + outside_assumptions([ppc, pid], [c["ppc"], c["pid"]]))
     rows.append((
         "PPC more accurate than PID (Fig. 9)",
         "paper-orbit, seed 0, and the campaign",
@@ -203,7 +221,8 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         f"literal gains: {outcome(only)} (full PPC: {outcome(literal_m['ppc'])}); "
         f"tuned: {ci('ppc-only')}, "
         f"median {1000 * p50('ppc-only'):.1f} mm vs full PPC {1000 * p50('ppc'):.1f} mm",
-        ablation_verdict(only, literal_m["ppc"], c["ppc-only"], c["ppc"])))
+        ablation_verdict(only, literal_m["ppc"], c["ppc-only"], c["ppc"])
+        + outside_assumptions([only, literal_m["ppc"]], [c["ppc-only"], c["ppc"]])))
     rb = literal_m["rbfnn-only"]
     rb_literal = (f"breach at {rb['breach']['t_s']:.1f} s, then max |e|/e_h = {rb['max_bound_ratio']:.0f}"
                   if rb["breached"] else outcome(rb))
@@ -212,7 +231,8 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         "paper-orbit-literal; campaign (tuned gains)",
         f"literal gains: {rb_literal}; tuned: {ci('rbfnn-only')}, "
         f"median {1000 * p50('rbfnn-only'):.1f} mm",
-        ablation_verdict(rb, literal_m["ppc"], c["rbfnn-only"], c["ppc"])))
+        ablation_verdict(rb, literal_m["ppc"], c["rbfnn-only"], c["ppc"])
+        + outside_assumptions([rb, literal_m["ppc"]], [c["rbfnn-only"], c["ppc"]])))
 
     # Paper section 6, the air-bearing table.
     table, table_results, table_m = _runs("air-bearing", CONTROLLERS, log)
@@ -222,22 +242,24 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     tp = table_m["ppc"]
     rows.append(("Air-bearing: within e_h throughout (paper 6, Fig. 12)", "air-bearing, seed 0",
                  f"{outcome(tp)}; max |e|/e_h = {tp['max_bound_ratio']:.3f}",
-                 single_run_corridor_verdict(tp) + TABLE_RESTS_ON))
+                 single_run_corridor_verdict(tp) + TABLE_RESTS_ON + outside_assumptions([tp])))
     early, later = _window_max(table_results["ppc"], 0, 200), _window_max(table_results["ppc"], 200, 2001)
     pid_early = _window_max(table_results["pid"], 0, 200)
     transient = transient_verdict(tp, table_m["pid"], early, later, pid_early)
     rows.append(("Air-bearing: large error before 200 s while the network learns",
                  "air-bearing, seed 0",
                  f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
-                 f"{1000 * pid_early:.0f} mm before 200 s", transient + TABLE_RESTS_ON))
+                 f"{1000 * pid_early:.0f} mm before 200 s",
+                 transient + TABLE_RESTS_ON + outside_assumptions([tp, table_m["pid"]])))
     rows.append(("Air-bearing: about 5 mm on both axes after 1000 s (Fig. 12)",
                  f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
                  f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "
                  f"(PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm)",
-                 about_verdict(tp, 0.005) + TABLE_RESTS_ON))
+                 about_verdict(tp, 0.005) + TABLE_RESTS_ON + outside_assumptions([tp])))
 
     worst = {k: _worst_mm(table_m[k]) for k in ("ppc", "ppc-only", "rbfnn-only")}
-    ablations = same_as_full_law_verdict({k: table_m[k] for k in worst}) + TABLE_RESTS_ON
+    ablations = (same_as_full_law_verdict({k: table_m[k] for k in worst}) + TABLE_RESTS_ON
+                 + outside_assumptions([table_m[k] for k in worst]))
     rows.append(("Air-bearing: the ablations (paper 5's claim, on the table)", "air-bearing, seed 0",
                  "steady max |e|: " + ", ".join(f"{k} {1000 * v:.2f} mm" for k, v in worst.items())
                  + "; " + ", ".join(f"{k} {outcome(table_m[k])}" for k in worst), ablations))
@@ -252,7 +274,7 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
                      f"{outcome(m)}; "
                      + (f"steady max |e| {_mm(steady)} mm; " if steady else "")
                      + f"{m['propellant_kg'] * 1000:.0f} g of propellant in {m['completed_s']:.0f} s",
-                     "not a claim of the paper"))
+                     "not a claim of the paper" + outside_assumptions([m])))
 
     # Beyond the paper (docs/ppc-ff.md): ppc-ff and PID, each tuned by the same search.
     tuned_files = [TUNED / "paper-orbit-ppc-ff.yaml", TUNED / "paper-orbit-pid.yaml"]
@@ -279,6 +301,10 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
          f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
          "met" if pid_t50 >= 3 * ff_p50 else "**missed**"),
     ]
+    assumption_rows = [_assumption_row(f"{name} / {controller}", m)
+                       for name, runs in (("paper-orbit", orbit_m), ("paper-orbit-literal", literal_m),
+                                          ("air-bearing", table_m), ("orbit-pwm", pwm_m))
+                       for controller, m in runs.items()]
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", workers, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
@@ -308,6 +334,14 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
         "```",
         format_summary(tuned_summary),
         "```",
+        "",
+        "## The guarantee's assumptions, run by run",
+        "",
+        "Which of the corridor guarantee's assumptions each single run of this report broke, by how "
+        "much (the rules: project README, \"The guarantee's assumptions\"). \"held\" or the measure "
+        "against its limit; \"-\" where the assumption does not apply to the controller.",
+        "",
+        *_markdown_table(ASSUMPTION_HEADER, assumption_rows),
         "",
         "## RBF design: does the choice of centres decide the ablation verdicts?",
         "",
@@ -350,7 +384,8 @@ def build_report(out_dir, campaign_runs=100, workers=None, log=print):
     (out / "report.json").write_text(json.dumps(
         {"provenance": provenance(), "versions": versions(),
          "headline": _headline(summary, tuned_summary, literal_m, table_m),
-         "rbf_design": rbf_json(rbf), "adaptive_drive": {d: list(r.values()) for d, r in drives.items()},
+         "rbf_design": rbf_json(rbf),
+         "assumptions": [dict(zip(ASSUMPTION_HEADER, r)) for r in assumption_rows], "adaptive_drive": {d: list(r.values()) for d, r in drives.items()},
          "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
          "beyond_the_paper": [dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond],
          "campaign": summary, "campaign_tuned": tuned_summary}, indent=2) + "\n")

@@ -144,7 +144,8 @@ def run_towing_task(task):
            "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
            "propellant_kg": result.extras.get("propellant_kg"),
            "sim_time_s": result.sim_time_s, "wall_time_s": result.wall_time_s,
-           "message": result.status_message if m["status"] in INCOMPLETE else ""}
+           "message": result.status_message if m["status"] in INCOMPLETE else "",
+           "assumptions_broken": " ".join(m["assumptions_broken"])}
     np.savez_compressed(task.series_path, position_m=result.series["state"][:, :3],
                         reference_m=result.series["reference"][:, :3], bound_m=bound, **c)
     return row

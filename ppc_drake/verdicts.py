@@ -126,3 +126,19 @@ def same_as_full_law_verdict(named_metrics, full="ppc", tolerance=0.05):
             max(worst.values()) <= (1 + tolerance) * worst[full]:
         return "**not supported**: the ablations do as well as the full law"
     return "**reproduced**: an ablation fails or is worse by more than " + f"{100 * tolerance:.0f} %"
+
+
+def outside_assumptions(runs=(), campaigns=()):
+    """"; tested outside the law's assumptions: hold (1 run), ..." for the runs (metrics.json
+    entries) and campaign summary entries behind a verdict, or "" when all held them."""
+    counts = {}
+    for m in runs:
+        for name in m.get("assumptions_broken", []):
+            counts[name] = counts.get(name, 0) + 1
+    for entry in campaigns:
+        for name, k in entry.get("assumptions_broken", {}).items():
+            counts[name] = counts.get(name, 0) + k
+    if not counts:
+        return ""
+    return "; tested outside the law's assumptions: " + ", ".join(
+        f"{name} ({k} run{'s' if k > 1 else ''})" for name, k in sorted(counts.items()))

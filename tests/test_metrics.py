@@ -195,12 +195,12 @@ def test_saturation_counts_clipped_commands_and_reports_the_first():
     """Limits [-1, +2] N (the -axis side first) on one axis. Logged rows are the commands held
     before each t_k, so rows 1..4 are the commands of t_0..t_3: 1.5 (fits +2 only), -1.5 (over
     the -1 limit), 3 (over), -0.5 -> the commands at t_1 and t_2 clipped, the first at t_1."""
-    from ppc_drake.metrics import saturation
+    from ppc_drake.assumptions import saturation
 
     force = np.array([[1.5], [1.5], [-1.5], [3.0], [-0.5]])
     limits = np.array([[1.0, 2.0]])
     t = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
-    ratio = np.array([0.1, 0.2, 0.3, 0.4, 0.5])
-    assert saturation(force, limits, t, ratio) == {
-        "saturated_fraction": 0.5, "first_saturation": {"t_s": 0.1, "bound_ratio": 0.2}}
-    assert saturation(force, None, t, ratio) == {}
+    assert saturation(force, limits, t) == {
+        "held": False, "measure": 0.5, "limit": 0.0, "first_t_s": 0.1, "unit": "fraction of samples"}
+    assert saturation(force, None, t) is None
+    assert saturation(np.array([[0.5], [1.5], [-0.9]]), limits, t[:3])["held"] is True

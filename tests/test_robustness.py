@@ -57,8 +57,9 @@ def _yaml(value):
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.dictionaries(st.sampled_from(FIELDS), NUMBERS, max_size=3))
 def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, changes):
-    """Either exit 0 with finite, complete results, or exit 2 with one line and nothing written;
-    never a traceback. Runs are capped at 3 s so that the property stays fast."""
+    """Exit 0 with finite, complete results, exit 3 with results marked stalled or failed, or
+    exit 2 with one line and nothing written; never a traceback. Runs are capped at 3 s so that
+    the property stays fast."""
     out = tmp_path_factory.mktemp("h") / "out"
     sets = [f"{k}={_yaml(v)}" for k, v in changes.items()]
     if "duration_s" in changes and np.isfinite(changes["duration_s"]) and changes["duration_s"] > 3:
@@ -70,7 +71,7 @@ def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, 
         argv += ["--duration", "3"]
     code = main(argv)
     err = capsys.readouterr().err
-    assert code in (0, 2)
+    assert code in (0, 2, 3)
     if code == 2:
         assert len(err.strip().splitlines()) == 1 and not out.exists(), err
     else:
@@ -85,6 +86,7 @@ def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, 
         # A run that ended early says why; a complete one is ok or breached.
         assert run["status"] in (("breached", "stalled", "failed") if run["stopped_early"]
                                  else ("ok", "breached"))
+        assert (code == 3) == (run["status"] in ("stalled", "failed"))
 
 
 def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):

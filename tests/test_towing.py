@@ -644,9 +644,8 @@ VALIDATION = [
     ("towing", ["site=null"], "truss_spread"),  # the study needs the site
     ("towing", ["site.boxes=[]"], "site.boxes"),
     ("towing", ["path=null", "reference.offset_m=[-12, -45, 4]", "reference.amplitude_m=[0, 0, 0]"], "site"),
-    ("towing", ["ppc.phi_low_2=1e-3"], "ppc.phi_low_2"),  # 1000 kg < the 1200 kg of the spread
-    ("towing", ["truss_spread=null", "truss.attached=[{at_fraction: 1.0, mass_kg: 1000.0}]"],
-     "ppc.phi_low_2"),  # 300 + 300 + 1000 kg
+    # (A mass above 1/phi_low_2 is not refused: it breaks the guarantee's premise, which the
+    # run's assumptions report; tests/test_assumptions.py.)
 ]
 
 
