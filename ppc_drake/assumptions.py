@@ -19,11 +19,10 @@ it too, so that tables compare like with like.
 
 import numpy as np
 
-from ppc_drake.ppc_law import PpcRbfnnLaw
+from ppc_drake.ppc_law import VARIANTS as PPC_FAMILY, PpcRbfnnLaw
 from ppc_drake.prescribed_performance import prescribed_bound_rate
 
 NAMES = ("mass", "saturation", "rbf_boxes", "sensing", "hold")
-PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff")
 HOLD_SAMPLES = 400  # samples of the run at which the hold's rates are evaluated (evenly spread)
 
 

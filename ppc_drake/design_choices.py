@@ -16,6 +16,7 @@ import tempfile
 from pathlib import Path
 
 from ppc_drake.campaign import RunTask, map_tasks
+from ppc_drake.markdown import table_lines
 from ppc_drake.run_status import status_counts
 from ppc_drake.scenario import dump_scenario, load_scenario
 from ppc_drake.verdicts import ablation_verdict, outcome
@@ -146,9 +147,7 @@ def drive_table(rows):
 def row_outcome(row):
     """How a study row ended, in words, with the breach axis or how close to the bound it was."""
     words = outcome(_literal_metrics(row))
-    if row["breach_axis"]:
-        words += f" on {row['breach_axis']}"
-    elif "|e|/e_h" in row["message"]:
+    if "|e|/e_h" in row["message"]:
         words += " (" + row["message"][row["message"].rindex("|e|/e_h"):].rstrip(")") + ")"
     if row["steady_max_abs_error_m"]:
         words += f", steady max |e| {1000 * float(row['steady_max_abs_error_m']):.1f} mm"
@@ -160,16 +159,16 @@ def rbf_markdown(table):
     header = ("boxes reach", "width", "l1 / l2", "literal: PPC", "literal: PPC only",
               "literal: RBFNN only", "tuned (3 seeds): worst steady max |e|, PPC / PPC only / RBFNN only",
               "PPC-only verdict", "RBFNN-only verdict")
-    lines = ["| " + " | ".join(h.replace("|", "\\|") for h in header) + " |", "|" + "---|" * len(header)]
+    rows = []
     for d in table:
         lit = d["literal"]
         worst = " / ".join(f"{1000 * v:.1f}" if v is not None else "none" for v in d["tuned_worst_steady_m"].values())
         tuned_failed = sum(c["breached"] + c["stalled"] + c["failed"] for c in d["tuned_counts"].values())
-        cells = [f"{d['reach']:g} e_h", f"{d['width']:g}", f"{d['l1']} / {d['l2']}",
-                 *(outcome(lit[c]) for c in ABLATION_FAMILY),
-                 f"{worst} mm" + (f" ({tuned_failed} runs failed)" if tuned_failed else ""),
-                 d["ppc_only_verdict"], d["rbfnn_only_verdict"]]
-        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+        rows.append([f"{d['reach']:g} e_h", f"{d['width']:g}", f"{d['l1']} / {d['l2']}",
+                     *(outcome(lit[c]) for c in ABLATION_FAMILY),
+                     f"{worst} mm" + (f" ({tuned_failed} runs failed)" if tuned_failed else ""),
+                     d["ppc_only_verdict"], d["rbfnn_only_verdict"]])
+    lines = table_lines(header, rows)
     lines.append("")
     for key, name in (("ppc_only_verdict", "PPC only"), ("rbfnn_only_verdict", "RBFNN only")):
         words = {}
@@ -187,12 +186,11 @@ def rbf_markdown(table):
 
 def drive_markdown(drives):
     """Held against continuous drives, one row per run of the comparison."""
-    lines = ["| run | held drives (default) | continuous drives |", "|---|---|---|"]
-    for key in drives["held"]:
-        scenario, controller = key
-        cells = [f"{scenario} / {controller}", row_outcome(drives["held"][key]),
-                 row_outcome(drives["continuous"][key]) if key in drives["continuous"] else "not run"]
-        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    rows = [[f"{scenario} / {controller}", row_outcome(drives["held"][(scenario, controller)]),
+             row_outcome(drives["continuous"][(scenario, controller)])
+             if (scenario, controller) in drives["continuous"] else "not run"]
+            for scenario, controller in drives["held"]]
+    lines = table_lines(("run", "held drives (default)", "continuous drives"), rows)
     return "\n".join(lines)
 
 

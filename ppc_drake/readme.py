@@ -17,6 +17,7 @@ import re
 from pathlib import Path
 
 from ppc_drake.design_choices import row_outcome
+from ppc_drake.markdown import table
 from ppc_drake.verdicts import outcome
 
 BLOCK = re.compile(r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end generated: (?P=name) -->)",
@@ -25,17 +26,6 @@ BLOCK = re.compile(r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)
 
 def _mm(value):
     return f"{1000 * value:.1f}" if value is not None else "none"
-
-
-def _table(header, rows):
-    return "\n".join(["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
-                     + ["| " + " | ".join(str(x).replace("|", "\\|") for x in row) + " |" for row in rows])
-
-
-def _breach_words(run):
-    if run["status"] == "breached":
-        return f"breach at {run['breach']['t_s']:.2f} s on {run['breach']['axis']}"
-    return outcome({**run, "steady_max_abs_error_m": None})
 
 
 def headline(report):
@@ -53,9 +43,9 @@ def headline(report):
         f"- Its median steady max|e| is {_mm(ppc['median_steady_max_abs_error_m'])} mm against PID's "
         f"{_mm(pid['median_steady_max_abs_error_m'])} mm "
         f"({pid['median_steady_max_abs_error_m'] / ppc['median_steady_max_abs_error_m']:.1f}x).",
-        f"- The paper's printed gains: {_breach_words(lit['ppc'])}.",
-        f"- Ablations with the paper's gains: PPC only {_breach_words(lit['ppc-only'])}, RBFNN only "
-        f"{_breach_words(lit['rbfnn-only'])}, the full law {_breach_words(lit['ppc'])}. With ours, "
+        f"- The paper's printed gains: {outcome(lit['ppc'], digits=2)}.",
+        f"- Ablations with the paper's gains: PPC only {outcome(lit['ppc-only'], digits=2)}, RBFNN only "
+        f"{outcome(lit['rbfnn-only'], digits=2)}, the full law {outcome(lit['ppc'], digits=2)}. With ours, "
         "campaign medians: "
         f"PPC only {_mm(c['ppc-only']['median_steady_max_abs_error_m'])} mm, RBFNN only "
         f"{_mm(c['rbfnn-only']['median_steady_max_abs_error_m'])} mm, full law "
@@ -73,13 +63,13 @@ def headline(report):
 
 def claims(report):
     """The report's claims table, as the report has it."""
-    return _table(("claim", "tested by", "measured", "verdict"),
+    return table(("claim", "tested by", "measured", "verdict"),
                   [(r["claim"], r["tested_by"], r["measured"], r["verdict"]) for r in report["claims"]])
 
 
 def beyond(report):
     """The report's beyond-the-paper targets."""
-    return _table(("target", "tested by", "measured", "result"),
+    return table(("target", "tested by", "measured", "result"),
                   [(r["target"], r["tested_by"], r["measured"], r["result"]) for r in report["beyond_the_paper"]])
 
 
@@ -110,14 +100,14 @@ def adaptive_drive(report):
     continuous = {(r["scenario"], r["controller"]): r for r in drives["continuous"]}
     rows = [(f"{r['scenario']} / {r['controller']}", row_outcome(r),
              row_outcome(continuous[(r["scenario"], r["controller"])])) for r in drives["held"]]
-    return _table(("run", "held drives (default)", "continuous drives"), rows)
+    return table(("run", "held drives (default)", "continuous drives"), rows)
 
 
 def assumptions(report):
     """The report's per-run assumptions table."""
     rows = report["assumptions"]
     header = tuple(rows[0]) if rows else ("run",)
-    return _table(header, [tuple(r[h] for h in header) for r in rows])
+    return table(header, [tuple(r[h] for h in header) for r in rows])
 
 
 def bench(data):
@@ -140,7 +130,7 @@ def bench(data):
               f"after one {mem['one_run']['duration_s']:g} s run; {mem['campaign']['after_first_mib']:.0f} → "
               f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
               "Diagram.\n\nTargets:\n\n")
-    return head + _table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows) + ratios + targets
+    return head + table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows) + ratios + targets
 
 
 def towing(summary):
@@ -150,8 +140,8 @@ def towing(summary):
         clearance = f"{s['min_clearance_m']:.3f} m" if s["min_clearance_m"] is not None else "none flew to the end"
         steady = _mm(s["median_steady_max_abs_error_m"]) + " mm" if s["median_steady_max_abs_error_m"] else "none"
         rows.append((name, s["trusses"], s["ok"], s["breached"], s["stalled"], s["failed"], clearance, steady))
-    return _table(("controller", "trusses", "ok", "breached", "stalled", "failed",
-                   "worst clearance (runs that flew to the end)", "median steady max\\|e\\|"), rows)
+    return table(("controller", "trusses", "ok", "breached", "stalled", "failed",
+                   "worst clearance (runs that flew to the end)", "median steady max|e|"), rows)
 
 
 RENDERERS = {"headline": ("report.json", headline), "claims": ("report.json", claims),

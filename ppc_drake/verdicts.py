@@ -9,13 +9,14 @@ import math
 from ppc_drake.run_status import BREACHED, NOT_KEPT, OK
 
 
-def outcome(metrics):
-    """How one run ended, in words: "no breach", "breach at 231.2 s", "stalled at 267.3 s"."""
+def outcome(metrics, digits=1):
+    """How one run ended, in words: "no breach", "breach at 231.2 s on x", "stalled at 267.3 s"."""
     if metrics["status"] == OK:
         return "no breach"
     if metrics["status"] == BREACHED:
-        return f"breach at {metrics['breach']['t_s']:.1f} s"
-    return f"{metrics['status']} at {metrics['completed_s']:.1f} s"
+        axis = metrics["breach"].get("axis")
+        return f"breach at {metrics['breach']['t_s']:.{digits}f} s" + (f" on {axis}" if axis else "")
+    return f"{metrics['status']} at {metrics['completed_s']:.{digits}f} s"
 
 
 def not_flown(*named_metrics):

@@ -67,7 +67,8 @@ def test_ablation_verdict_counts_stalls_as_failures(ablation, full, ablation_tun
 
 def test_outcome_words():
     assert outcome(_run("ok")) == "no breach"
-    assert outcome(_run("breached", t=231.15)) == "breach at 231.2 s"
+    assert outcome(_run("breached", t=231.15)) == "breach at 231.2 s on x"
+    assert outcome(_run("breached", t=231.151), digits=2) == "breach at 231.15 s on x"
     assert outcome(_run("stalled", t=267.34)) == "stalled at 267.3 s"
 
 
