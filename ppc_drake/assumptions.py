@@ -134,11 +134,13 @@ def hold(series, scenario, controller, ppc):
     return _entry(not broken.any(), ratio[finite].max(), 1.0, _first(t, broken), "lam T")
 
 
-def assess(series, scenario, controller, force_limits):
+def assess(series, scenario, controller, force_limits, ppc=None):
     """{name: {held, measure, limit, first_t_s, unit}} for the assumptions that apply to the
-    controller flown (rbf_boxes holds one entry per network)."""
+    controller flown (rbf_boxes holds one entry per network). ppc: the gains with their boxes
+    resolved, if the caller has them (Scenario.resolved_ppc samples the whole plan)."""
     out = {}
-    ppc = scenario.resolved_ppc() if controller in PPC_FAMILY else None
+    if controller in PPC_FAMILY and ppc is None:
+        ppc = scenario.resolved_ppc()
     if controller in PPC_FAMILY:
         out["mass"] = mass(scenario)
     limited = saturation(series["force"], force_limits, series["t"])

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ppc_drake.assumptions import assess, broken
+from ppc_drake.assumptions import PPC_FAMILY, assess, broken
+from ppc_drake.scenario import RBF_BOX_FIELDS
 
 
 def source_hash():
@@ -73,6 +74,9 @@ def run_metrics(result, scenario):
     # The force logged at t_k is the one held over (t_{k-1}, t_k]: loggers publish before the
     # controller's update at the same instant.
     commanded = float((np.abs(force[1:]) * np.diff(t)[:, None]).sum())
+    # The boxes are placed once here (sampling the plan) for both the assumptions and the record.
+    ppc = scenario.resolved_ppc() if result.controller in PPC_FAMILY else None
+    checked = assess(s, scenario, result.controller, force_limits_n(scenario), ppc)
     return {
         "status": result.status,
         "completed_s": float(result.sim_time_s),
@@ -100,12 +104,11 @@ def run_metrics(result, scenario):
         # With thrusters: the propellant used (kg).
         **{k: v for k, v in result.extras.items() if k != "delivered_impulse_n_s"},
         # Which of the guarantee's assumptions the run broke, by how much, first when.
-        "assumptions": (checked := assess(s, scenario, result.controller, force_limits_n(scenario))),
+        "assumptions": checked,
         "assumptions_broken": broken(checked),
         # The PPC family's network input boxes, as given or placed by the rule: what it rests on.
-        **({"rbf_boxes": {k: getattr(ppc, k) for k in ("rbf1_low", "rbf1_high", "rbf2_low", "rbf2_high")},
-            "rbf_width": ppc.rbf_width, "adaptive_drive": ppc.adaptive_drive}
-           if "theta_hat" in s and (ppc := scenario.resolved_ppc()) else {}),
+        **({"rbf_boxes": {k: getattr(ppc, k) for k in RBF_BOX_FIELDS},
+            "rbf_width": ppc.rbf_width, "adaptive_drive": ppc.adaptive_drive} if ppc else {}),
     }
 
 
