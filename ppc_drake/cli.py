@@ -1,18 +1,25 @@
 """The `ppc-drake` command line: simulate, animate, diagram, campaign, tune, report and bench."""
 
 import argparse
-import json
 import math
 import os
+import shutil
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
-from ppc_drake.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
+from ppc_drake.models.ppc_law import VARIANTS
+from ppc_drake.output.files import write_atomic, write_json, write_text
 from ppc_drake.scenario import (ScenarioError, apply_assignments, dump_scenario, load_scenario,
                                 preset_names)
+from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
+from ppc_drake.studies.executors import EXECUTORS, Executor
+from ppc_drake.studies.towing import TOWING_CONTROLLERS
+from ppc_drake.studies.tune import TUNABLE_CONTROLLERS
+
+# The controllers by name, as simulation/closed_loop.py defines them.
+CONTROLLERS = (*VARIANTS, "pid")
 
 EXIT_BAD_INPUT = 2
 EXIT_INCOMPLETE = 3  # simulate: a run stalled or failed (its results are written and marked)
@@ -47,18 +54,9 @@ def _check_writable(out_dir):
         raise BadInput(f"--out {out_dir}: {probe} is not writable")
 
 
-def _write_atomic(path, write):
-    """Write through a temporary file in the same folder, then rename: never a half-written file."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
-    os.close(fd)
-    os.chmod(tmp, 0o644)  # mkstemp's 0600 is for secrets; results are for sharing
-    try:
-        write(tmp)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+def _executor(args):
+    """The --executor, --workers and --scheduler options as one Executor."""
+    return Executor(args.executor, args.workers, args.scheduler)
 
 
 def _progress(controller):
@@ -95,8 +93,6 @@ def _table(runs, axis_names):
 
 def _controllers(choice, default):
     """The controllers --controller names: one, both (ppc, pid), all, or None for `default`."""
-    from ppc_drake.simulation import CONTROLLERS
-
     return {None: default, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(choice, [choice])
 
 
@@ -105,9 +101,10 @@ def cmd_simulate(args):
     scenario = _scenario_from_args(args)
     out = Path(args.out or f"results/{scenario.name}")
     _check_writable(out)
-    from ppc_drake.metrics import run_metrics, versions  # heavy imports after validation
-    from ppc_drake.plots import plot_planar_path, plot_tracking_error
-    from ppc_drake.simulation import simulate
+    from ppc_drake.output.plots import plot_planar_path, plot_tracking_error  # heavy: after validation
+    from ppc_drake.output.provenance import versions
+    from ppc_drake.simulation.metrics import run_metrics
+    from ppc_drake.simulation.simulator import simulate
 
     if scenario.truss is not None and scenario.site is not None:
         return _simulate_towing(args, scenario, out)
@@ -122,20 +119,19 @@ def cmd_simulate(args):
         runs[controller] = run_metrics(result, scenario)
 
     out.mkdir(parents=True, exist_ok=True)
-    _write_atomic(out / "scenario.yaml", lambda p: Path(p).write_text(dump_scenario(scenario)))
+    write_text(out / "scenario.yaml", dump_scenario(scenario))
     for controller, result in results.items():
-        _write_atomic(out / f"{controller}.npz", lambda p, r=result: np.savez_compressed(
+        write_atomic(out / f"{controller}.npz", lambda p, r=result: np.savez_compressed(
             p, axes=np.array(scenario.axis_names()), **r.series))
-    metrics = {"scenario": scenario.name, "versions": versions(), "runs": runs}
-    _write_atomic(out / "metrics.json", lambda p: Path(p).write_text(json.dumps(metrics, indent=2) + "\n"))
+    write_json(out / "metrics.json", {"scenario": scenario.name, "versions": versions(), "runs": runs})
     title = f"{scenario.name}, seed {scenario.random_seed}"
-    _write_atomic(out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title))
+    write_atomic(out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title))
     if scenario.table is not None:
-        _write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title))
+        write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title))
     print(f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
           f"t >= {scenario.steady_from():g} s")
     print(_table(runs, scenario.axis_names()))
-    from ppc_drake.assumptions import describe
+    from ppc_drake.simulation.assumptions import describe
 
     for name, m in runs.items():
         print(_status_line(name, m))
@@ -155,7 +151,7 @@ def cmd_simulate(args):
 
 def _status_line(name, m):
     """What happened to one run, in words: completed, breached (where), stalled or failed (why)."""
-    from ppc_drake.metrics import breach_line
+    from ppc_drake.simulation.metrics import breach_line
 
     flown = f"flew {m['completed_s']:g} of {m['duration_s']:g} s"
     if m["status"] == OK:
@@ -166,23 +162,14 @@ def _status_line(name, m):
     window = ("its steady statistics are absent (the window t >= "
               f"{m['steady_from_s']:g} s was not flown to its end)")
     return f"{name}: {m['status'].upper()}: {m['message']}; {flown}; {window}"
-    print(f"results in {out}/")
-    return 0
-
-
-# The paper's law is flown to show it cannot fly the transfer (README); ppc-ff and PID can.
-TOWING_CONTROLLERS = ["ppc", "ppc-ff", "pid"]
 
 
 def _simulate_towing(args, scenario, out):
     """simulate for a scenario with a truss spread: every truss with every controller."""
-    import csv
+    from ppc_drake.studies.towing import (TOWING_CONTROLLERS, format_study, run_study,
+                                          summarize_study, write_study)
 
-    from ppc_drake.metrics import versions
-    from ppc_drake.plots import plot_towing
-    from ppc_drake.towing import format_study, run_study, summarize_study
-
-    controllers = _controllers(args.controller, TOWING_CONTROLLERS)
+    controllers = _controllers(args.controller, list(TOWING_CONTROLLERS))
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
     print(f"{scenario.name}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
           file=sys.stderr)
@@ -191,17 +178,7 @@ def _simulate_towing(args, scenario, out):
     series.mkdir(exist_ok=True)
     rows = run_study(scenario, controllers, series, log=lambda line: print(line, file=sys.stderr))
     summary = summarize_study(rows)
-    _write_atomic(out / "scenario.yaml", lambda p: Path(p).write_text(dump_scenario(scenario)))
-
-    def write_csv(p):
-        with open(p, "w", newline="") as f:
-            writer = csv.DictWriter(f, fieldnames=list(rows[0]))
-            writer.writeheader()
-            writer.writerows(rows)
-    _write_atomic(out / "towing.csv", write_csv)
-    _write_atomic(out / "summary.json", lambda p: Path(p).write_text(json.dumps(
-        {"scenario": scenario.name, "versions": versions(), "controllers": summary}, indent=2) + "\n"))
-    _write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, series, p))
+    write_study(out, scenario, rows, summary)
     print(format_study(rows))
     for controller, s in summary.items():
         worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the {s['flew_whole_transfer']} runs "
@@ -221,7 +198,7 @@ def cmd_animate(args):
     scenario = _scenario_from_args(args)
     if scenario.truss is None or scenario.site is None or scenario.path is None:
         raise BadInput(f"{scenario.name}: animate needs a scenario with a truss, a site and a path (towing)")
-    from ppc_drake.towing import truss_scenarios
+    from ppc_drake.studies.towing import truss_scenarios
 
     trusses = truss_scenarios(scenario)
     if not 0 <= args.truss < len(trusses):
@@ -232,8 +209,8 @@ def cmd_animate(args):
     if out.is_dir():
         raise BadInput(f"--out {out}: is a folder; give the HTML file's name")
     _check_writable(out.parent)
-    from ppc_drake.animate import animation_html
-    from ppc_drake.simulation import simulate
+    from ppc_drake.output.meshcat_recording import animation_html
+    from ppc_drake.simulation.simulator import simulate
 
     scenario = trusses[args.truss]
     result = simulate(scenario, args.controller, progress=_progress(args.controller))
@@ -245,7 +222,7 @@ def cmd_animate(args):
     html = animation_html(scenario, result, deflection_scale=args.deflection_scale,
                           playback_speed=PLAYBACK_SPEED)
     out.parent.mkdir(parents=True, exist_ok=True)
-    _write_atomic(out, lambda p: Path(p).write_text(html))
+    write_text(out, html)
     print(f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
           f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played "
           f"{PLAYBACK_SPEED:g}x real time)")
@@ -256,11 +233,12 @@ def cmd_diagram(args):
     """Write the Graphviz renderings of the scenario's closed loops."""
     scenario = _scenario_from_args(args)
     _check_writable(args.out)
-    from ppc_drake.diagrams import write_diagrams
+    from ppc_drake.output.graphviz import write_graphviz
+    from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
 
-    import shutil
-
-    for path in write_diagrams(scenario, scenario.name, args.out):
+    diagrams = {f"{scenario.name}-{controller}": build_closed_loop(scenario, controller).diagram
+                for controller in DIAGRAM_CONTROLLERS}
+    for path in write_graphviz(diagrams, args.out):
         print(path)
     if shutil.which("dot") is None:
         print("diagram: the Graphviz `dot` program is not installed: wrote .dot only, no .svg "
@@ -274,12 +252,12 @@ def cmd_bench(args):
     if out.is_dir() or args.out.endswith(("/", os.sep)):
         out = out / "bench.json"  # a folder: the report goes into it
     _check_writable(out.parent)
-    from ppc_drake.bench import format_report, run_bench, write_report
+    from ppc_drake.studies.bench import format_report, run_bench, write_report
 
     print("ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr)
     report = run_bench(quick=args.quick, log=lambda line: print(line, file=sys.stderr))
     out.parent.mkdir(parents=True, exist_ok=True)
-    _write_atomic(out, lambda p: write_report(report, Path(p)))
+    write_report(report, out)
     print(format_report(report))
     print(f"written {out}")
     return 0
@@ -287,9 +265,8 @@ def cmd_bench(args):
 
 def cmd_campaign(args):
     """Run many dispersed runs of a scenario, streamed to results.csv; resume where it stopped."""
-    from ppc_drake.campaign import (Campaign, execute, format_summary, load_campaign_config,
-                                    summarize, write_summary)
-    from ppc_drake.simulation import CONTROLLERS
+    from ppc_drake.studies.campaign import (Campaign, format_summary, load_campaign_config,
+                                            run_campaign)
 
     if args.runs < 1 or args.runs > 100000:
         raise BadInput(f"--runs: must be in 1..100000, got {args.runs}")
@@ -300,25 +277,21 @@ def cmd_campaign(args):
         raise BadInput(f"--workers: must be >= 1, got {args.workers}")
     out = Path(args.out or f"results/campaign-{args.scenario}")
     _check_writable(out)
+    def announce():
+        dispersed = (f"dispersions of {', '.join(sorted(config.dispersions))}" if config.dispersions
+                     else "NO dispersions (no --config file, or none in it): runs differ only by "
+                     "their noise seed")
+        print(f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, "
+              f"{dispersed}; {args.executor} executor, results in {out}/", file=sys.stderr)
+
     try:
         # --set applies last, over the file's scenario block, as in simulate.
         config = load_campaign_config(args.config, load_scenario(args.scenario))
         config.scenario = apply_assignments(config.scenario, args.set or ())
         campaign = Campaign(out, args.scenario, args.runs, args.controllers, config)
-        campaign.check_dispersion_keys()
-        campaign.prepare()
+        summary, _ = run_campaign(campaign, _executor(args), announce=announce)
     except ScenarioError as err:
         raise BadInput(str(err)) from None
-    dispersed = (f"dispersions of {', '.join(sorted(config.dispersions))}" if config.dispersions else
-                 "NO dispersions (no --config file, or none in it): runs differ only by their noise seed")
-    print(f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, {dispersed}; "
-          f"{args.executor} executor, results in {out}/", file=sys.stderr)
-    try:
-        execute(campaign, args.executor, args.workers, args.scheduler)
-    except ScenarioError as err:
-        raise BadInput(str(err)) from None
-    summary = summarize(campaign)
-    write_summary(campaign, summary)
     print(format_summary(summary))
     return 0
 
@@ -329,8 +302,8 @@ def cmd_report(args):
     code makes; --readme: only rewrite the README's generated blocks from the report's files."""
     readme = Path("README.md")
     if args.check:
-        from ppc_drake.readme import render
-        from ppc_drake.report import check
+        from ppc_drake.studies.readme import render
+        from ppc_drake.studies.report import check
 
         problems = check(args.out)
         if readme.exists() and (args.out / Path("report.json")).exists() and "begin generated" in readme.read_text():
@@ -345,27 +318,28 @@ def cmd_report(args):
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
     _check_writable(args.out)
     if not args.readme:
-        from ppc_drake.report import build_report
+        from ppc_drake.studies.executors import Executor
+        from ppc_drake.studies.report import build_report
 
-        page = build_report(args.out, args.campaign_runs, args.workers,
+        page = build_report(args.out, args.campaign_runs, Executor(workers=args.workers),
                             log=lambda line: print(line, file=sys.stderr))
         print(page.read_text())
         print(f"written {page}")
     if readme.exists() and "begin generated" in readme.read_text():
-        from ppc_drake.readme import render
+        from ppc_drake.studies.readme import render
 
         try:
             text = render(readme.read_text(), args.out)
         except (OSError, ValueError, KeyError) as err:
             raise BadInput(f"README.md: cannot render its generated blocks from {args.out}/ ({err})") from None
-        _write_atomic(readme, lambda p: Path(p).write_text(text))
+        write_text(readme, text)
         print(f"written the generated blocks of {readme}")
     return 0
 
 
 def cmd_tune(args):
     """Search the controller's gains; write history.csv, best.yaml (an overlay) and tune.png."""
-    from ppc_drake.tune import load_tune_config, run_search
+    from ppc_drake.studies.tune import load_tune_config, run_search
 
     if not 1 <= args.budget <= 10000:
         raise BadInput(f"--budget: must be in 1..10000, got {args.budget}")
@@ -374,8 +348,9 @@ def cmd_tune(args):
     try:
         config = load_tune_config(args.config, load_scenario(args.scenario), args.controller)
         config.scenario = apply_assignments(config.scenario, args.set or ())  # last, as in simulate
-        history, best = run_search(args.scenario, args.controller, config, args.budget, out,
-                                   args.executor, args.workers, args.scheduler,
+        history, best = run_search(scenario_name=args.scenario, controller=args.controller,
+                                   config=config, budget=args.budget, out_dir=out,
+                                   executor=_executor(args),
                                    log=lambda line: print(line, file=sys.stderr))
     except ScenarioError as err:
         raise BadInput(str(err)) from None
@@ -410,7 +385,7 @@ def _parser():
 
     sim = commands.add_parser("simulate", help="simulate PPC-RBFNN and/or PID on a scenario")
     scenario_options(sim)
-    sim.add_argument("--controller", choices=["ppc", "ppc-only", "rbfnn-only", "ppc-ff", "pid", "both", "all"],
+    sim.add_argument("--controller", choices=[*CONTROLLERS, "both", "all"],
                      help="both (the default): ppc and pid; all: with the two ablations and ppc-ff "
                      "too; a towing spread defaults to ppc, ppc-ff and pid")
     sim.add_argument("--seed", type=int, help="random_seed of the disturbance")
@@ -422,7 +397,7 @@ def _parser():
     scenario_options(ani, default="towing")
     ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
     ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
-    ani.add_argument("--controller", choices=["ppc", "ppc-ff", "pid"], default="ppc-ff")
+    ani.add_argument("--controller", choices=list(TOWING_CONTROLLERS), default="ppc-ff")
     ani.add_argument("--deflection-scale", type=float, default=10.0,
                      help="bending drawn this many times larger (default 10: it is centimetres)")
     ani.add_argument("--duration", type=float, help="duration_s of the run")
@@ -437,10 +412,10 @@ def _parser():
     camp.add_argument("scenario", nargs="?", default="paper-orbit")
     camp.add_argument("--runs", type=int, required=True, help="runs per controller")
     camp.add_argument("--controllers", nargs="+", default=["ppc", "pid"],
-                      help="any of ppc, ppc-only, rbfnn-only, ppc-ff, pid (default: ppc pid)")
+                      help=f"any of {', '.join(CONTROLLERS)} (default: ppc pid)")
     camp.add_argument("--config", metavar="FILE", help="campaign file: scenario overlay and dispersions")
     camp.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one field")
-    camp.add_argument("--executor", choices=["process", "dask"], default="process")
+    camp.add_argument("--executor", choices=EXECUTORS, default="process")
     camp.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     camp.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)")
     camp.add_argument("--out", help="output folder (default results/campaign-<scenario>/)")
@@ -448,11 +423,11 @@ def _parser():
 
     tune = commands.add_parser("tune", help="seeded random search of a controller's gains")
     tune.add_argument("scenario", nargs="?", default="paper-orbit")
-    tune.add_argument("--controller", choices=["ppc", "ppc-ff", "pid"], default="ppc")
+    tune.add_argument("--controller", choices=TUNABLE_CONTROLLERS, default="ppc")
     tune.add_argument("--budget", type=int, default=40, help="candidates drawn (default 40)")
     tune.add_argument("--config", metavar="FILE", help="tune file: scenario, seeds, dispersions, ranges")
     tune.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one field")
-    tune.add_argument("--executor", choices=["process", "dask"], default="process")
+    tune.add_argument("--executor", choices=EXECUTORS, default="process")
     tune.add_argument("--workers", type=int)
     tune.add_argument("--scheduler", metavar="ADDRESS")
     tune.add_argument("--out", help="output folder (default results/tune-<scenario>-<controller>/)")
@@ -486,7 +461,7 @@ def main(argv=None):
         print(f"ppc-drake: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RuntimeError as err:
-        from ppc_drake.campaign import WorkerDied  # heavy: imported only on this path
+        from ppc_drake.studies.executors import WorkerDied
 
         if not isinstance(err, WorkerDied):
             raise

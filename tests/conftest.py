@@ -5,7 +5,7 @@ import functools
 import pytest
 
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation import simulate
+from ppc_drake.simulation.simulator import simulate
 
 
 @functools.lru_cache(maxsize=None)

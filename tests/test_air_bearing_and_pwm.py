@@ -7,18 +7,21 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ConstantVectorSource, LinearSystem, LogVectorOutput, ZeroOrderHold
 
-from ppc_drake.metrics import run_metrics
-from ppc_drake.scenario import TablePlant, load_scenario
-from ppc_drake.simulation import simulate
-from ppc_drake.systems.table_plant import STANDARD_GRAVITY_M_S2, make_table_plant
-from ppc_drake.systems.velocity_estimator import make_velocity_estimator
-from ppc_drake.thrusters import STANDARD_GRAVITY_M_S2 as G0
+from ppc_drake.simulation.metrics import run_metrics
+from ppc_drake.scenario import load_scenario
+from ppc_drake.scenario.schema import TablePlant
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.models.constants import STANDARD_GRAVITY_M_S2
+from ppc_drake.scenario.schema import Camera
+from ppc_drake.systems.table_plant import AirBearingTablePlant
+from ppc_drake.systems.velocity_estimator import VelocityEstimator
+from ppc_drake.models.actuators import STANDARD_GRAVITY_M_S2 as G0
 
 
 def test_table_plant_matches_the_closed_form_with_slope_and_drag():
     """m v' = F - c v - m g sin(slope): v = (F_net / c)(1 - exp(-c t / m)), x its integral."""
     config = TablePlant(mass_kg=300.0, slope_rad=[2e-5, -1e-5], drag_n_s_m=0.2)
-    plant = make_table_plant(config)
+    plant = AirBearingTablePlant(config)
     context = plant.CreateDefaultContext()
     force = np.array([0.03, -0.01])
     plant.GetInputPort("thrust_force").FixValue(context, force)
@@ -50,7 +53,8 @@ def test_known_command_removes_the_estimator_lag():
             np.zeros((2, 1))))
         builder.Connect(force.get_output_port(), plant.get_input_port())
         position = builder.AddSystem(ZeroOrderHold(period, 1))
-        estimator = builder.AddSystem(make_velocity_estimator(1e-3, 1e-5, period, n, 1, mass))
+        estimator = builder.AddSystem(VelocityEstimator(Camera(noise_std_m=1e-3, acceleration_std_m_s2=1e-5, period_s=period,
+                                                       prediction_periods=1, model_mass_kg=mass), n))
         selector = builder.AddSystem(LinearSystem(np.zeros((0, 0)), np.zeros((0, 2)),
                                                   np.zeros((0, 0)), np.array([[1.0, 0.0]])))
         builder.Connect(plant.get_output_port(), selector.get_input_port())

@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from ppc_drake.assumptions import describe, hold_rates
+from ppc_drake.simulation.assumptions import describe, hold_rates
 from ppc_drake.cli import main
-from ppc_drake.metrics import run_metrics
+from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation import simulate
-from ppc_drake.verdicts import outside_assumptions
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.verdicts import outside_assumptions
 
 # paper-orbit started on its path at the path's speed, with K11 = 2 (the preset's 5 rides the
 # hold's edge, see README): ideal force, true state, no transient. 100 s.

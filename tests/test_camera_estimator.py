@@ -18,10 +18,11 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
     ConstantVectorSource, Gain, LinearSystem, LogVectorOutput, RandomSource, ZeroOrderHold)
 
-from ppc_drake.systems.camera_sensor import latency_split, make_camera_sensor
-from ppc_drake.systems.velocity_estimator import (
-    double_integrator_model, make_velocity_estimator, steady_state_gain,
-    steady_state_predicted_covariance)
+from ppc_drake.models.sensing import latency_split
+from ppc_drake.scenario.schema import Camera
+from ppc_drake.systems.camera_sensor import CameraSensor
+from ppc_drake.models.sensing import double_integrator_model, steady_state_gain, steady_state_predicted_covariance
+from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 PERIOD = 0.1
 
@@ -41,7 +42,7 @@ def test_camera_noise_has_the_configured_std(noise_std, seed):
     n_axes, frames = 3, 6000
     builder = DiagramBuilder()
     target = builder.AddSystem(ConstantVectorSource(np.zeros(2 * n_axes)))
-    camera = builder.AddSystem(make_camera_sensor(noise_std, PERIOD, 0.0, n_axes))
+    camera = builder.AddSystem(CameraSensor(Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=0.0), n_axes))
     builder.Connect(target.get_output_port(), camera.GetInputPort("state"))
     log = LogVectorOutput(camera.GetOutputPort("measured_position"), builder, PERIOD)
     diagram = builder.Build()
@@ -71,7 +72,7 @@ def test_camera_latency_delays_the_frames(latency):
     zero = builder.AddSystem(Gain(0.0, n_axes))
     builder.Connect(target.get_output_port(), zero.get_input_port())
     builder.Connect(zero.get_output_port(), plant.get_input_port())
-    camera = builder.AddSystem(make_camera_sensor(0.0, PERIOD, latency, n_axes))
+    camera = builder.AddSystem(CameraSensor(Camera(noise_std_m=0.0, period_s=PERIOD, latency_s=latency), n_axes))
     builder.Connect(plant.get_output_port(), camera.GetInputPort("state"))
     diagram = builder.Build()
     simulator = Simulator(diagram)
@@ -177,9 +178,11 @@ def test_kalman_error_matches_predicted_covariance(noise_std, accel_std, latency
     builder.Connect(acceleration.get_output_port(), scale.get_input_port())
     builder.Connect(scale.get_output_port(), plant.get_input_port())
     camera = builder.AddSystem(
-        make_camera_sensor(noise_std, PERIOD, latency_periods * PERIOD, n_axes))
+        CameraSensor(Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=latency_periods * PERIOD),
+                     n_axes))
     estimator = builder.AddSystem(
-        make_velocity_estimator(noise_std, accel_std, PERIOD, n_axes, prediction_periods))
+        VelocityEstimator(Camera(noise_std_m=noise_std, acceleration_std_m_s2=accel_std, period_s=PERIOD,
+                                 prediction_periods=prediction_periods), n_axes))
     builder.Connect(plant.get_output_port(), camera.GetInputPort("state"))
     builder.Connect(camera.GetOutputPort("measured_position"),
                     estimator.GetInputPort("measured_position"))

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from ppc_drake.campaign import wilson_interval
+from ppc_drake.studies.campaign import wilson_interval
 from ppc_drake.cli import main
 
 CAMPAIGN_FILE = """\

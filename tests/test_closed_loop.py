@@ -4,10 +4,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.metrics import run_metrics
-from ppc_drake.prescribed_performance import prescribed_bound
+from ppc_drake.simulation.metrics import run_metrics
+from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.scenario import AXIS_NAMES, load_scenario
-from ppc_drake.simulation import build_closed_loop, make_simulator, simulate
+from ppc_drake.simulation.closed_loop import build_closed_loop
+from ppc_drake.simulation.simulator import make_simulator, simulate
 
 SEEDS = (0, 1, 2)  # seeds 0-9 are checked by `ppc-drake simulate --seed N` (see README)
 
@@ -102,18 +103,19 @@ def test_force_is_held_between_samples_while_estimates_move():
 
 def test_force_at_t0_is_the_law_at_the_initial_state(run):
     """The initialization event makes the held force right at t = 0 (not zero until 0.1 s)."""
-    from ppc_drake.ppc_law import PpcRbfnnLaw
-    from ppc_drake.prescribed_performance import prescribed_bound_rate
-    from ppc_drake.systems.reference import reference_at
+    from ppc_drake.models.ppc_law import PpcRbfnnLaw
+    from ppc_drake.models.prescribed_performance import prescribed_bound_rate
+    from ppc_drake.models.paths import sinusoid_at
 
     scenario, result = run("paper-orbit", "ppc", ("random_seed=0",))
     b, p = scenario.bound, scenario.orbit
-    y_r, y_r_dot, _ = reference_at(scenario.reference, 0.0)
+    y_r, y_r_dot, _ = sinusoid_at(scenario.reference, 0.0)
     theta0 = np.array(scenario.ppc.theta_hat0)
     expected = PpcRbfnnLaw(scenario.resolved_ppc()).evaluate(
-        np.array(p.initial_position_m), np.array(p.initial_velocity_m_s), y_r, y_r_dot,
-        prescribed_bound(0.0, b.a, b.T, b.b), prescribed_bound_rate(0.0, b.a, b.T, b.b),
-        np.full(3, theta0[0]), np.full(3, theta0[1])).force_n
+        x1=np.array(p.initial_position_m), x2=np.array(p.initial_velocity_m_s), y_r=y_r,
+        y_r_dot=y_r_dot, e_h=prescribed_bound(0.0, b.a, b.T, b.b),
+        e_h_dot=prescribed_bound_rate(0.0, b.a, b.T, b.b), theta1_hat=np.full(3, theta0[0]),
+        theta2_hat=np.full(3, theta0[1])).force_n
     assert np.abs(expected).max() > 1.0  # a real command (y starts 10 m off), so this means something
     assert_allclose(result.series["force"][0], expected, rtol=1e-12)
     # theta_hat(0) reached the adaptive laws' state.
@@ -174,11 +176,11 @@ def test_sample_outside_the_corridor_stops_the_run_as_a_breach(y0_m):
 
 def test_reference_system_is_the_planned_path(run):
     """The Sine-based reference Diagram logs y_r, y_r', y_r'' equal to the closed-form path."""
-    from ppc_drake.systems.reference import reference_at
+    from ppc_drake.models.paths import sinusoid_at
 
     scenario, result = run("paper-orbit", "ppc", ("random_seed=0",))
     t = result.series["t"]
-    expected = np.array([np.concatenate(reference_at(scenario.reference, tk)) for tk in t])
+    expected = np.array([np.concatenate(sinusoid_at(scenario.reference, tk)) for tk in t])
     assert_allclose(result.series["reference"], expected, rtol=0, atol=1e-12)
 
 

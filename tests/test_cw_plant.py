@@ -16,12 +16,9 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
-from ppc_drake.scenario import OrbitPlant
-from ppc_drake.systems.cw_plant import (
-    clohessy_wiltshire_matrices,
-    make_cw_plant,
-    set_initial_state,
-)
+from ppc_drake.scenario.schema import OrbitPlant
+from ppc_drake.models.clohessy_wiltshire import clohessy_wiltshire_matrices
+from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
 
 # Integrator settings for every simulation below: RK5 with error control at 1e-10, so the
 # integration error (~1e-9 relative over one orbit) is far below the 1e-6 test tolerance.
@@ -70,12 +67,12 @@ def forced_response_paper(n, t, accel, nodes=64):
 def simulate_plant(config, t_final, thrust=(0.0, 0.0, 0.0), disturbance=(0.0, 0.0, 0.0),
                    sample_times=None):
     """Run the plant Diagram alone with fixed inputs; return the states at sample_times."""
-    plant = make_cw_plant(config)
+    plant = ClohessyWiltshirePlant(config)
     simulator = Simulator(plant)
     context = simulator.get_mutable_context()
     plant.GetInputPort("thrust_force").FixValue(context, np.asarray(thrust, dtype=float))
     plant.GetInputPort("disturbance_force").FixValue(context, np.asarray(disturbance, dtype=float))
-    set_initial_state(plant, context, config)
+    plant.set_initial_state(context, config.initial_position_m, config.initial_velocity_m_s)
     integrator = ResetIntegratorFromFlags(simulator, "runge_kutta5", MAX_STEP_S)
     integrator.set_target_accuracy(ACCURACY)
     simulator.Initialize()
@@ -246,11 +243,11 @@ def test_set_initial_state_writes_position_and_velocity():
     """set_initial_state puts [position, velocity] into the plant's only state, and the `state`
     output reads it back (C = I, D = 0). Exact copy: tolerance 0."""
     config = OrbitPlant(initial_position_m=[1.5, -2.5, 3.5], initial_velocity_m_s=[0.1, -0.2, 0.3])
-    plant = make_cw_plant(config)
+    plant = ClohessyWiltshirePlant(config)
     context = plant.CreateDefaultContext()
     plant.GetInputPort("thrust_force").FixValue(context, np.zeros(3))
     plant.GetInputPort("disturbance_force").FixValue(context, np.zeros(3))
-    set_initial_state(plant, context, config)
+    plant.set_initial_state(context, config.initial_position_m, config.initial_velocity_m_s)
     expected = np.array([1.5, -2.5, 3.5, 0.1, -0.2, 0.3])
     assert_allclose(context.get_continuous_state_vector().CopyToVector(), expected, rtol=0, atol=0)
     assert_allclose(plant.GetOutputPort("state").Eval(context), expected, rtol=0, atol=0)

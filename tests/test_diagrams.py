@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from ppc_drake.diagrams import stable_graphviz
+from ppc_drake.output.graphviz import stable_graphviz
 from ppc_drake.scenario import load_scenario, preset_names
-from ppc_drake.simulation import DIAGRAM_CONTROLLERS, build_closed_loop
+from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
 
 DIAGRAMS = Path(__file__).resolve().parent.parent / "diagrams"
 

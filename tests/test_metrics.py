@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from ppc_drake.metrics import breach_line, run_metrics
+from ppc_drake.simulation.metrics import breach_line, run_metrics
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation import RunResult
+from ppc_drake.simulation.simulator import RunResult
 
 RTOL = 1e-12
 
@@ -195,7 +195,7 @@ def test_saturation_counts_clipped_commands_and_reports_the_first():
     """Limits [-1, +2] N (the -axis side first) on one axis. Logged rows are the commands held
     before each t_k, so rows 1..4 are the commands of t_0..t_3: 1.5 (fits +2 only), -1.5 (over
     the -1 limit), 3 (over), -0.5 -> the commands at t_1 and t_2 clipped, the first at t_1."""
-    from ppc_drake.assumptions import saturation
+    from ppc_drake.simulation.assumptions import saturation
 
     force = np.array([[1.5], [1.5], [-1.5], [3.0], [-0.5]])
     limits = np.array([[1.0, 2.0]])

@@ -11,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import Simulator
 
-from ppc_drake.scenario import Pid
+from ppc_drake.scenario.schema import Pid
 from ppc_drake.systems.pid_controller import DiscretePid
 
 # Inputs in the package's layout: state = [x1 (n), x2 (n)], reference = [y_r, y_r', y_r''].

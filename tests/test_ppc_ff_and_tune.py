@@ -7,7 +7,7 @@ import pytest
 from numpy.testing import assert_allclose
 
 from ppc_drake.cli import main
-from ppc_drake.ppc_law import PpcRbfnnLaw
+from ppc_drake.models.ppc_law import PpcRbfnnLaw
 from ppc_drake.scenario import load_scenario
 
 
@@ -26,8 +26,9 @@ def test_ppc_ff_is_the_paper_law_on_the_velocity_error_plus_the_path_acceleratio
     x1, x2 = np.array([0.3, -1.2, 0.05]), np.array([0.4, -0.1, 0.02])
     y_r, y_r_dot, y_r_ddot = np.array([0.1, -1.0, 0.0]), np.array([0.5, 0.2, -0.3]), np.array([0.02, -0.04, 0.01])
     e_h, e_h_dot, th1, th2 = 2.0, -0.1, np.full(3, 0.07), np.full(3, 0.03)
-    with_ff = ff.evaluate(x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, y_r_ddot)
-    shifted = paper.evaluate(x1, x2 - y_r_dot, y_r, y_r_dot, e_h, e_h_dot, th1, th2)
+    args = dict(x1=x1, y_r=y_r, y_r_dot=y_r_dot, e_h=e_h, e_h_dot=e_h_dot, theta1_hat=th1, theta2_hat=th2)
+    with_ff = ff.evaluate(x2=x2, y_r_ddot=y_r_ddot, **args)
+    shifted = paper.evaluate(x2=x2 - y_r_dot, **args)
     assert_allclose(with_ff.z2, shifted.z2, rtol=1e-14)
     assert_allclose(with_ff.force_n, shifted.force_n + y_r_ddot / config.phi_low_2, rtol=1e-13)
     assert_allclose(with_ff.theta2_drive, shifted.theta2_drive, rtol=1e-13)
@@ -38,14 +39,16 @@ def test_ppc_ff_is_the_paper_law_on_the_velocity_error_plus_the_path_acceleratio
 
 def test_ppc_ff_without_path_motion_is_the_paper_law():
     _, paper, ff = _laws()
-    args = (np.array([0.3, -0.2, 0.1]), np.array([0.1, 0.0, -0.1]), np.zeros(3), np.zeros(3),
-            1.0, -0.05, np.full(3, 0.1), np.full(3, 0.1))
-    assert_allclose(ff.evaluate(*args, np.zeros(3)).force_n, paper.evaluate(*args).force_n, rtol=0)
+    args = dict(x1=np.array([0.3, -0.2, 0.1]), x2=np.array([0.1, 0.0, -0.1]), y_r=np.zeros(3),
+                y_r_dot=np.zeros(3), e_h=1.0, e_h_dot=-0.05, theta1_hat=np.full(3, 0.1),
+                theta2_hat=np.full(3, 0.1))
+    assert_allclose(ff.evaluate(**args, y_r_ddot=np.zeros(3)).force_n, paper.evaluate(**args).force_n,
+                    rtol=0)
 
 
 def test_ppc_ff_tracks_paper_orbit_inside_the_corridor(run):
     """Measured, not proved: the feed-forward removes the error the law needed to move, to mm."""
-    from ppc_drake.metrics import run_metrics
+    from ppc_drake.simulation.metrics import run_metrics
 
     scenario, result = run("paper-orbit", "ppc-ff", ("random_seed=0",))
     m = run_metrics(result, scenario)

@@ -23,8 +23,8 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from ppc_drake.ppc_law import PpcRbfnnLaw
-from ppc_drake.scenario import PpcRbfnn
+from ppc_drake.models.ppc_law import PpcRbfnnLaw
+from ppc_drake.scenario.schema import PpcRbfnn
 
 RTOL = 1e-12
 TWO_POW_M34 = 2.0 ** -0.75  # 0.5946035575013605
@@ -131,8 +131,8 @@ def _axes(case):
 
 def _evaluate(law, case):
     a = {k: np.asarray(v, dtype=float) if isinstance(v, list) else v for k, v in case.items()}
-    return law.evaluate(a["x1"], a["x2"], a["y_r"], a["y_r_dot"], a["e_h"], a["e_h_dot"],
-                        a["th1"], a["th2"])
+    return law.evaluate(x1=a["x1"], x2=a["x2"], y_r=a["y_r"], y_r_dot=a["y_r_dot"], e_h=a["e_h"],
+                        e_h_dot=a["e_h_dot"], theta1_hat=a["th1"], theta2_hat=a["th2"])
 
 
 def _hands(case, config=CONFIG, **kw):

@@ -7,10 +7,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.ppc_law import PpcRbfnnLaw
-from ppc_drake.prescribed_performance import prescribed_bound, prescribed_bound_rate
-from ppc_drake.scenario import Bound, PpcRbfnn
-from ppc_drake.systems.ppc_rbfnn_controller import make_ppc_rbfnn_controller
+from ppc_drake.models.ppc_law import PpcRbfnnLaw
+from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
+from ppc_drake.scenario.schema import Bound, PpcRbfnn
+from ppc_drake.systems.ppc_rbfnn_controller import PpcRbfnnController
 
 N = 3
 BOUND = Bound(a=3.0, T=50.0, b=0.5)
@@ -23,7 +23,7 @@ BOXED = PpcRbfnn(rbf1_low=[-2.0, -2.0, -0.1], rbf1_high=[2.0, 2.0, 0.1],
 
 def _derivatives(config, t):
     """theta_hat' of the controller Diagram at time t with fixed inputs (and its context)."""
-    controller = make_ppc_rbfnn_controller(config, BOUND, N, 0.1)
+    controller = PpcRbfnnController(ppc_config=config, bound_config=BOUND, n_axes=N, period_s=0.1)
     context = controller.CreateDefaultContext()
     context.SetTime(t)
     controller.GetInputPort("state").FixValue(context, STATE)
@@ -36,9 +36,10 @@ def _derivatives(config, t):
 def _expected(config, t):
     """drive(live inputs at t) - sigma theta - (b/r) theta^3, from the numpy law (tested on its own)."""
     law = PpcRbfnnLaw(config)
-    s = law.evaluate(STATE[:N], STATE[N:], REFERENCE[:N], REFERENCE[N:2 * N],
-                     prescribed_bound(t, BOUND.a, BOUND.T, BOUND.b),
-                     prescribed_bound_rate(t, BOUND.a, BOUND.T, BOUND.b), THETA[:N], THETA[N:])
+    s = law.evaluate(x1=STATE[:N], x2=STATE[N:], y_r=REFERENCE[:N], y_r_dot=REFERENCE[N:2 * N],
+                     e_h=prescribed_bound(t, BOUND.a, BOUND.T, BOUND.b),
+                     e_h_dot=prescribed_bound_rate(t, BOUND.a, BOUND.T, BOUND.b),
+                     theta1_hat=THETA[:N], theta2_hat=THETA[N:])
     drive = np.concatenate([s.theta1_drive, s.theta2_drive])
     sigma = np.repeat([config.sigma1, config.sigma2], N)
     cubic = np.repeat([config.b1 / config.r1, config.b2 / config.r2], N)

@@ -10,11 +10,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.prescribed_performance import (
-    error_transform,
-    prescribed_bound,
-    prescribed_bound_rate,
-)
+from ppc_drake.models.prescribed_performance import error_transform, prescribed_bound, prescribed_bound_rate
 
 BOUNDS = [(30.0, 100.0, 0.5), (0.5, 300.0, 0.05), (1.0, 2.0, 0.5)]  # (a, T, b): both scenarios
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.rbf import GaussianRbf, halton_centres
+from ppc_drake.models.rbf import GaussianRbf, halton_centres
 
 # The radical-inverse (van der Corput) sequences, index 1, 2, 3, ... written out by hand.
 KNOWN_HALTON = {

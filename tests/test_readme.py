@@ -5,8 +5,8 @@ import json
 import re
 from pathlib import Path
 
-from ppc_drake.readme import BLOCK, render
-from ppc_drake.report import check, provenance
+from ppc_drake.studies.readme import BLOCK, render
+from ppc_drake.studies.report import check, provenance
 
 ROOT = Path(__file__).resolve().parent.parent
 

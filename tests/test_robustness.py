@@ -9,7 +9,8 @@ from hypothesis import strategies as st
 
 from ppc_drake.cli import main
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation import RunGuard, build_closed_loop, make_simulator
+from ppc_drake.simulation.simulator import RunGuard, make_simulator
+from ppc_drake.simulation.closed_loop import build_closed_loop
 
 
 def test_non_finite_state_ends_the_run_naming_the_system():
@@ -92,7 +93,7 @@ def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, 
 def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):
     """Drake's integrator throws when error control needs a step below its minimum: the run
     ends, says so, and keeps finite logs up to then (a 0.05 s minimum at accuracy 1e-12)."""
-    import ppc_drake.simulation as simulation
+    import ppc_drake.simulation.simulator as simulation
 
     original = simulation.make_simulator
 
@@ -127,7 +128,7 @@ def test_other_commands_refuse_bad_input_before_work(tmp_path, capsys, command):
 @pytest.mark.parametrize("given", ["folder", "folder/"])
 def test_bench_out_an_existing_folder_writes_bench_json_into_it(tmp_path, monkeypatch, given):
     """The measurement itself is replaced by a stub: what is tested is where the report goes."""
-    import ppc_drake.bench as bench
+    import ppc_drake.studies.bench as bench
 
     (tmp_path / "folder").mkdir()
     monkeypatch.setattr(bench, "run_bench", lambda quick, log: {"stub": True})

@@ -6,10 +6,10 @@ import json
 
 import pytest
 
-from ppc_drake.campaign import format_summary
+from ppc_drake.studies.campaign import format_summary
 from ppc_drake.cli import EXIT_INCOMPLETE, main
-from ppc_drake.verdicts import corridor_verdict
-from ppc_drake.run_status import ALL_STATUSES, status_counts
+from ppc_drake.studies.verdicts import corridor_verdict
+from ppc_drake.simulation.run_status import ALL_STATUSES, status_counts
 
 # One integrator step allowed per control period: normal runs take one or two, so the guard
 # ends this one in its first periods (RunGuard).

@@ -15,10 +15,10 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
     Adder, ConstantVectorSource, Integrator, LogVectorOutput, Sine)
 
-from ppc_drake.systems.thruster_pwm import ServoFanActuator, ThrusterPwm, advance_exactly
-from ppc_drake.thrusters import (
-    ServoFans, Thruster, ThrusterSet, pwm_on_times, propellant_mass_kg, side_minimum_impulse_n_s,
-    side_minimum_on_time_s, side_thrust_n)
+from ppc_drake.systems.servo_fans import ServoFanActuator
+from ppc_drake.systems.thruster_pwm import ThrusterPwm
+from ppc_drake.simulation.simulator import advance_exactly
+from ppc_drake.models.actuators import ServoFans, Thruster, ThrusterSet, pwm_on_times, propellant_mass_kg, side_minimum_impulse_n_s, side_minimum_on_time_s, side_thrust_n
 
 PERIOD = 0.1
 F_MAX = 0.01  # N per direction: two 5 mN thrusters

@@ -21,17 +21,16 @@ from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 from pydrake.systems.primitives import AffineSystem
 
 from ppc_drake.cli import main
-from ppc_drake.scenario import OrbitPlant, ScenarioError, load_scenario
-from ppc_drake.simulation import simulate
-from ppc_drake.site import (Site, SiteBox, TransferPath, clearance_lower_bound, path_at,
-                            path_polynomial, peak_acceleration_m_s2, signed_distance,
-                            truss_clearance)
-from ppc_drake.systems.reference import make_path_reference
-from ppc_drake.systems.truss_plant import make_towed_truss_plant
-from ppc_drake.towing import clearance_series, deflection_bound
-from ppc_drake.truss import (AttachedMass, Truss, TrussSpread, cantilever_frequencies_rad_s,
-                             deflection_bound_m, draw_trusses, modal_data,
-                             towed_truss, truss_from_targets)
+from ppc_drake.scenario import ScenarioError, load_scenario
+from ppc_drake.scenario.schema import OrbitPlant
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.models.clearance import Site, SiteBox, clearance_lower_bound, signed_distance, truss_clearance
+from ppc_drake.models.paths import TransferPath, path_at, peak_acceleration_m_s2
+from ppc_drake.systems.transfer_path_reference import path_polynomial
+from ppc_drake.systems.transfer_path_reference import TransferPathSource
+from ppc_drake.systems.truss_plant import TowedTrussPlant
+from ppc_drake.studies.towing import clearance_series, deflection_bound
+from ppc_drake.models.truss import AttachedMass, Truss, TrussSpread, cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses, modal_data, towed_truss, truss_from_targets
 
 # beta_n L of the clamped-free beam, roots of 1 + cos x cosh x = 0 (Blevins, chapter 8).
 BETA_L = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613])
@@ -303,7 +302,7 @@ def test_towed_truss_plant_is_the_model_with_summed_forces():
     model = towed_truss(truss, orbit.mass_kg, orbit.mean_motion_rad_s())
     A, B, f = model.state_space()
     size = model.mass.shape[0]
-    plant = make_towed_truss_plant(orbit, truss)
+    plant = TowedTrussPlant(orbit, truss)
     context = plant.CreateDefaultContext()
     thrust, disturbance = np.array([0.3, -0.2, 0.5]), np.array([0.01, 0.02, -0.03])
     plant.GetInputPort("thrust_force").FixValue(context, thrust)
@@ -424,7 +423,7 @@ def test_box_corridor_map_is_exact_in_the_corridor_term():
     """Against a box face, the worst corridor offset moves the truss e_h toward it (not
     sqrt(3) e_h); at a box corner the worst offset is the cube's diagonal, sqrt(3) e_h. Hand
     values; the grown-box distance is exact arithmetic here (1e-12)."""
-    from ppc_drake.site import box_corridor_clearance_bound
+    from ppc_drake.models.clearance import box_corridor_clearance_bound
 
     truss = np.array([[[0.0, 0.0, 0.0], [0.0, 10.0, 0.0]]])
     face = SiteBox(center_m=[3.0, 5.0, 0.0], size_m=[2.0, 20.0, 20.0])  # face at x = 2
@@ -484,7 +483,7 @@ def test_path_reference_system_holds_last_waypoint_beyond_end(path):
     """The simulated reference (TrajectorySource, zero derivatives beyond its limits): inside the
     path it equals path_at (1e-9 as above); after the end it stays at the last waypoint with
     zero velocity and acceleration, as path_at does."""
-    reference = make_path_reference(path)
+    reference = TransferPathSource(path)
     context = reference.CreateDefaultContext()
     port = reference.GetOutputPort("reference")
     end = path.times_s[-1]
@@ -727,7 +726,7 @@ def test_cli_simulate_towing_writes_the_study(tmp_path):
 def test_study_summary_has_no_verdicts_without_a_finished_run():
     """A controller none of whose runs flew the whole path has no worst clearance and no map
     verdict (an empty all() would say the map held)."""
-    from ppc_drake.towing import summarize_study
+    from ppc_drake.studies.towing import summarize_study
 
     stalled = {"controller": "ppc", "status": "stalled", "min_clearance_m": 9.3, "completed_s": 400.0,
                "duration_s": 1200.0, "steady_max_abs_error_m": None, "map_holds": True}
@@ -739,7 +738,7 @@ def test_study_summary_has_no_verdicts_without_a_finished_run():
 def test_a_ppc_run_stopped_at_its_breach_did_not_fly_the_whole_transfer():
     """A PPC run ends at its breach: its clearance minimum is of part of the path, so the worst
     clearance is over the runs that flew to the end (a PID run that breached and went on)."""
-    from ppc_drake.towing import summarize_study
+    from ppc_drake.studies.towing import summarize_study
 
     rows = [{"controller": "ppc", "status": "breached", "min_clearance_m": 0.1, "completed_s": 300.0,
              "duration_s": 1200.0, "steady_max_abs_error_m": None, "map_holds": True},

@@ -5,10 +5,8 @@ import math
 
 import pytest
 
-from ppc_drake.run_status import status_counts
-from ppc_drake.verdicts import (ABOUT_TOLERANCE, ablation_verdict, about_verdict, accuracy_verdict,
-                                corridor_verdict, not_flown, outcome, same_as_full_law_verdict,
-                                single_run_corridor_verdict, transient_verdict)
+from ppc_drake.simulation.run_status import status_counts
+from ppc_drake.studies.verdicts import ABOUT_TOLERANCE, ablation_verdict, about_verdict, accuracy_verdict, corridor_verdict, not_flown, outcome, same_as_full_law_verdict, single_run_corridor_verdict, transient_verdict
 
 
 def _entry(**counts):

@@ -1,6 +1,5 @@
-"""The relative-position sensor (paper 2.2-2.3): a camera sampling position with noise and latency."""
-
-import math
+"""The relative-position sensor (paper 2.2-2.3, docs/model.md §7.1): a camera sampling
+position with noise and latency."""
 
 import numpy as np
 from pydrake.common import RandomDistribution
@@ -8,21 +7,18 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
     Adder, DiscreteTimeDelay, Gain, MatrixGain, RandomSource, ZeroOrderHold)
 
-# A latency within this fraction of a whole number of periods counts as that number.
-_PERIOD_ROUNDING = 1e-9
-
-
-def latency_split(latency_s, period_s):
-    """(whole periods m, remainder r in s) with latency = m period + r, 0 <= r < period."""
-    m = math.floor(latency_s / period_s + _PERIOD_ROUNDING)
-    r = latency_s - m * period_s
-    return m, (0.0 if r < _PERIOD_ROUNDING * period_s else r)
-
+from ppc_drake.models.sensing import latency_split
 
 class CameraSensor(Diagram):
     """measured_position = position + N(0, noise_std_m^2) per axis, one frame per period (m).
 
-    Input `state` [position (n), velocity (n)] (m, m/s); output `measured_position` (n, m).
+    Ports:
+        in  `state` [position (n, m), velocity (n, m/s)]
+        out `measured_position` (n, m)
+    State: the held frames (discrete), and the noise source's (redrawn every period).
+    Assumptions and limitations: white Gaussian noise per axis, no bias or outliers; the
+        latency is constant.
+
     Frame k is taken at t = k period (from t = 0) and delivered latency_s later; the output holds
     it until the next frame is delivered. Before the first delivery it holds what
     set_frames_before_first sets (0 by default).
@@ -33,11 +29,12 @@ class CameraSensor(Diagram):
     the latency delivers them. The noise is seeded by the Diagram's SetRandomContext.
     """
 
-    def __init__(self, noise_std_m, period_s, latency_s, n_axes):
+    def __init__(self, camera_config, n_axes):
         super().__init__()
-        if noise_std_m < 0 or period_s <= 0 or latency_s < 0:
+        noise_std_m, period_s = camera_config.noise_std_m, camera_config.period_s
+        if noise_std_m < 0 or period_s <= 0 or camera_config.latency_s < 0:
             raise ValueError("camera: need noise_std_m >= 0, period_s > 0, latency_s >= 0")
-        whole, rest = latency_split(latency_s, period_s)
+        whole, rest = latency_split(camera_config.latency_s, period_s)
         builder = DiagramBuilder()
         position = builder.AddNamedSystem(
             "position", MatrixGain(np.hstack([np.eye(n_axes), np.zeros((n_axes, n_axes))])))
@@ -73,7 +70,3 @@ class CameraSensor(Diagram):
                 # A DiscreteTimeDelay holds its whole buffer: every slot gets the position.
                 context.SetDiscreteState(np.tile(position_m, size // len(position_m)))
 
-
-def make_camera_sensor(noise_std_m, period_s, latency_s, n_axes):
-    """A CameraSensor Diagram: input `state` (2n), output `measured_position` (n, m)."""
-    return CameraSensor(noise_std_m, period_s, latency_s, n_axes)

@@ -1,46 +1,34 @@
-"""The safety corridor as a fact of the run: the tracking error, the bound and the exact breach."""
+"""The safety corridor as a fact of the run: the bound e_h(t) and the exact first breach
+(docs/model.md §3, §10)."""
 
 import math
 
 import numpy as np
-from pydrake.systems.framework import (BasicVector, DiagramBuilder, EventStatus, LeafSystem,
+from pydrake.common.containers import namedview
+from pydrake.systems.framework import (BasicVector, EventStatus, LeafSystem,
                                        UnrestrictedUpdateEvent, WitnessFunctionDirection)
-from pydrake.systems.primitives import MatrixGain, Multiplexer
 
-# Layout of the `breach` discrete state: [breached (0/1), t (s), axis, |e| (m), e_h (m)].
-BREACHED, T_S, AXIS, ERROR_M, BOUND_M = range(5)
-
-
-def make_tracking_error(n_axes):
-    """A Diagram: inputs `state` (2n), `reference` (3n); output `error` e = x1 - y_r (n, m).
-
-    Drake primitives (Multiplexer, MatrixGain), so that the error read by the corridor witness at
-    every integrator step, and by the logger, is computed in C++.
-    """
-    builder = DiagramBuilder()
-    stack = builder.AddNamedSystem("stack", Multiplexer([2 * n_axes, 3 * n_axes]))
-    selector = np.zeros((n_axes, 5 * n_axes))
-    selector[:, :n_axes] = np.eye(n_axes)
-    selector[:, 2 * n_axes:3 * n_axes] = -np.eye(n_axes)
-    difference = builder.AddNamedSystem("x1_minus_y_r", MatrixGain(selector))
-    builder.Connect(stack.get_output_port(), difference.get_input_port())
-    builder.ExportInput(stack.get_input_port(0), "state")
-    builder.ExportInput(stack.get_input_port(1), "reference")
-    builder.ExportOutput(difference.get_output_port(), "error")
-    diagram = builder.Build()
-    diagram.set_name("tracking_error")
-    return diagram
+# The `breach` discrete state: breached (0/1), its time (s), the axis index, |e| and e_h (m).
+BreachRecord = namedview("BreachRecord", ["breached", "t_s", "axis", "error_m", "bound_m"])
 
 
 class CorridorMonitor(LeafSystem):
-    """Input `error` (n, m); outputs `bound` e_h(t) (1, m) and `breach`, the first |e| = e_h.
+    """The corridor e_h(t) = a exp(-t/T) + b and the first instant |e_j| reaches it.
+
+    Ports:
+        in  `error` (n, m)
+        out `bound` e_h(t) (1, m); `breach` the BreachRecord of the first crossing
+    State: the BreachRecord (discrete, written once by the witness's event).
+    Assumptions and limitations: the crossing is located to the integrator's witness isolation
+        tolerance; an excursion that leaves and re-enters within one step is not seen here
+        (the simulator checks the sample the law refused).
 
     A witness function, e_h - max_j |e_j|, lets the integrator locate the crossing in time (to
     its isolation tolerance) rather than at the next logged sample. One witness over all axes
     rather than one per axis: it is evaluated in Python at every step, and the maximum is
     continuous, which is all the crossing search needs. With `stop_on_breach` the run then
     terminates: past the corridor the PPC law is undefined, and stopping there also ends the
-    stiff approach to the bound that otherwise stalls the integrator (SPEC 5).
+    stiff approach to the bound that otherwise stalls the integrator (docs/model.md §10).
     """
 
     def __init__(self, bound_config, n_axes, stop_on_breach):
@@ -48,7 +36,7 @@ class CorridorMonitor(LeafSystem):
         self._a, self._T, self._b = bound_config.a, bound_config.T, bound_config.b
         self._stop = stop_on_breach
         self._error_port = self.DeclareVectorInputPort("error", n_axes)
-        self._breach_index = self.DeclareDiscreteState(5)
+        self._breach_index = self.DeclareDiscreteState(len(BreachRecord.get_fields()))
         self.DeclareVectorOutputPort("bound", BasicVector(1), self._calc_bound)
         self.DeclareStateOutputPort("breach", self._breach_index)
         self._witness = self.MakeWitnessFunction(
@@ -70,12 +58,19 @@ class CorridorMonitor(LeafSystem):
     def _calc_bound(self, context, output):
         output.SetAtIndex(0, self._e_h(context))
 
+    def breach_record(self, context):
+        """The BreachRecord held in this system's context (a copy)."""
+        return BreachRecord(context.get_discrete_state(self._breach_index).get_value().copy())
+
     def _on_breach(self, context, state):
         record = state.get_mutable_discrete_state(self._breach_index)
-        if record.GetAtIndex(BREACHED) == 0.0:
+        if BreachRecord(record.get_value()).breached == 0.0:  # the first crossing only
             error = np.abs(self._error_port.Eval(context))
             axis = int(np.argmax(error))
-            record.SetFromVector([1.0, context.get_time(), axis, error[axis], self._e_h(context)])
+            first = BreachRecord.Zero()
+            first.breached, first.t_s, first.axis = 1.0, context.get_time(), axis
+            first.error_m, first.bound_m = error[axis], self._e_h(context)
+            record.SetFromVector(first[:])
         if self._stop:
             return EventStatus.ReachedTermination(self, "corridor breached")
         return EventStatus.Succeeded()

@@ -1,6 +1,5 @@
-"""The PID baseline (SPEC 4) as a discrete controller at the control period."""
+"""The PID baseline (paper 5, docs/model.md §5) as a discrete controller at the control period."""
 
-import numpy as np
 from pydrake.systems.framework import LeafSystem
 
 
@@ -10,7 +9,14 @@ class DiscretePid(LeafSystem):
     Drake's PidController integrates its error in continuous time; with a ZeroOrderHold after it
     the integral would still see the continuous error. This one samples e and e' = x2 - y_r'
     (velocity is measured) and accumulates the integral at the samples, as a digital PID does.
-    Inputs `state` (2n), `reference` (3n); output `force` (n, N).
+
+    Ports:
+        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n)
+        out `force` (n, N), held over each period
+    State (discrete): the force; the integral sum e_i T over the samples before the latest
+        (m s); the latest sample's error (m) and time (s).
+    Assumptions and limitations: the gains are per unit mass, scaled by nominal_mass_kg; no
+        anti-windup and no saturation (the actuators saturate).
     """
 
     def __init__(self, pid_config, n_axes, period_s):
@@ -21,9 +27,9 @@ class DiscretePid(LeafSystem):
         self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
         self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
         self._force_index = self.DeclareDiscreteState(n_axes)
-        # sum of e_i T over the samples before the latest (m s), the latest e (m), its time (s).
         self._integral_index = self.DeclareDiscreteState(n_axes)
-        self._latest_index = self.DeclareDiscreteState(np.zeros(n_axes + 1))
+        self._latest_error_index = self.DeclareDiscreteState(n_axes)
+        self._latest_time_index = self.DeclareDiscreteState(1)
         # The periodic grid starts at 0, like the loggers', so that both fire at bit-identical
         # times; the initialization event makes the force right at t = 0 (loggers publish before
         # the t = 0 periodic update). The t = 0 periodic sample repeats it without counting e
@@ -39,11 +45,13 @@ class DiscretePid(LeafSystem):
         e = x[:n] - ref[:n]
         e_dot = x[n:] - ref[n:2 * n]
         integral_before = context.get_discrete_state(self._integral_index).get_value()
-        latest = context.get_discrete_state(self._latest_index).get_value()
-        if t > latest[n]:  # a new sample: the previous one joins the integral (none at first: e = 0)
-            integral_before = integral_before + latest[:n] * self._period
+        latest_error = context.get_discrete_state(self._latest_error_index).get_value()
+        latest_time = context.get_discrete_state(self._latest_time_index).get_value()[0]
+        if t > latest_time:  # a new sample: the previous one joins the integral (none at first: e = 0)
+            integral_before = integral_before + latest_error * self._period
         integral = integral_before + e * self._period
         force = -g.nominal_mass_kg * (g.kp * e + g.ki * integral + g.kd * e_dot)
         discrete_state.set_value(self._force_index, force)
         discrete_state.set_value(self._integral_index, integral_before)
-        discrete_state.set_value(self._latest_index, np.append(e, t))
+        discrete_state.set_value(self._latest_error_index, e)
+        discrete_state.set_value(self._latest_time_index, [t])

@@ -1,30 +1,24 @@
-"""The air-bearing table's planar translation (paper 2.3, 6): slope and air-film drag."""
+"""The air-bearing table's planar translation (paper 2.3, 6; docs/model.md §2.2)."""
 
 import numpy as np
 from pydrake.systems.primitives import AffineSystem
 
-from ppc_drake.systems.cw_plant import forced_plant_diagram
-
-STANDARD_GRAVITY_M_S2 = 9.80665
-
-
-def table_matrices(config):
-    """A, B, f0 of [p; v]' = A [p; v] + B f + f0 per axis: drag -c/m on v, slope -g sin(slope)."""
-    n = len(config.initial_position_m)
-    A = np.zeros((2 * n, 2 * n))
-    A[:n, n:] = np.eye(n)
-    A[n:, n:] = -config.drag_n_s_m / config.mass_kg * np.eye(n)
-    B = np.vstack([np.zeros((n, n)), np.eye(n) / config.mass_kg])
-    f0 = np.concatenate([np.zeros(n), -STANDARD_GRAVITY_M_S2 * np.sin(config.slope_rad)])
-    return A, B, f0
+from ppc_drake.models.air_bearing_table import table_matrices
+from ppc_drake.systems.forced_plant import ForcedPlant
 
 
-def make_table_plant(config):
-    """The plant as a Diagram: inputs `thrust_force`, `disturbance_force` (N); output `state` [p, v].
+class AirBearingTablePlant(ForcedPlant):
+    """The air-bearing table: planar X, Y with a constant slope force and air-film drag.
 
-    Linear with a constant slope force, so Drake's AffineSystem (C++ derivatives).
+    Ports:
+        in  `thrust_force` (2, N), `disturbance_force` (2, N)
+        out `state` [p (2, m), v (2, m/s)]
+    State: [p, v] (continuous), in a C++ AffineSystem.
+    Assumptions and limitations: rotation held; slope and viscous drag constant over the table.
     """
-    A, B, f0 = table_matrices(config)
-    n = B.shape[1]
-    motion = AffineSystem(A, B, f0, np.eye(2 * n), np.zeros((2 * n, n)), np.zeros(2 * n))
-    return forced_plant_diagram("table_plant", "table_motion", motion, n)
+
+    def __init__(self, table_config):
+        A, B, f0 = table_matrices(table_config)
+        n = B.shape[1]
+        motion = AffineSystem(A, B, f0, np.eye(2 * n), np.zeros((2 * n, n)), np.zeros(2 * n))
+        super().__init__(name="table_plant", motion_name="table_motion", motion=motion, n_axes=n)

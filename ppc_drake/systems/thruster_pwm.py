@@ -1,11 +1,9 @@
-"""Actuators: the cold-gas thrusters under pulse-width modulation, and the table's servo fans."""
+"""The cold-gas thrusters under pulse-width modulation (paper 2.2, docs/model.md §6.1)."""
 
 import numpy as np
-from pydrake.systems.framework import (
-    Diagram, DiagramBuilder, LeafSystem, UnrestrictedUpdateEvent, WitnessFunctionDirection)
-from pydrake.systems.primitives import FirstOrderLowPassFilter, Saturation
+from pydrake.systems.framework import LeafSystem, UnrestrictedUpdateEvent, WitnessFunctionDirection
 
-from ppc_drake.thrusters import (
+from ppc_drake.models.actuators import (
     STANDARD_GRAVITY_M_S2, pwm_on_times, side_minimum_on_time_s, side_thrust_n, thrust_matrix,
     thruster_axes)
 
@@ -35,9 +33,14 @@ def _close(pulse_start_s, pulse_length_s, which, t, on_time_s, carry_n_s, thrust
 class ThrusterPwm(LeafSystem):
     """On/off thrusters fired each PWM period for |F| T / F_max of the commanded force (N).
 
-    Input `force_command` (n_axes, N, body/orbit frame), read at each period start. Outputs
-    `force` (n_axes, N, applied), `thruster_on` (0/1 per thruster), `on_time_s` and
-    `impulse_n_s` (cumulative per thruster, s and N s), `propellant_kg` (1, kg).
+    Ports:
+        in  `force_command` (n_axes, N, body = orbit frame), read at each period start
+        out `force` (n_axes, N, applied), `thruster_on` (0/1 per thruster), `on_time_s` and
+            `impulse_n_s` (cumulative per thruster, s and N s), `propellant_kg` (1, kg)
+    State (discrete): closed pulses' on-time (s), the open pulses' start and planned length
+        (s), the per-axis carry of undelivered impulse (N s).
+    Assumptions and limitations: thrusters along the axes through the centre of mass; thrust
+        on or off with no rise time; the minimum impulse bit as a minimum on-time.
 
     Every pwm_period_s, from t = 0, the set of thrusters on the side of each axis's impulse
     (command x period + carry) turns on; it turns off after on_time = |impulse| / F_max (at most
@@ -47,7 +50,7 @@ class ThrusterPwm(LeafSystem):
     Off switching, exact: pydrake cannot override DoCalcNextUpdateTime, so a timed event at a
     state-dependent instant is not available, and a fine periodic tick would be both inexact and
     costly. Instead the off instants are step boundaries:
-    - advance_exactly() (below) drives the Simulator: it calls AdvanceTo(next off instant), which
+    - simulation/simulator.advance_exactly() drives the Simulator: it calls AdvanceTo(next off instant), which
       ends its last step exactly there, and closes the due pulses before the next step. Exact to
       the bit, about one step per off instant.
     - Without it, a witness function w = (earliest off instant) - t, with an unrestricted update
@@ -208,58 +211,3 @@ class ThrusterPwm(LeafSystem):
 
     def _calc_propellant(self, context, output):
         output.SetFromVector([np.sum(self._thrust_n * self._on_time(context)) / self._exhaust_velocity])
-
-
-class ServoFanActuator(Diagram):
-    """Servo fans: input `force_command` (n, N), output `force` (n, N), saturated, then lagged.
-
-    Drake primitives (C++ on the integrator's inner loop): Saturation then
-    FirstOrderLowPassFilter, in a Diagram. Saturating before the lag keeps the filter state,
-    i.e. the fan thrust, within the limit, so a large command cannot wind it up beyond what a
-    fan delivers. The lag's state starts at 0 (fans at rest).
-    """
-
-    def __init__(self, servo_fans, n_axes):
-        super().__init__()
-        limit = np.full(n_axes, servo_fans.thrust_limit_n)
-        builder = DiagramBuilder()
-        saturation = builder.AddNamedSystem("thrust_limit", Saturation(-limit, limit))
-        lag = builder.AddNamedSystem(
-            "fan_lag", FirstOrderLowPassFilter(servo_fans.time_constant_s, n_axes))
-        builder.Connect(saturation.get_output_port(), lag.get_input_port())
-        builder.ExportInput(saturation.get_input_port(), "force_command")
-        builder.ExportOutput(lag.get_output_port(), "force")
-        builder.BuildInto(self)
-        self.set_name("servo_fan_actuator")
-
-
-def advance_exactly(simulator, pwm_systems, boundary_time):
-    """simulator.AdvanceTo(boundary_time), stopping at every off instant and switching there.
-
-    AdvanceTo ends its last step exactly at its boundary, so each off instant becomes a step
-    boundary, exact to the bit, for one step; the witness alone needs several, because its
-    bisection approaches the zero from below. A period's off instants are predicted from the
-    command held before it starts; only a period that fires no short pulse needs a stop just
-    after its start. Call simulator.Initialize() first (else the first period is left to the
-    witness). Returns the last SimulatorStatus.
-    """
-    root = simulator.get_mutable_context()
-    while True:
-        contexts = [pwm.GetMyMutableContextFromRoot(root) for pwm in pwm_systems]
-        stops = [boundary_time]
-        for pwm, c in zip(pwm_systems, contexts):
-            off = pwm.next_off_time_s(c)
-            if np.isfinite(off):
-                stops.append(off)
-                continue
-            # No pulse left to close in this period: go straight to the next period's first
-            # off instant when it can be predicted (one AdvanceTo instead of two), else stop
-            # just after the period start to read it.
-            predicted = pwm.predicted_next_off_time_s(c)
-            stops.append(predicted if np.isfinite(predicted) else pwm.next_period_start_s(c))
-        stop = min(stops)
-        status = simulator.AdvanceTo(max(stop, root.get_time()))
-        for pwm, c in zip(pwm_systems, contexts):
-            pwm.switch_off_due(c)
-        if not status.succeeded() or stop >= boundary_time:
-            return status

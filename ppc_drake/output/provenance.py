@@ -1,0 +1,41 @@
+"""What produced a result: the versions and the package's source hash, written beside it."""
+
+import hashlib
+import platform
+from importlib import metadata
+from pathlib import Path
+
+import numpy as np
+
+
+def source_hash():
+    """SHA-256 (first 16 hex digits) of the package's own sources and data files: what changes
+    when any code, preset or overlay that could change a result does."""
+    package = Path(__file__).parent.parent
+    digest = hashlib.sha256()
+    # readme.py only renders the README from result files: it changes no result.
+    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".yaml") and p.is_file()
+                       and p.name != "readme.py"):
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    return digest.hexdigest()[:16]
+
+
+def versions():
+    """The versions that produced a result: Python, drake, numpy, ppc-drake and its source hash."""
+    return {"python": platform.python_version(), "drake": metadata.version("drake"),
+            "numpy": np.__version__, "ppc_drake": metadata.version("ppc-drake"),
+            "ppc_drake_source": source_hash()}
+
+
+def machine():
+    """What a timing was measured on: the CPU and platform, with versions()."""
+    cpu = platform.processor() or platform.machine()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    cpu = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    return {"cpu": cpu, "platform": platform.platform(), **versions()}

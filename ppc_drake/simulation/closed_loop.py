@@ -1,0 +1,166 @@
+"""The closed-loop Diagram of a scenario: plant, disturbance, planned path, corridor, sensing,
+controller, actuator and loggers, wired in one DiagramBuilder."""
+
+import dataclasses as dc
+
+from pydrake.common import RandomDistribution
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
+
+from ppc_drake.models.ppc_law import VARIANTS
+from ppc_drake.systems.camera_sensor import CameraSensor
+from ppc_drake.systems.corridor_monitor import CorridorMonitor
+from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
+from ppc_drake.systems.pid_controller import DiscretePid
+from ppc_drake.systems.ppc_rbfnn_controller import PpcRbfnnController
+from ppc_drake.systems.servo_fans import ServoFanActuator
+from ppc_drake.systems.sinusoid_reference import SinusoidReferenceSource
+from ppc_drake.systems.table_plant import AirBearingTablePlant
+from ppc_drake.systems.thruster_pwm import ThrusterPwm
+from ppc_drake.systems.tracking_error import TrackingError
+from ppc_drake.systems.transfer_path_reference import TransferPathSource
+from ppc_drake.systems.truss_plant import TowedTrussPlant
+from ppc_drake.systems.velocity_estimator import VelocityEstimator
+
+# The paper's controller, its two ablations (docs/model.md §4.4), our feed-forward variant
+# (the PPC family: models/ppc_law.VARIANTS), and the PID baseline.
+PPC_FAMILY = VARIANTS
+CONTROLLERS = (*PPC_FAMILY, "pid")
+# The distinct Diagrams: the ablations and ppc-ff have the PPC's structure.
+DIAGRAM_CONTROLLERS = ("ppc", "pid")
+
+# The loggers every loop has: name -> (system, output port).
+LOGGED = {
+    "state": ("plant", "state"),
+    "reference": ("reference", "reference"),
+    "error": ("error", "error"),
+    "bound": ("corridor", "bound"),
+    "force": ("controller", "force"),
+}
+
+
+@dc.dataclass
+class ClosedLoop:
+    """A built closed loop and the handles needed to initialise and read it."""
+
+    diagram: object
+    controller_name: str
+    systems: dict
+    loggers: dict
+
+
+def _plant(scenario):
+    if scenario.truss is not None:
+        return TowedTrussPlant(scenario.orbit, scenario.truss)
+    if scenario.orbit is not None:
+        return ClohessyWiltshirePlant(scenario.orbit)
+    return AirBearingTablePlant(scenario.table)
+
+
+def _actuator(scenario, n_axes):
+    """The thruster PWM, the servo fans, or None for the ideal force of paper section 5."""
+    if scenario.thrusters is not None:
+        # simulator.advance_exactly switches the pulses off at their instants: no witness.
+        pwm = ThrusterPwm(scenario.thrusters, switch_by_witness=False)
+        pwm.set_name("thruster_pwm")
+        return pwm
+    if scenario.servo_fans is not None:
+        return ServoFanActuator(scenario.servo_fans, n_axes)
+    return None
+
+
+def _controller(scenario, controller, n_axes):
+    if controller in PPC_FAMILY:
+        return PpcRbfnnController(ppc_config=scenario.resolved_ppc(), bound_config=scenario.bound,
+                                  n_axes=n_axes, period_s=scenario.control_period_s,
+                                  variant=controller)
+    pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s)
+    pid.set_name("pid_controller")
+    return pid
+
+
+def _add_plant_and_disturbance(builder, scenario, n_axes):
+    plant_config = scenario.plant()
+    plant = builder.AddNamedSystem("plant", _plant(scenario))
+    noise = builder.AddNamedSystem("disturbance_noise", RandomSource(
+        RandomDistribution.kGaussian, n_axes, plant_config.disturbance_period_s))
+    scale = builder.AddNamedSystem("disturbance_std", Gain(plant_config.disturbance_std_n, n_axes))
+    builder.Connect(noise.get_output_port(), scale.get_input_port())
+    builder.Connect(scale.get_output_port(), plant.GetInputPort("disturbance_force"))
+    return plant
+
+
+def _add_actuation(builder, systems, scenario, n_axes):
+    """The controller's force reaches the plant through the actuator, if any."""
+    control, plant = systems["controller"], systems["plant"]
+    actuator = _actuator(scenario, n_axes)
+    if actuator is None:
+        builder.Connect(control.GetOutputPort("force"), plant.GetInputPort("thrust_force"))
+        return
+    systems["actuator"] = builder.AddSystem(actuator)
+    builder.Connect(control.GetOutputPort("force"), actuator.GetInputPort("force_command"))
+    builder.Connect(actuator.GetOutputPort("force"), plant.GetInputPort("thrust_force"))
+
+
+def _add_sensing(builder, systems, scenario, n_axes):
+    """The controller sees the camera's Kalman estimate, or the true state."""
+    control, plant = systems["controller"], systems["plant"]
+    measured = plant.GetOutputPort("state")
+    if scenario.camera is not None:
+        camera = systems["camera"] = builder.AddSystem(CameraSensor(scenario.camera, n_axes))
+        estimator = systems["estimator"] = builder.AddSystem(VelocityEstimator(scenario.camera, n_axes))
+        if scenario.camera.model_mass_kg is not None:
+            builder.Connect(control.GetOutputPort("force"), estimator.GetInputPort("force_command"))
+        builder.Connect(plant.GetOutputPort("state"), camera.GetInputPort("state"))
+        builder.Connect(camera.GetOutputPort("measured_position"),
+                        estimator.GetInputPort("measured_position"))
+        measured = estimator.GetOutputPort("estimated_state")
+    builder.Connect(measured, control.GetInputPort("state"))
+
+
+def _add_loggers(builder, systems, scenario, controller):
+    logged = dict(LOGGED)
+    if controller in PPC_FAMILY:
+        logged["theta_hat"] = ("controller", "theta_hat")
+    if "estimator" in systems:
+        logged["estimated_state"] = ("estimator", "estimated_state")
+    if "actuator" in systems:
+        logged["applied_force"] = ("actuator", "force")
+    if scenario.truss is not None:
+        logged["truss_state"] = ("plant", "truss_state")
+    loggers = {}
+    for name, (system, port) in logged.items():
+        loggers[name] = LogVectorOutput(systems[system].GetOutputPort(port), builder,
+                                        scenario.control_period_s)
+        loggers[name].set_name(f"log_{name}")
+    return loggers
+
+
+def build_closed_loop(scenario, controller):
+    """The Diagram of plant, disturbance, reference, corridor monitor, sensor, controller,
+    actuator and loggers."""
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
+    n = len(scenario.axis_names())
+    builder = DiagramBuilder()
+    systems = {"plant": _add_plant_and_disturbance(builder, scenario, n)}
+    systems["reference"] = builder.AddSystem(
+        TransferPathSource(scenario.path) if scenario.path is not None
+        else SinusoidReferenceSource(scenario.reference))
+    systems["error"] = builder.AddSystem(TrackingError(n))
+    # Past the corridor the transformed laws are undefined; rbfnn-only and PID are not.
+    systems["corridor"] = builder.AddNamedSystem("corridor", CorridorMonitor(
+        scenario.bound, n, stop_on_breach=controller not in ("rbfnn-only", "pid")))
+    systems["controller"] = builder.AddSystem(_controller(scenario, controller, n))
+    _add_actuation(builder, systems, scenario, n)
+    _add_sensing(builder, systems, scenario, n)
+    # The corridor is a physical fact: the error is always that of the true state.
+    builder.Connect(systems["plant"].GetOutputPort("state"), systems["error"].GetInputPort("state"))
+    for consumer in ("controller", "error"):
+        builder.Connect(systems["reference"].get_output_port(),
+                        systems[consumer].GetInputPort("reference"))
+    builder.Connect(systems["error"].get_output_port(), systems["corridor"].GetInputPort("error"))
+    loggers = _add_loggers(builder, systems, scenario, controller)
+    diagram = builder.Build()
+    diagram.set_name(f"closed_loop_{controller}")
+    return ClosedLoop(diagram, controller, systems, loggers)

@@ -1,0 +1,274 @@
+"""`ppc-drake bench`: speed and memory of the closed loops, against a floor and a peer measured alike.
+
+Absolute times drift on shared machines, so the figures to quote are ratios between runs made
+in the same process minutes apart: ppc-drake / floor (a Drake loop of C++ systems only) and
+peer / ppc-drake (a plain numpy fixed-step script of the same law and plant).
+"""
+
+import subprocess
+import sys
+import time
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import LinearSystem, LogVectorOutput, MatrixGain, ZeroOrderHold
+
+from ppc_drake.models.clohessy_wiltshire import clohessy_wiltshire_matrices
+from ppc_drake.models.paths import sinusoid_at
+from ppc_drake.models.ppc_law import PpcRbfnnLaw, adaptive_law_leakage
+from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
+from ppc_drake.output.files import write_json
+from ppc_drake.output.provenance import machine
+from ppc_drake.scenario import load_scenario, preset_names
+from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
+from ppc_drake.simulation.run_status import FAILED, OK
+from ppc_drake.simulation.simulator import make_simulator, simulate
+
+TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
+TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
+TARGET_PEER_RATIO = 1.0  # peer wall time / ppc-drake wall time, at least
+TARGET_RTF_SENSED = 200.0  # presets with actuators, camera noise and estimator in the loop
+# The controllers timed per preset: the two Diagrams, except where the paper's law cannot fly
+# the preset (towing: it stalls at the corridor, README) and ppc-ff is the one flown.
+BENCH_CONTROLLERS = {"towing": ("ppc-ff", "pid")}
+
+
+def bench_controllers(name):
+    """The controllers whose loops the bench times on preset `name`."""
+    return BENCH_CONTROLLERS.get(name, DIAGRAM_CONTROLLERS)
+
+
+def _best_of(repeats, run):
+    """Run `run()` (which returns a dict with wall_s) `repeats` times; keep the fastest."""
+    results = [run() for _ in range(repeats)]
+    return min(results, key=lambda r: r["wall_s"])
+
+
+def time_closed_loop(scenario, controller):
+    """Wall and CPU time (s), real-time factor and integrator work of one simulated run."""
+    cpu = time.process_time()
+    result = simulate(scenario, controller)
+    return {"wall_s": result.wall_time_s, "cpu_s": time.process_time() - cpu,
+            "sim_s": result.sim_time_s, "rtf": result.sim_time_s / result.wall_time_s,
+            "steps": result.integrator_steps, "derivatives": result.derivative_evaluations,
+            "status": result.status, "breached": result.breach is not None}
+
+
+def floor_loop(scenario):
+    """The floor: CW LinearSystem, a MatrixGain PD and a ZeroOrderHold, the same period, duration
+    and integrator as the scenario; no Python anywhere on the simulated path."""
+    A, B = clohessy_wiltshire_matrices(scenario.orbit.mean_motion_rad_s(), scenario.orbit.mass_kg)
+    g = scenario.pid
+    gain = -g.nominal_mass_kg * np.hstack([g.kp * np.eye(3), g.kd * np.eye(3)])
+    builder = DiagramBuilder()
+    plant = builder.AddSystem(LinearSystem(A, B, np.eye(6), np.zeros((6, 3))))
+    control = builder.AddSystem(MatrixGain(gain))
+    hold = builder.AddSystem(ZeroOrderHold(scenario.control_period_s, 3))
+    builder.Connect(plant.get_output_port(), control.get_input_port())
+    builder.Connect(control.get_output_port(), hold.get_input_port())
+    builder.Connect(hold.get_output_port(), plant.get_input_port())
+    LogVectorOutput(plant.get_output_port(), builder, scenario.control_period_s)
+    diagram = builder.Build()
+
+    simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator_config, simulator)
+    simulator.get_mutable_context().SetContinuousState([1.0, 2.0, 3.0, 0.0, 0.0, 0.0])
+    start, cpu = time.perf_counter(), time.process_time()
+    simulator.Initialize()
+    simulator.AdvanceTo(scenario.duration_s)
+    wall = time.perf_counter() - start
+    return {"wall_s": wall, "cpu_s": time.process_time() - cpu, "rtf": scenario.duration_s / wall,
+            "steps": simulator.get_integrator().get_num_steps_taken()}
+
+
+def numpy_peer(scenario, step_s=0.01):
+    """The peer: the same PPC law and CW plant in a plain numpy script, fixed-step RK4 (step_s)
+    between 0.1 s samples, the way a MATLAB-style implementation runs it.
+
+    Returns its timing and its steady max|e| per axis, to show it did the same work.
+    """
+    p, c, b = scenario.orbit, scenario.resolved_ppc(), scenario.bound
+    A, B = clohessy_wiltshire_matrices(p.mean_motion_rad_s(), p.mass_kg)
+    law = PpcRbfnnLaw(c)
+    sigma, cubic = adaptive_law_leakage(c, 3)
+    rng = np.random.default_rng(scenario.random_seed)
+    period = scenario.control_period_s
+    substeps = max(1, round(period / step_s))
+    h = period / substeps
+    x = np.concatenate([p.initial_position_m, p.initial_velocity_m_s])
+    theta = np.repeat(c.theta_hat0, 3)
+    samples = round(scenario.duration_s / period)
+    errors = np.empty((samples, 3))
+
+    def rates(x, theta, force, drive):
+        return A @ x + B @ force, drive - sigma * theta - cubic * theta**3
+
+    start, cpu = time.perf_counter(), time.process_time()
+    for k in range(samples):
+        t = k * period
+        y_r, y_r_dot, _ = sinusoid_at(scenario.reference, t)
+        errors[k] = x[:3] - y_r
+        sample = law.evaluate(x1=x[:3], x2=x[3:], y_r=y_r, y_r_dot=y_r_dot,
+                              e_h=prescribed_bound(t, b.a, b.T, b.b),
+                              e_h_dot=prescribed_bound_rate(t, b.a, b.T, b.b),
+                              theta1_hat=theta[:3], theta2_hat=theta[3:])
+        if not np.all(np.isfinite(sample.force_n)):
+            errors = errors[:k]
+            break
+        force = sample.force_n + p.disturbance_std_n * rng.standard_normal(3)
+        drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
+        for _ in range(substeps):
+            k1x, k1t = rates(x, theta, force, drive)
+            k2x, k2t = rates(x + h / 2 * k1x, theta + h / 2 * k1t, force, drive)
+            k3x, k3t = rates(x + h / 2 * k2x, theta + h / 2 * k2t, force, drive)
+            k4x, k4t = rates(x + h * k3x, theta + h * k3t, force, drive)
+            x = x + h / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+            theta = theta + h / 6 * (k1t + 2 * k2t + 2 * k3t + k4t)
+    wall = time.perf_counter() - start
+    t = np.arange(len(errors)) * period
+    # Only a peer that flew the whole run has a steady error; one that stopped has none.
+    complete = len(errors) == samples
+    steady = np.abs(errors[t >= scenario.steady_from()]).max(axis=0) if complete else None
+    return {"wall_s": wall, "cpu_s": time.process_time() - cpu, "rtf": scenario.duration_s / wall,
+            "step_s": h, "status": OK if complete else FAILED,
+            "steady_max_abs_error_m": None if steady is None else steady.tolist()}
+
+
+def _mean_time_us(call, repeats=2000):
+    call()
+    start = time.perf_counter()
+    for _ in range(repeats):
+        call()
+    return (time.perf_counter() - start) / repeats * 1e6
+
+
+def unit_costs(scenario):
+    """Microseconds of one controller update (all axes, through Drake's event path, with the
+    inputs it reads recomputed) and of one plant derivative evaluation."""
+    costs = {}
+    for controller in DIAGRAM_CONTROLLERS:
+        loop = build_closed_loop(scenario, controller)
+        simulator = make_simulator(scenario, loop)
+        simulator.Initialize()
+        simulator.AdvanceTo(50.0)  # a state away from t = 0
+        context = simulator.get_mutable_context()
+        system = loop.systems["controller"]
+        if controller == "ppc":
+            system = system.GetSubsystemByName("ppc_rbfnn_law")
+        sub_context = system.GetMyContextFromRoot(context)
+        clock = iter(range(10**9))
+
+        def update():
+            # A new time invalidates the cached update and the inputs it reads, as a new sample does.
+            context.SetTime(50.0 + 1e-9 * next(clock))
+            system.EvalUniquePeriodicDiscreteUpdate(sub_context)
+
+        costs[f"{controller}_update_us"] = _mean_time_us(update)
+    plant = loop.systems["plant"]
+    plant_context = plant.GetMyContextFromRoot(context)
+    derivatives = plant.AllocateTimeDerivatives()
+    costs["plant_derivative_us"] = _mean_time_us(
+        lambda: plant.CalcTimeDerivatives(plant_context, derivatives))
+    return costs
+
+
+# Runs over seeds share one built Diagram (a System serves many Contexts): pydrake 1.51 never
+# frees a Diagram that holds a Python LeafSystem (drake issues #22515, #24162), about 1.5 MiB
+# each, so a campaign that rebuilt it per run would grow with the number of runs.
+_MEMORY_SCRIPT = """
+import resource, sys
+from ppc_drake.scenario import load_scenario
+from ppc_drake.simulation.closed_loop import build_closed_loop
+from ppc_drake.simulation.simulator import simulate
+scenario = load_scenario("paper-orbit", assignments=["duration_s=" + sys.argv[1]])
+loop = build_closed_loop(scenario, "ppc")
+peaks = []
+for seed in range(int(sys.argv[2])):
+    scenario.random_seed = seed
+    simulate(scenario, "ppc", loop=loop)
+    peaks.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(peaks[0], peaks[-1])
+"""
+
+
+def peak_memory_mib(duration_s, runs):
+    """Peak resident size (MiB) of a fresh process after its first and after its last of `runs`
+    PPC runs over seeds: flat in the number of runs when nothing is held from run to run."""
+    out = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT, str(duration_s), str(runs)],
+                         capture_output=True, text=True, check=True).stdout.split()
+    return {"runs": runs, "duration_s": duration_s, "after_first_mib": int(out[0]) / 1024,
+            "after_last_mib": int(out[1]) / 1024}
+
+
+def run_bench(quick=False, log=print):
+    """Measure everything; return the JSON-ready report."""
+    duration = 200.0 if quick else 1000.0
+    repeats = 1 if quick else 3
+    report = {"machine": machine(), "duration_s": duration, "repeats": repeats, "loops": {}}
+    for name in preset_names():
+        scenario = load_scenario(name, assignments=[f"duration_s={duration}"])
+        for controller in bench_controllers(name):
+            row = _best_of(repeats, lambda: time_closed_loop(scenario, controller))
+            report["loops"][f"{name}/{controller}"] = row
+            log(f"  {name}/{controller}: {row['wall_s']:.3f} s wall, {row['rtf']:.0f}x real time")
+    scenario = load_scenario("paper-orbit", assignments=[f"duration_s={duration}"])
+    report["floor"] = _best_of(repeats, lambda: floor_loop(scenario))
+    log(f"  floor: {report['floor']['wall_s']:.3f} s")
+    report["peer"] = _best_of(1, lambda: numpy_peer(scenario))
+    log(f"  peer: {report['peer']['wall_s']:.3f} s")
+    report["unit_costs_us"] = unit_costs(scenario)
+    report["memory"] = {
+        "one_run": peak_memory_mib(duration, 1),
+        "campaign": peak_memory_mib(100.0 if quick else duration, 5 if quick else 20),
+    }
+    ppc = report["loops"]["paper-orbit/ppc"]
+    report["ratios"] = {
+        "ppc_over_floor": ppc["wall_s"] / report["floor"]["wall_s"],
+        "peer_over_ppc": report["peer"]["wall_s"] / ppc["wall_s"],
+    }
+    mem = report["memory"]["campaign"]
+    report["targets"] = {
+        f"paper-orbit/ppc >= {TARGET_RTF_PPC:g}x real time": ppc["rtf"] >= TARGET_RTF_PPC,
+        f"paper-orbit/ppc <= {TARGET_FLOOR_RATIO:g}x floor": report["ratios"]["ppc_over_floor"] <= TARGET_FLOOR_RATIO,
+        "at least as fast as the numpy peer": report["ratios"]["peer_over_ppc"] >= TARGET_PEER_RATIO,
+        "campaign memory flat (last/first <= 1.1)": mem["after_last_mib"] <= 1.1 * mem["after_first_mib"],
+    }
+    for name in preset_names():
+        if load_scenario(name).camera is not None:
+            for controller in bench_controllers(name):
+                rtf = report["loops"][f"{name}/{controller}"]["rtf"]
+                report["targets"][f"{name}/{controller} (actuators, camera, estimator) >= "
+                                  f"{TARGET_RTF_SENSED:g}x real time"] = rtf >= TARGET_RTF_SENSED
+    return report
+
+
+def format_report(report):
+    """The benchmark as a plain-text table."""
+    lines = [f"machine: {report['machine']['cpu']}, Python {report['machine']['python']}, "
+             f"drake {report['machine']['drake']}; {report['duration_s']:g} s simulated, best of "
+             f"{report['repeats']}",
+             f"{'loop':32} {'wall (s)':>9} {'cpu (s)':>8} {'x real time':>11} {'steps':>7} {'derivs':>8} status"]
+    rows = dict(report["loops"])
+    rows["floor (C++ only)"] = report["floor"]
+    rows["peer (numpy RK4 0.01 s)"] = report["peer"]
+    for name, r in rows.items():
+        lines.append(f"{name:32} {r['wall_s']:9.3f} {r['cpu_s']:8.3f} {r['rtf']:11.0f} "
+                     f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8} {r.get('status', '')}")
+    u = report["unit_costs_us"]
+    lines.append(f"one update: ppc {u['ppc_update_us']:.1f} us, pid {u['pid_update_us']:.1f} us; "
+                 f"one plant derivative {u['plant_derivative_us']:.2f} us")
+    m = report["memory"]
+    lines.append(f"peak RSS: one {m['one_run']['duration_s']:g} s run {m['one_run']['after_first_mib']:.0f} MiB; "
+                 f"{m['campaign']['runs']} runs {m['campaign']['after_first_mib']:.0f} -> "
+                 f"{m['campaign']['after_last_mib']:.0f} MiB")
+    r = report["ratios"]
+    lines.append(f"ratios: ppc-drake/floor {r['ppc_over_floor']:.1f}, peer/ppc-drake {r['peer_over_ppc']:.2f}")
+    for target, ok in report["targets"].items():
+        lines.append(f"  [{'met' if ok else 'MISSED'}] {target}")
+    return "\n".join(lines)
+
+
+def write_report(report, path):
+    """Write the report as JSON."""
+    write_json(path, report)

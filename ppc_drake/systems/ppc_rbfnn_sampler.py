@@ -1,0 +1,60 @@
+"""The PPC-RBFNN law sampled every control period (paper 3, docs/model.md §4.1)."""
+
+import numpy as np
+from pydrake.systems.framework import EventStatus, LeafSystem
+
+from ppc_drake.models.ppc_law import PpcRbfnnLaw
+from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
+
+
+class PpcRbfnnSampler(LeafSystem):
+    """Samples the measurement every period and holds the force u and the adaptive-law drives.
+
+    Ports:
+        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n, m, m/s,
+            m/s^2), `theta_hat` [theta1_hat, theta2_hat] (2n)
+        out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws
+    State (discrete): the force and the drives, so the force is a zero-order hold and no output
+        feeds through to an input.
+    Assumptions and limitations: the law is defined only strictly inside the corridor; a sample
+        outside it ends the run (the corridor monitor normally stops it first, at the crossing).
+
+    The drives r1/(2 l1)(z1 lam)^2 S1'S1 and r2/(2 l2) z2^2 S2'S2 depend only on the sample, as
+    in a digital controller; the adaptive laws then integrate them in continuous time.
+    """
+
+    def __init__(self, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
+        super().__init__()
+        self._law = PpcRbfnnLaw(ppc_config, variant)
+        self._bound = bound_config
+        self._n = n_axes
+        self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
+        self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
+        self._theta_port = self.DeclareVectorInputPort("theta_hat", 2 * n_axes)
+        self._force_index = self.DeclareDiscreteState(n_axes)
+        self._drive_index = self.DeclareDiscreteState(2 * n_axes)
+        # The periodic grid starts at 0, like the loggers', so that both fire at bit-identical
+        # times; the initialization event makes the force right at t = 0 (loggers publish before
+        # the t = 0 periodic update), which then repeats the same sample.
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
+        self.DeclareInitializationDiscreteUpdateEvent(self._sample)
+        self.DeclareStateOutputPort("force", self._force_index)
+        self.DeclareStateOutputPort("theta_drive", self._drive_index)
+
+    def _sample(self, context, discrete_state):
+        n, t, bound = self._n, context.get_time(), self._bound
+        x = self._state_port.Eval(context)
+        ref = self._reference_port.Eval(context)
+        theta = self._theta_port.Eval(context)
+        sample = self._law.evaluate(
+            x1=x[:n], x2=x[n:], y_r=ref[:n], y_r_dot=ref[n:2 * n],
+            e_h=prescribed_bound(t, bound.a, bound.T, bound.b),
+            e_h_dot=prescribed_bound_rate(t, bound.a, bound.T, bound.b),
+            theta1_hat=theta[:n], theta2_hat=theta[n:], y_r_ddot=ref[2 * n:])
+        drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
+        if not np.isfinite(sample.force_n.sum() + drive.sum()):
+            return EventStatus.ReachedTermination(
+                self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor")
+        discrete_state.set_value(self._force_index, sample.force_n)
+        discrete_state.set_value(self._drive_index, drive)
+        return EventStatus.Succeeded()
