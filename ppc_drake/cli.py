@@ -11,8 +11,13 @@ import numpy as np
 
 from ppc_drake.models.ppc_law import VARIANTS
 from ppc_drake.output.files import write_atomic, write_json, write_text
-from ppc_drake.scenario import (ScenarioError, apply_assignments, dump_scenario, load_scenario,
-                                preset_names)
+from ppc_drake.scenario import (
+    ScenarioError,
+    apply_assignments,
+    dump_scenario,
+    load_scenario,
+    preset_names,
+)
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
 from ppc_drake.studies.executors import EXECUTORS, Executor
 from ppc_drake.studies.towing import TOWING_CONTROLLERS
@@ -65,29 +70,58 @@ def _progress(controller):
         return None
 
     def report(t, duration):
-        print(f"\r  {controller}: t = {t:8.1f} / {duration:g} s", end="", file=sys.stderr, flush=True)
+        print(
+            f"\r  {controller}: t = {t:8.1f} / {duration:g} s", end="", file=sys.stderr, flush=True
+        )
+
     return report
 
 
 def _table(runs, axis_names):
     """The simulate table: one row per controller, every column named with what it holds."""
-    columns = [("controller", "", 10), ("status", "", 8), ("flown", "of (s)", 13),
-               (f"steady max|e| {'/'.join(axis_names)}", "(m)", 22), ("max|e|/e_h", "whole run", 10),
-               ("max|e|/e_h", "steady", 10), ("commanded", "impulse (N s)", 13),
-               ("delivered", "impulse (N s)", 13), ("wall", "(s)", 7), ("assumptions", "broken", 12)]
-    lines = [" ".join(f"{head:>{width}}" if i else f"{head:<{width}}" for i, (head, _, width) in enumerate(columns)),
-             " ".join(f"{unit:>{width}}" for _, unit, width in columns)]
+    columns = [
+        ("controller", "", 10),
+        ("status", "", 8),
+        ("flown", "of (s)", 13),
+        (f"steady max|e| {'/'.join(axis_names)}", "(m)", 22),
+        ("max|e|/e_h", "whole run", 10),
+        ("max|e|/e_h", "steady", 10),
+        ("commanded", "impulse (N s)", 13),
+        ("delivered", "impulse (N s)", 13),
+        ("wall", "(s)", 7),
+        ("assumptions", "broken", 12),
+    ]
+    lines = [
+        " ".join(
+            f"{head:>{width}}" if i else f"{head:<{width}}"
+            for i, (head, _, width) in enumerate(columns)
+        ),
+        " ".join(f"{unit:>{width}}" for _, unit, width in columns),
+    ]
     for name, m in runs.items():
         if m["steady_max_abs_error_m"] is not None:
             steady = " ".join(f"{v:.4f}" for v in m["steady_max_abs_error_m"])
         else:  # never a number over part of the window
             steady = "not flown" if m["completed_s"] <= m["steady_from_s"] else "partial: none"
         ratio = m["steady_max_bound_ratio"]
-        cells = [name, m["status"], f"{m['completed_s']:g}/{m['duration_s']:g}", steady,
-                 f"{m['max_bound_ratio']:.3f}", f"{ratio:.3f}" if ratio is not None else "-",
-                 f"{m['commanded_impulse_n_s']:.1f}", f"{m['delivered_impulse_n_s']:.1f}",
-                 f"{m['wall_time_s']:.2f}", " ".join(m["assumptions_broken"]) or "none"]
-        lines.append(" ".join(f"{c:>{w}}" if i else f"{c:<{w}}" for i, (c, (_, _, w)) in enumerate(zip(cells, columns))))
+        cells = [
+            name,
+            m["status"],
+            f"{m['completed_s']:g}/{m['duration_s']:g}",
+            steady,
+            f"{m['max_bound_ratio']:.3f}",
+            f"{ratio:.3f}" if ratio is not None else "-",
+            f"{m['commanded_impulse_n_s']:.1f}",
+            f"{m['delivered_impulse_n_s']:.1f}",
+            f"{m['wall_time_s']:.2f}",
+            " ".join(m["assumptions_broken"]) or "none",
+        ]
+        lines.append(
+            " ".join(
+                f"{c:>{w}}" if i else f"{c:<{w}}"
+                for i, (c, (_, _, w)) in enumerate(zip(cells, columns))
+            )
+        )
     return "\n".join(lines)
 
 
@@ -101,7 +135,10 @@ def cmd_simulate(args):
     scenario = _scenario_from_args(args)
     out = Path(args.out or f"results/{scenario.name}")
     _check_writable(out)
-    from ppc_drake.output.plots import plot_planar_path, plot_tracking_error  # heavy: after validation
+    from ppc_drake.output.plots import (
+        plot_planar_path,
+        plot_tracking_error,
+    )  # heavy: after validation
     from ppc_drake.output.provenance import versions
     from ppc_drake.simulation.metrics import run_metrics
     from ppc_drake.simulation.simulator import simulate
@@ -113,38 +150,60 @@ def cmd_simulate(args):
     for controller in controllers:
         progress = _progress(controller)
         result = simulate(scenario, controller, progress=progress)
-        print("" if progress else f"  {controller}: simulated {result.sim_time_s:g} s in "
-              f"{result.wall_time_s:.2f} s", file=sys.stderr)
+        print(
+            ""
+            if progress
+            else f"  {controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
+            file=sys.stderr,
+        )
         results[controller] = result
         runs[controller] = run_metrics(result, scenario)
 
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "scenario.yaml", dump_scenario(scenario))
     for controller, result in results.items():
-        write_atomic(out / f"{controller}.npz", lambda p, r=result: np.savez_compressed(
-            p, axes=np.array(scenario.axis_names()), **r.series))
-    write_json(out / "metrics.json", {"scenario": scenario.name, "versions": versions(), "runs": runs})
+        write_atomic(
+            out / f"{controller}.npz",
+            lambda p, r=result: np.savez_compressed(
+                p, axes=np.array(scenario.axis_names()), **r.series
+            ),
+        )
+    write_json(
+        out / "metrics.json", {"scenario": scenario.name, "versions": versions(), "runs": runs}
+    )
     title = f"{scenario.name}, seed {scenario.random_seed}"
-    write_atomic(out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title))
+    write_atomic(
+        out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title)
+    )
     if scenario.table is not None:
         write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title))
-    print(f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
-          f"t >= {scenario.steady_from():g} s")
+    print(
+        f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
+        f"t >= {scenario.steady_from():g} s"
+    )
     print(_table(runs, scenario.axis_names()))
     from ppc_drake.simulation.assumptions import describe
 
     for name, m in runs.items():
         print(_status_line(name, m))
         for assumption in m["assumptions_broken"]:
-            print(f"{name}: assumption broken: {assumption}: {describe(assumption, m['assumptions'])}")
+            print(
+                f"{name}: assumption broken: {assumption}: {describe(assumption, m['assumptions'])}"
+            )
         if "propellant_kg" in m:
-            print(f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s of the "
-                  f"{m['commanded_impulse_n_s']:.2f} N s commanded, propellant "
-                  f"{m['propellant_kg'] * 1000:.1f} g")
+            print(
+                f"{name}: thrusters delivered {m['delivered_impulse_n_s']:.2f} N s of the "
+                f"{m['commanded_impulse_n_s']:.2f} N s commanded, propellant "
+                f"{m['propellant_kg'] * 1000:.1f} g"
+            )
     print(f"results in {out}/")
     if any(m["status"] in INCOMPLETE for m in runs.values()):
-        print(f"ppc-drake: {', '.join(n for n, m in runs.items() if m['status'] in INCOMPLETE)} did not "
-              f"complete (exit code {EXIT_INCOMPLETE})", file=sys.stderr)
+        print(
+            f"ppc-drake: "
+            f"{', '.join(n for n, m in runs.items() if m['status'] in INCOMPLETE)} did not "
+            f"complete (exit code {EXIT_INCOMPLETE})",
+            file=sys.stderr,
+        )
         return EXIT_INCOMPLETE
     return 0
 
@@ -159,20 +218,30 @@ def _status_line(name, m):
     if m["status"] == BREACHED:
         stopped = "" if m["completed_s"] >= m["duration_s"] else " (the run stops at a PPC breach)"
         return f"{name}: BREACHED: {breach_line(m['breach'])}; {flown}{stopped}"
-    window = ("its steady statistics are absent (the window t >= "
-              f"{m['steady_from_s']:g} s was not flown to its end)")
+    window = (
+        "its steady statistics are absent (the window t >= "
+        f"{m['steady_from_s']:g} s was not flown to its end)"
+    )
     return f"{name}: {m['status'].upper()}: {m['message']}; {flown}; {window}"
 
 
 def _simulate_towing(args, scenario, out):
     """simulate for a scenario with a truss spread: every truss with every controller."""
-    from ppc_drake.studies.towing import (TOWING_CONTROLLERS, format_study, run_study,
-                                          summarize_study, write_study)
+    from ppc_drake.studies.towing import (
+        TOWING_CONTROLLERS,
+        format_study,
+        run_study,
+        summarize_study,
+        write_study,
+    )
 
     controllers = _controllers(args.controller, list(TOWING_CONTROLLERS))
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
-    print(f"{scenario.name}: {count} trusses x {len(controllers)} controllers ({', '.join(controllers)})",
-          file=sys.stderr)
+    print(
+        f"{scenario.name}: {count} trusses x {len(controllers)} controllers "
+        f"({', '.join(controllers)})",
+        file=sys.stderr,
+    )
     out.mkdir(parents=True, exist_ok=True)
     series = out / "series"
     series.mkdir(exist_ok=True)
@@ -181,9 +250,13 @@ def _simulate_towing(args, scenario, out):
     write_study(out, scenario, rows, summary)
     print(format_study(rows))
     for controller, s in summary.items():
-        worst = (f"worst clearance {s['min_clearance_m']:.3f} m over the {s['flew_whole_transfer']} runs "
-                 f"that flew to the end ({scenario.duration_s:g} s)" if s["min_clearance_m"] is not None
-                 else "no run flew to the end")
+        worst = (
+            f"worst clearance {s['min_clearance_m']:.3f} m over the "
+            f"{s['flew_whole_transfer']} runs "
+            f"that flew to the end ({scenario.duration_s:g} s)"
+            if s["min_clearance_m"] is not None
+            else "no run flew to the end"
+        )
         counts = ", ".join(f"{s[status]} {status}" for status in RUN_STATUSES)
         print(f"{controller}: {s['trusses']} trusses: {counts}; {worst}")
     print(f"results in {out}/")
@@ -197,7 +270,9 @@ def cmd_animate(args):
     """Simulate one truss of a towing scenario and write its Meshcat recording as one HTML file."""
     scenario = _scenario_from_args(args)
     if scenario.truss is None or scenario.site is None or scenario.path is None:
-        raise BadInput(f"{scenario.name}: animate needs a scenario with a truss, a site and a path (towing)")
+        raise BadInput(
+            f"{scenario.name}: animate needs a scenario with a truss, a site and a path (towing)"
+        )
     from ppc_drake.studies.towing import truss_scenarios
 
     trusses = truss_scenarios(scenario)
@@ -214,18 +289,25 @@ def cmd_animate(args):
 
     scenario = trusses[args.truss]
     result = simulate(scenario, args.controller, progress=_progress(args.controller))
-    print(f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
-          file=sys.stderr)
+    print(
+        f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
+        file=sys.stderr,
+    )
     if result.status != OK:
-        print(f"{args.controller}: {result.status.upper()}: {result.status_message}; the recording "
-              f"shows the {result.sim_time_s:g} s flown of {scenario.duration_s:g} s")
-    html = animation_html(scenario, result, deflection_scale=args.deflection_scale,
-                          playback_speed=PLAYBACK_SPEED)
+        print(
+            f"{args.controller}: {result.status.upper()}: {result.status_message}; the recording "
+            f"shows the {result.sim_time_s:g} s flown of {scenario.duration_s:g} s"
+        )
+    html = animation_html(
+        scenario, result, deflection_scale=args.deflection_scale, playback_speed=PLAYBACK_SPEED
+    )
     out.parent.mkdir(parents=True, exist_ok=True)
     write_text(out, html)
-    print(f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
-          f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played "
-          f"{PLAYBACK_SPEED:g}x real time)")
+    print(
+        f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
+        f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played "
+        f"{PLAYBACK_SPEED:g}x real time)"
+    )
     return 0
 
 
@@ -236,13 +318,18 @@ def cmd_diagram(args):
     from ppc_drake.output.graphviz import write_graphviz
     from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
 
-    diagrams = {f"{scenario.name}-{controller}": build_closed_loop(scenario, controller).diagram
-                for controller in DIAGRAM_CONTROLLERS}
+    diagrams = {
+        f"{scenario.name}-{controller}": build_closed_loop(scenario, controller).diagram
+        for controller in DIAGRAM_CONTROLLERS
+    }
     for path in write_graphviz(diagrams, args.out):
         print(path)
     if shutil.which("dot") is None:
-        print("diagram: the Graphviz `dot` program is not installed: wrote .dot only, no .svg "
-              "(apt-get install graphviz)", file=sys.stderr)
+        print(
+            "diagram: the Graphviz `dot` program is not installed: wrote .dot only, no .svg "
+            "(apt-get install graphviz)",
+            file=sys.stderr,
+        )
     return 0
 
 
@@ -254,7 +341,9 @@ def cmd_bench(args):
     _check_writable(out.parent)
     from ppc_drake.studies.bench import format_report, run_bench, write_report
 
-    print("ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr)
+    print(
+        "ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr
+    )
     report = run_bench(quick=args.quick, log=lambda line: print(line, file=sys.stderr))
     out.parent.mkdir(parents=True, exist_ok=True)
     write_report(report, out)
@@ -265,8 +354,12 @@ def cmd_bench(args):
 
 def cmd_campaign(args):
     """Run many dispersed runs of a scenario, streamed to results.csv; resume where it stopped."""
-    from ppc_drake.studies.campaign import (Campaign, format_summary, load_campaign_config,
-                                            run_campaign)
+    from ppc_drake.studies.campaign import (
+        Campaign,
+        format_summary,
+        load_campaign_config,
+        run_campaign,
+    )
 
     if args.runs < 1 or args.runs > 100000:
         raise BadInput(f"--runs: must be in 1..100000, got {args.runs}")
@@ -277,12 +370,19 @@ def cmd_campaign(args):
         raise BadInput(f"--workers: must be >= 1, got {args.workers}")
     out = Path(args.out or f"results/campaign-{args.scenario}")
     _check_writable(out)
+
     def announce():
-        dispersed = (f"dispersions of {', '.join(sorted(config.dispersions))}" if config.dispersions
-                     else "NO dispersions (no --config file, or none in it): runs differ only by "
-                     "their noise seed")
-        print(f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, "
-              f"{dispersed}; {args.executor} executor, results in {out}/", file=sys.stderr)
+        dispersed = (
+            f"dispersions of {', '.join(sorted(config.dispersions))}"
+            if config.dispersions
+            else "NO dispersions (no --config file, or none in it): runs differ only by "
+            "their noise seed"
+        )
+        print(
+            f"campaign {args.scenario}: {args.runs} runs x {len(args.controllers)} controllers, "
+            f"{dispersed}; {args.executor} executor, results in {out}/",
+            file=sys.stderr,
+        )
 
     try:
         # --set applies last, over the file's scenario block, as in simulate.
@@ -306,13 +406,21 @@ def cmd_report(args):
         from ppc_drake.studies.report import check
 
         problems = check(args.out)
-        if readme.exists() and (args.out / Path("report.json")).exists() and "begin generated" in readme.read_text():
+        if (
+            readme.exists()
+            and (args.out / Path("report.json")).exists()
+            and "begin generated" in readme.read_text()
+        ):
             if render(readme.read_text(), args.out) != readme.read_text():
-                problems.append("README.md: its generated numbers differ from the report's files "
-                                "(ppc-drake report --readme)")
+                problems.append(
+                    "README.md: its generated numbers differ from the report's files "
+                    "(ppc-drake report --readme)"
+                )
         for line in problems:
             print(f"report --check: {line}")
-        print("report --check: " + ("stale" if problems else f"{args.out}/ is what this code makes"))
+        print(
+            "report --check: " + ("stale" if problems else f"{args.out}/ is what this code makes")
+        )
         return 1 if problems else 0
     if args.campaign_runs < 1:
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
@@ -321,8 +429,12 @@ def cmd_report(args):
         from ppc_drake.studies.executors import Executor
         from ppc_drake.studies.report import build_report
 
-        page = build_report(args.out, args.campaign_runs, Executor(workers=args.workers),
-                            log=lambda line: print(line, file=sys.stderr))
+        page = build_report(
+            args.out,
+            args.campaign_runs,
+            Executor(workers=args.workers),
+            log=lambda line: print(line, file=sys.stderr),
+        )
         print(page.read_text())
         print(f"written {page}")
     if readme.exists() and "begin generated" in readme.read_text():
@@ -331,7 +443,9 @@ def cmd_report(args):
         try:
             text = render(readme.read_text(), args.out)
         except (OSError, ValueError, KeyError) as err:
-            raise BadInput(f"README.md: cannot render its generated blocks from {args.out}/ ({err})") from None
+            raise BadInput(
+                f"README.md: cannot render its generated blocks from {args.out}/ ({err})"
+            ) from None
         write_text(readme, text)
         print(f"written the generated blocks of {readme}")
     return 0
@@ -348,25 +462,38 @@ def cmd_tune(args):
     try:
         config = load_tune_config(args.config, load_scenario(args.scenario), args.controller)
         config.scenario = apply_assignments(config.scenario, args.set or ())  # last, as in simulate
-        history, best = run_search(scenario_name=args.scenario, controller=args.controller,
-                                   config=config, budget=args.budget, out_dir=out,
-                                   executor=_executor(args),
-                                   log=lambda line: print(line, file=sys.stderr))
+        history, best = run_search(
+            scenario_name=args.scenario,
+            controller=args.controller,
+            config=config,
+            budget=args.budget,
+            out_dir=out,
+            executor=_executor(args),
+            log=lambda line: print(line, file=sys.stderr),
+        )
     except ScenarioError as err:
         raise BadInput(str(err)) from None
     counts = status_counts(status for h in history for status in h["statuses"].split())
     if best is None:
-        print(f"tune: no candidate of {len(history)} was ok on every seed (runs: "
-              + ", ".join(f"{k} {v}" for k, v in counts.items())
-              + f"); no best.yaml written (see {out}/history.csv)", file=sys.stderr)
+        print(
+            f"tune: no candidate of {len(history)} was ok on every seed (runs: "
+            + ", ".join(f"{k} {v}" for k, v in counts.items())
+            + f"); no best.yaml written (see {out}/history.csv)",
+            file=sys.stderr,
+        )
         return 1
     own = history[0]
-    print(f"tune {args.scenario} {args.controller}: {args.budget} drawn candidates and the own gains x "
-          f"{len(config.seeds)} seeds; feasible (every seed ok) {sum(h['feasible'] for h in history)}; runs "
-          + ", ".join(f"{k} {v}" for k, v in counts.items()))
+    print(
+        f"tune {args.scenario} {args.controller}: {args.budget} drawn candidates "
+        f"and the own gains x {len(config.seeds)} seeds; feasible (every seed ok) "
+        f"{sum(h['feasible'] for h in history)}; runs "
+        + ", ".join(f"{k} {v}" for k, v in counts.items())
+    )
     print(f"  own gains: worst steady max|e| {own['objective_m']:.6g} m")
-    print(f"  best (candidate {best['candidate']}): {best['objective_m']:.6g} m, "
-          + ", ".join(f"{k}={best[k]:.4g}" for k in sorted(config.ranges)))
+    print(
+        f"  best (candidate {best['candidate']}): {best['objective_m']:.6g} m, "
+        + ", ".join(f"{k}={best[k]:.4g}" for k in sorted(config.ranges))
+    )
     print(f"written {out}/best.yaml (use with --config), history.csv, tune.png")
     return 0
 
@@ -376,30 +503,51 @@ def _parser():
     commands = parser.add_subparsers(dest="command", required=True)
 
     def scenario_options(p, default="paper-orbit"):
-        p.add_argument("scenario", nargs="?", default=default,
-                       help=f"preset: {', '.join(preset_names())} (default {default})")
-        p.add_argument("--config", action="append", metavar="FILE",
-                       help="YAML overlay on the preset (repeatable, applied in order)")
-        p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                       help="override one field, e.g. ppc.K11=5 (repeatable, applied last)")
+        p.add_argument(
+            "scenario",
+            nargs="?",
+            default=default,
+            help=f"preset: {', '.join(preset_names())} (default {default})",
+        )
+        p.add_argument(
+            "--config",
+            action="append",
+            metavar="FILE",
+            help="YAML overlay on the preset (repeatable, applied in order)",
+        )
+        p.add_argument(
+            "--set",
+            action="append",
+            metavar="KEY=VALUE",
+            help="override one field, e.g. ppc.K11=5 (repeatable, applied last)",
+        )
 
     sim = commands.add_parser("simulate", help="simulate PPC-RBFNN and/or PID on a scenario")
     scenario_options(sim)
-    sim.add_argument("--controller", choices=[*CONTROLLERS, "both", "all"],
-                     help="both (the default): ppc and pid; all: with the two ablations and ppc-ff "
-                     "too; a towing spread defaults to ppc, ppc-ff and pid")
+    sim.add_argument(
+        "--controller",
+        choices=[*CONTROLLERS, "both", "all"],
+        help="both (the default): ppc and pid; all: with the two ablations and ppc-ff "
+        "too; a towing spread defaults to ppc, ppc-ff and pid",
+    )
     sim.add_argument("--seed", type=int, help="random_seed of the disturbance")
     sim.add_argument("--duration", type=float, help="duration_s of the run")
     sim.add_argument("--out", help="output folder (default results/<scenario>/)")
     sim.set_defaults(run=cmd_simulate)
 
-    ani = commands.add_parser("animate", help="a towing run as a Meshcat recording in one HTML file")
+    ani = commands.add_parser(
+        "animate", help="a towing run as a Meshcat recording in one HTML file"
+    )
     scenario_options(ani, default="towing")
     ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
     ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
     ani.add_argument("--controller", choices=list(TOWING_CONTROLLERS), default="ppc-ff")
-    ani.add_argument("--deflection-scale", type=float, default=10.0,
-                     help="bending drawn this many times larger (default 10: it is centimetres)")
+    ani.add_argument(
+        "--deflection-scale",
+        type=float,
+        default=10.0,
+        help="bending drawn this many times larger (default 10: it is centimetres)",
+    )
     ani.add_argument("--duration", type=float, help="duration_s of the run")
     ani.set_defaults(run=cmd_animate)
 
@@ -411,13 +559,21 @@ def _parser():
     camp = commands.add_parser("campaign", help="Monte Carlo runs with dispersions, resumable")
     camp.add_argument("scenario", nargs="?", default="paper-orbit")
     camp.add_argument("--runs", type=int, required=True, help="runs per controller")
-    camp.add_argument("--controllers", nargs="+", default=["ppc", "pid"],
-                      help=f"any of {', '.join(CONTROLLERS)} (default: ppc pid)")
-    camp.add_argument("--config", metavar="FILE", help="campaign file: scenario overlay and dispersions")
+    camp.add_argument(
+        "--controllers",
+        nargs="+",
+        default=["ppc", "pid"],
+        help=f"any of {', '.join(CONTROLLERS)} (default: ppc pid)",
+    )
+    camp.add_argument(
+        "--config", metavar="FILE", help="campaign file: scenario overlay and dispersions"
+    )
     camp.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one field")
     camp.add_argument("--executor", choices=EXECUTORS, default="process")
     camp.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    camp.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)")
+    camp.add_argument(
+        "--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)"
+    )
     camp.add_argument("--out", help="output folder (default results/campaign-<scenario>/)")
     camp.set_defaults(run=cmd_campaign)
 
@@ -425,7 +581,9 @@ def _parser():
     tune.add_argument("scenario", nargs="?", default="paper-orbit")
     tune.add_argument("--controller", choices=TUNABLE_CONTROLLERS, default="ppc")
     tune.add_argument("--budget", type=int, default=40, help="candidates drawn (default 40)")
-    tune.add_argument("--config", metavar="FILE", help="tune file: scenario, seeds, dispersions, ranges")
+    tune.add_argument(
+        "--config", metavar="FILE", help="tune file: scenario, seeds, dispersions, ranges"
+    )
     tune.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one field")
     tune.add_argument("--executor", choices=EXECUTORS, default="process")
     tune.add_argument("--workers", type=int)
@@ -433,21 +591,38 @@ def _parser():
     tune.add_argument("--out", help="output folder (default results/tune-<scenario>-<controller>/)")
     tune.set_defaults(run=cmd_tune)
 
-    rep = commands.add_parser("report", help="the paper's claims, the runs that test them, verdicts")
+    rep = commands.add_parser(
+        "report", help="the paper's claims, the runs that test them, verdicts"
+    )
     rep.add_argument("--out", default="report", help="output folder (default report/)")
-    rep.add_argument("--campaign-runs", type=int, default=100,
-                     help="runs of the paper-orbit campaign (resumed if the folder has some)")
+    rep.add_argument(
+        "--campaign-runs",
+        type=int,
+        default=100,
+        help="runs of the paper-orbit campaign (resumed if the folder has some)",
+    )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
-    rep.add_argument("--check", action="store_true",
-                     help="only say whether the committed report was made by this code (exit 1 if not)")
-    rep.add_argument("--readme", action="store_true",
-                     help="only rewrite README.md's generated blocks from the report's files")
+    rep.add_argument(
+        "--check",
+        action="store_true",
+        help="only say whether the committed report was made by this code (exit 1 if not)",
+    )
+    rep.add_argument(
+        "--readme",
+        action="store_true",
+        help="only rewrite README.md's generated blocks from the report's files",
+    )
     rep.set_defaults(run=cmd_report)
 
-    bench = commands.add_parser("bench", help="speed and memory against a C++ floor and a numpy peer")
+    bench = commands.add_parser(
+        "bench", help="speed and memory against a C++ floor and a numpy peer"
+    )
     bench.add_argument("--quick", action="store_true", help="200 s runs, one repeat (about 15 s)")
-    bench.add_argument("--out", default="results/bench.json",
-                       help="JSON report, or a folder to write bench.json into (default results/bench.json)")
+    bench.add_argument(
+        "--out",
+        default="results/bench.json",
+        help="JSON report, or a folder to write bench.json into (default results/bench.json)",
+    )
     bench.set_defaults(run=cmd_bench)
     return parser
 
@@ -470,8 +645,11 @@ def main(argv=None):
     except KeyboardInterrupt:
         # Results are written atomically and campaigns append each finished run, so nothing
         # finished is lost: say so instead of a traceback.
-        print("\nppc-drake: interrupted; finished results are kept (a campaign resumes when the "
-              "same command is run again)", file=sys.stderr)
+        print(
+            "\nppc-drake: interrupted; finished results are kept (a campaign resumes when the "
+            "same command is run again)",
+            file=sys.stderr,
+        )
         return EXIT_INTERRUPTED
 
 

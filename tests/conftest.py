@@ -8,7 +8,7 @@ from ppc_drake.scenario import load_scenario
 from ppc_drake.simulation.simulator import simulate
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def cached_run(name, controller, assignments=()):
     """One simulated run of a preset with --set style assignments, simulated once per session."""
     scenario = load_scenario(name, assignments=assignments)

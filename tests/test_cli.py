@@ -20,7 +20,12 @@ def test_simulate_writes_results_that_rerun_identically(tmp_path, capsys):
     code, out = _simulate(tmp_path, "--seed", "3")
     assert code == 0
     assert sorted(p.name for p in out.iterdir()) == [
-        "metrics.json", "pid.npz", "ppc.npz", "scenario.yaml", "tracking_error.png"]
+        "metrics.json",
+        "pid.npz",
+        "ppc.npz",
+        "scenario.yaml",
+        "tracking_error.png",
+    ]
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["scenario"] == "paper-orbit"
     for name in ("ppc", "pid"):
@@ -38,8 +43,21 @@ def test_simulate_writes_results_that_rerun_identically(tmp_path, capsys):
 
     # The resolved scenario reproduces the run, whatever preset it is laid over.
     again = tmp_path / "again"
-    assert main(["simulate", "paper-orbit-literal", "--config", str(out / "scenario.yaml"),
-                 "--controller", "ppc", "--out", str(again)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "paper-orbit-literal",
+                "--config",
+                str(out / "scenario.yaml"),
+                "--controller",
+                "ppc",
+                "--out",
+                str(again),
+            ]
+        )
+        == 0
+    )
     with np.load(again / "ppc.npz") as data:
         for key, value in first.items():
             assert np.array_equal(data[key], value), key
@@ -49,7 +67,9 @@ def test_breach_is_a_result_not_an_error(tmp_path, capsys):
     out = tmp_path / "lit"
     assert main(["simulate", "paper-orbit-literal", "--controller", "ppc", "--out", str(out)]) == 0
     run = json.loads((out / "metrics.json").read_text())["runs"]["ppc"]
-    assert run["breached"] and run["breach"]["axis"] in "xyz" and run["steady_max_abs_error_m"] is None
+    assert (
+        run["breached"] and run["breach"]["axis"] in "xyz" and run["steady_max_abs_error_m"] is None
+    )
     assert run["status"] == "breached" and run["completed_s"] == run["breach"]["t_s"] < 1000
     out_text = capsys.readouterr().out
     assert "ppc: BREACHED: corridor breached at t=" in out_text
@@ -107,9 +127,21 @@ def test_malformed_yaml_and_unwritable_out(tmp_path, capsys):
 
 
 def test_console_script_bad_input_has_no_traceback(tmp_path):
-    proc = subprocess.run([sys.executable, "-m", "ppc_drake.cli", "simulate", "--set",
-                           "orbit.mass_kg=0", "--out", str(tmp_path / "o")],
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "ppc_drake.cli",
+            "simulate",
+            "--set",
+            "orbit.mass_kg=0",
+            "--out",
+            str(tmp_path / "o"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and "orbit.mass_kg" in proc.stderr
     assert not (tmp_path / "o").exists()

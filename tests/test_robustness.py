@@ -9,8 +9,8 @@ from hypothesis import strategies as st
 
 from ppc_drake.cli import main
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation.simulator import RunGuard, make_simulator
 from ppc_drake.simulation.closed_loop import build_closed_loop
+from ppc_drake.simulation.simulator import RunGuard, make_simulator
 
 
 def test_non_finite_state_ends_the_run_naming_the_system():
@@ -28,7 +28,10 @@ def test_non_finite_state_ends_the_run_naming_the_system():
     context.SetTime(1.15)  # the guard checks the state once per control period: enter the next
     status = guard(context)
     assert status.severity() == status.Severity.kReachedTermination
-    assert "non-finite continuous state in ::closed_loop_ppc::plant::clohessy_wiltshire" in status.message()
+    assert (
+        "non-finite continuous state in ::closed_loop_ppc::plant::clohessy_wiltshire"
+        in status.message()
+    )
 
 
 def test_results_record_the_versions(tmp_path):
@@ -40,11 +43,26 @@ def test_results_record_the_versions(tmp_path):
 
 
 # Fields and the values a user might type: valid ones, and signs, zeros, NaN, inf, absurd sizes.
-NUMBERS = st.one_of(st.floats(allow_nan=True, allow_infinity=True, width=32),
-                    st.sampled_from([0.0, -1.0, 1e-9, 1e12, float("nan"), float("inf")]))
-FIELDS = ["duration_s", "control_period_s", "orbit.mass_kg", "orbit.disturbance_std_n",
-          "bound.a", "bound.T", "bound.b", "ppc.K11", "ppc.eps1", "ppc.phi_low_2", "ppc.rbf_width",
-          "pid.kp", "simulator_config.accuracy", "simulator_config.max_step_size"]
+NUMBERS = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True, width=32),
+    st.sampled_from([0.0, -1.0, 1e-9, 1e12, float("nan"), float("inf")]),
+)
+FIELDS = [
+    "duration_s",
+    "control_period_s",
+    "orbit.mass_kg",
+    "orbit.disturbance_std_n",
+    "bound.a",
+    "bound.T",
+    "bound.b",
+    "ppc.K11",
+    "ppc.eps1",
+    "ppc.phi_low_2",
+    "ppc.rbf_width",
+    "pid.kp",
+    "simulator_config.accuracy",
+    "simulator_config.max_step_size",
+]
 
 
 def _yaml(value):
@@ -55,7 +73,9 @@ def _yaml(value):
     return repr(float(value))
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
 @given(st.dictionaries(st.sampled_from(FIELDS), NUMBERS, max_size=3))
 def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, changes):
     """Exit 0 with finite, complete results, exit 3 with results marked stalled or failed, or
@@ -80,13 +100,19 @@ def test_any_scenario_is_simulated_or_refused_cleanly(tmp_path_factory, capsys, 
         with np.load(out / "ppc.npz") as data:
             assert all(np.all(np.isfinite(data[k])) for k in data.files if k != "axes")
         scenario_yaml = (out / "scenario.yaml").read_text()
-        duration = float(next(line.split(":")[1] for line in scenario_yaml.splitlines()
-                              if line.startswith("duration_s:")))
+        duration = float(
+            next(
+                line.split(":")[1]
+                for line in scenario_yaml.splitlines()
+                if line.startswith("duration_s:")
+            )
+        )
         assert run["stopped_early"] or run["sim_time_s"] == duration
         assert run["stopped_early"] == (run["sim_time_s"] < duration)
         # A run that ended early says why; a complete one is ok or breached.
-        assert run["status"] in (("breached", "stalled", "failed") if run["stopped_early"]
-                                 else ("ok", "breached"))
+        assert run["status"] in (
+            ("breached", "stalled", "failed") if run["stopped_early"] else ("ok", "breached")
+        )
         assert (code == 3) == (run["status"] in ("stalled", "failed"))
 
 
@@ -105,8 +131,9 @@ def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):
         return simulator
 
     monkeypatch.setattr(simulation, "make_simulator", strict)
-    scenario = load_scenario("paper-orbit", assignments=["duration_s=20",
-                                                          "simulator_config.accuracy=1e-12"])
+    scenario = load_scenario(
+        "paper-orbit", assignments=["duration_s=20", "simulator_config.accuracy=1e-12"]
+    )
     result = simulation.simulate(scenario, "ppc")
     assert result.stopped_early and result.breach is None and result.status == "failed"
     assert result.status_message.startswith("simulation failed at t=")

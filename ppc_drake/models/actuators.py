@@ -100,7 +100,9 @@ def side_minimum_on_time_s(thruster_set):
     """(n_axes, 2) minimum on-time of each side's set, in s: the longest of its thrusters'."""
     axes, signs = thruster_axes(thruster_set)
     n_axes = len(thruster_set.thrusters[0].direction)
-    t_min = thruster_set.min_impulse_bit_n_s / np.array([t.thrust_n for t in thruster_set.thrusters])
+    t_min = thruster_set.min_impulse_bit_n_s / np.array(
+        [t.thrust_n for t in thruster_set.thrusters]
+    )
     sides = np.zeros((n_axes, 2))
     np.maximum.at(sides, (axes, (signs > 0).astype(int)), t_min)
     return sides
@@ -131,8 +133,9 @@ def pwm_on_times(force_command_n, carry_n_s, side_thrust, side_min_on_time, peri
     f_max = np.where(positive, side_thrust[:, 1], side_thrust[:, 0])
     # A side without thrusters (F_max = 0) fires nothing: divide by inf instead of 0.
     on_time = np.minimum(np.abs(impulse) / np.where(f_max > 0.0, f_max, np.inf), period_s)
-    on_time = np.where(on_time >= np.where(positive, side_min_on_time[:, 1], side_min_on_time[:, 0]),
-                       on_time, 0.0)
+    on_time = np.where(
+        on_time >= np.where(positive, side_min_on_time[:, 1], side_min_on_time[:, 0]), on_time, 0.0
+    )
     carry = impulse - np.where(positive, 1.0, -1.0) * f_max * on_time
     return on_time, side, carry
 
@@ -143,7 +146,10 @@ def propellant_mass_kg(total_impulse_n_s, specific_impulse_s):
 
 
 def force_limits_n(thruster_set, servo_fans, n_axes):
-    """(n_axes, 2) largest force the actuators deliver along [-axis, +axis] (N), or None if ideal."""
+    """(n_axes, 2) largest force the actuators deliver along [-axis, +axis] (N).
+
+    None if the actuators are ideal.
+    """
     if thruster_set is not None:
         return side_thrust_n(thruster_set)[:n_axes]
     if servo_fans is not None:

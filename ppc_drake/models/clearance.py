@@ -42,8 +42,10 @@ GOLDEN_SECTION_STEPS = 32  # shrinks a segment's search interval to 0.618^32 = 2
 
 
 def _box_arrays(boxes):
-    return (np.array([b.center_m for b in boxes], dtype=float),
-            0.5 * np.array([b.size_m for b in boxes], dtype=float))
+    return (
+        np.array([b.center_m for b in boxes], dtype=float),
+        0.5 * np.array([b.size_m for b in boxes], dtype=float),
+    )
 
 
 def _signed_distance(points, centers, halves):
@@ -60,7 +62,9 @@ def signed_distance(points, boxes, grow_m=None):
     """Signed distance (m) of each point (..., 3) to each box: (..., n_boxes), negative inside;
     grow_m (...), if given, grows every box by that much on every axis, per point."""
     centers, halves = _box_arrays(boxes)
-    return _signed_distance(np.asarray(points, dtype=float)[..., None, :], centers, _grown(halves, grow_m))
+    return _signed_distance(
+        np.asarray(points, dtype=float)[..., None, :], centers, _grown(halves, grow_m)
+    )
 
 
 def segment_distance(a, b, boxes, grow_m=None):
@@ -83,7 +87,10 @@ def segment_distance(a, b, boxes, grow_m=None):
         left = f1 < f2  # the minimum lies in [lo, s2]
         hi = np.where(left, s2, hi)
         lo = np.where(left, lo, s1)
-        s1, s2 = np.where(left, hi - ratio * (hi - lo), s2), np.where(left, s1, lo + ratio * (hi - lo))
+        s1, s2 = (
+            np.where(left, hi - ratio * (hi - lo), s2),
+            np.where(left, s1, lo + ratio * (hi - lo)),
+        )
         fresh = f(np.where(left, s1, s2))
         f1, f2 = np.where(left, fresh, f2), np.where(left, f1, fresh)
     ends = np.minimum(f(np.zeros_like(lo)), f(np.ones_like(lo)))
@@ -100,7 +107,9 @@ def truss_clearance(points, boxes, radius_m, grow_m=None):
     """
     points = np.asarray(points, dtype=float)
     grow = None if grow_m is None else np.asarray(grow_m, dtype=float)
-    at_points = signed_distance(points, boxes, None if grow is None else grow[:, None])  # (n_times, n_points, n_boxes)
+    at_points = signed_distance(
+        points, boxes, None if grow is None else grow[:, None]
+    )  # (n_times, n_points, n_boxes)
     best = at_points.min(axis=(1, 2))
     # A segment can come closer than its ends by at most half its length (the distance is
     # 1-Lipschitz): search only the segments that might beat the nearest point.
@@ -111,8 +120,12 @@ def truss_clearance(points, boxes, radius_m, grow_m=None):
     if t.size:
         for j in range(len(boxes)):
             mine = box == j
-            d = segment_distance(points[t[mine], k[mine]], points[t[mine], k[mine] + 1], boxes[j:j + 1],
-                                 None if grow is None else grow[t[mine]])[:, 0]
+            d = segment_distance(
+                points[t[mine], k[mine]],
+                points[t[mine], k[mine] + 1],
+                boxes[j : j + 1],
+                None if grow is None else grow[t[mine]],
+            )[:, 0]
             np.minimum.at(per_box[:, j], t[mine], d)
     per_box -= radius_m
     return per_box.min(axis=1), per_box.argmin(axis=1)
@@ -120,7 +133,9 @@ def truss_clearance(points, boxes, radius_m, grow_m=None):
 
 def clearance_lower_bound(nominal_clearance_m, bound_m, n_axes, deflection_bound_m):
     """The clearance guaranteed while the tug is inside its corridor, any obstacle shape (m)."""
-    return np.asarray(nominal_clearance_m) - np.sqrt(n_axes) * np.asarray(bound_m) - deflection_bound_m
+    return (
+        np.asarray(nominal_clearance_m) - np.sqrt(n_axes) * np.asarray(bound_m) - deflection_bound_m
+    )
 
 
 def box_corridor_clearance_bound(planned_points, boxes, radius_m, bound_m, deflection_bound_m):

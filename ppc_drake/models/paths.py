@@ -35,7 +35,9 @@ class TransferPath:
     """The planned path of the truss root: rest-to-rest minimum-jerk segments through waypoints
     (zero velocity and acceleration at each), then held at the last one."""
 
-    waypoints_m: list[list[float]] = dc.field(default_factory=lambda: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])
+    waypoints_m: list[list[float]] = dc.field(
+        default_factory=lambda: [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]]
+    )
     times_s: list[float] = dc.field(default_factory=lambda: [0.0, 100.0])
 
 
@@ -51,8 +53,11 @@ def path_at(path, t):
     starts, moves, t0, durations = minimum_jerk_segments(path)
     k = int(np.clip(np.searchsorted(path.times_s, t, side="right") - 1, 0, len(durations) - 1))
     u = float(np.clip((t - t0[k]) / durations[k], 0.0, 1.0))
-    s = (10 * u**3 - 15 * u**4 + 6 * u**5, (30 * u**2 - 60 * u**3 + 30 * u**4) / durations[k],
-         (60 * u - 180 * u**2 + 120 * u**3) / durations[k] ** 2)
+    s = (
+        10 * u**3 - 15 * u**4 + 6 * u**5,
+        (30 * u**2 - 60 * u**3 + 30 * u**4) / durations[k],
+        (60 * u - 180 * u**2 + 120 * u**3) / durations[k] ** 2,
+    )
     inside = 0.0 < (t - t0[k]) / durations[k] < 1.0
     return (starts[k] + moves[k] * s[0], moves[k] * s[1] * inside, moves[k] * s[2] * inside)
 

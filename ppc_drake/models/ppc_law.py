@@ -1,4 +1,7 @@
-"""The PPC-RBFNN control law (paper 3, docs/model.md §4) in plain numpy, vectorised over the axes."""
+"""The PPC-RBFNN control law (paper 3, docs/model.md §4) in plain numpy.
+
+Vectorised over the axes.
+"""
 
 from dataclasses import dataclass
 
@@ -32,8 +35,10 @@ VARIANTS = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff")
 def adaptive_law_leakage(config, n_axes):
     """(sigma, b/r) per adaptive-law state [theta1_hat (n), theta2_hat (n)], in 1/s: the laws are
     theta_hat' = drive - sigma theta_hat - (b/r) theta_hat^3 (docs/model.md §4.2)."""
-    return (np.repeat([config.sigma1, config.sigma2], n_axes),
-            np.repeat([config.b1 / config.r1, config.b2 / config.r2], n_axes))
+    return (
+        np.repeat([config.sigma1, config.sigma2], n_axes),
+        np.repeat([config.b1 / config.r1, config.b2 / config.r2], n_axes),
+    )
 
 
 class PpcRbfnnLaw:
@@ -58,7 +63,9 @@ class PpcRbfnnLaw:
         self.net1 = GaussianRbf(config.l1, config.rbf1_low, config.rbf1_high, config.rbf_width)
         self.net2 = GaussianRbf(config.l2, config.rbf2_low, config.rbf2_high, config.rbf_width)
 
-    def evaluate(self, *, x1, x2, y_r, y_r_dot, e_h, e_h_dot, theta1_hat, theta2_hat, y_r_ddot=None):
+    def evaluate(
+        self, *, x1, x2, y_r, y_r_dot, e_h, e_h_dot, theta1_hat, theta2_hat, y_r_ddot=None
+    ):
         """The law at one sample, arrays over axes: x1, y_r, e_h in m; x2, y_r', e_h' in m/s;
         y_r'' in m/s^2 (used by ppc-ff only); theta_hat dimensionless estimates of |W|^2.
         Returns a PpcSample (force in N)."""
@@ -70,15 +77,22 @@ class PpcRbfnnLaw:
         if self.variant == "ppc-only":
             theta1_hat, theta2_hat = np.zeros_like(x1), np.zeros_like(x1)
         s1 = self.net1.energy(np.array([x1, y_r, y_r_dot]).T)
-        a1t = (c.K11 * _TWO_POW_M34 * sig_half(z1) + (c.K12 / 4.0) * z1**3
-               + z1 * lam**2 * theta1_hat * s1 / (2.0 * c.l1) + psi)
+        a1t = (
+            c.K11 * _TWO_POW_M34 * sig_half(z1)
+            + (c.K12 / 4.0) * z1**3
+            + z1 * lam**2 * theta1_hat * s1 / (2.0 * c.l1)
+            + psi
+        )
         alpha1 = -z1 * a1t**2 / (c.phi_low_1 * lam * np.sqrt(z1**2 * a1t**2 + c.eps1**2))
         if self.variant == "ppc-ff":
             alpha1 = alpha1 + y_r_dot
         z2 = x2 - alpha1
         s2 = self.net2.energy(np.array([x1, x2, y_r, y_r_dot, lam, theta1_hat]).T)
-        a2t = (c.K21 * _TWO_POW_M34 * sig_half(z2) + (c.K22 / 4.0) * z2**3
-               + z2 * theta2_hat * s2 / (2.0 * c.l2))
+        a2t = (
+            c.K21 * _TWO_POW_M34 * sig_half(z2)
+            + (c.K22 / 4.0) * z2**3
+            + z2 * theta2_hat * s2 / (2.0 * c.l2)
+        )
         u = -z2 * a2t**2 / (c.phi_low_2 * np.sqrt(z2**2 * a2t**2 + c.eps2**2))
         if self.variant == "ppc-ff":
             u = u + y_r_ddot * (c.feedforward_mass_kg or 1.0 / c.phi_low_2)

@@ -101,8 +101,14 @@ def plan_boxes(y_r, y_r_dot, e_h, corridor_time_s, ppc, reach):
     z1 = float(e_h.max()) * reach / (1.0 - reach**2)
     theta1_max = _balance(ppc.r1 / 2.0 * (z1 * lam) ** 2, ppc.sigma1, ppc.b1 / ppc.r1)
     # Without decay (sigma1 = b1 = 0) the estimate has no bound: the box then spans 10x its start.
-    theta1_max = max(theta1_max, ppc.theta_hat0[0]) if math.isfinite(theta1_max) else \
-        10.0 * max(1.0, ppc.theta_hat0[0])
-    return {"rbf1_low": [x1[0], ref[0], speed[0]], "rbf1_high": [x1[1], ref[1], speed[1]],
-            "rbf2_low": [x1[0], x2[0], ref[0], speed[0], 1.0, 0.0],
-            "rbf2_high": [x1[1], x2[1], ref[1], speed[1], lam, theta1_max]}
+    theta1_max = (
+        max(theta1_max, ppc.theta_hat0[0])
+        if math.isfinite(theta1_max)
+        else 10.0 * max(1.0, ppc.theta_hat0[0])
+    )
+    return {
+        "rbf1_low": [x1[0], ref[0], speed[0]],
+        "rbf1_high": [x1[1], ref[1], speed[1]],
+        "rbf2_low": [x1[0], x2[0], ref[0], speed[0], 1.0, 0.0],
+        "rbf2_high": [x1[1], x2[1], ref[1], speed[1], lam, theta1_max],
+    }

@@ -28,8 +28,14 @@ def double_integrator_model(acceleration_std_m_s2, period_s):
     return A, np.array([[1.0, 0.0]]), acceleration_std_m_s2**2 * (G @ G.T)
 
 
-def steady_state_predicted_covariance(noise_std_m, acceleration_std_m_s2, period_s,
-                                      prediction_periods=0, tolerance=1e-14, max_iterations=100000):
+def steady_state_predicted_covariance(
+    noise_std_m,
+    acceleration_std_m_s2,
+    period_s,
+    prediction_periods=0,
+    tolerance=1e-14,
+    max_iterations=100000,
+):
     """Per axis, the steady-state covariance of x - x_hat (2x2: m^2, m^2/s, m^2/s^2).
 
     x_hat is the one-step prediction from the measurements before the sample (what the filter's

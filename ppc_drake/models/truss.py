@@ -51,7 +51,10 @@ class AttachedMass:
 
 @dc.dataclass
 class Truss:
-    """A long flexible truss held at its root by the tug (docs/model.md §8); known to the plant only."""
+    """A long flexible truss held at its root by the tug (docs/model.md §8).
+
+    Known to the plant only.
+    """
 
     length_m: float = 30.0
     mass_per_length_kg_m: float = 10.0  # rho A
@@ -70,17 +73,24 @@ class Truss:
 
 @dc.dataclass
 class TrussSpread:
-    """Trusses drawn for one study (docs/model.md §8): each is the scenario's truss with its mass, first
-    bending mode and damping drawn here; none of it is known to the controllers."""
+    """Trusses drawn for one study (docs/model.md §8): each is the scenario's truss with its mass,
+    first bending mode and damping drawn here; none of it is known to the controllers."""
 
     count: int = 8
-    mass_ratio: list[float] = dc.field(default_factory=lambda: [0.2, 3.0])  # beam mass / tug mass, uniform
-    first_mode_hz: list[float] = dc.field(default_factory=lambda: [0.05, 0.5])  # bare cantilever, log-uniform
+    mass_ratio: list[float] = dc.field(
+        default_factory=lambda: [0.2, 3.0]
+    )  # beam mass / tug mass, uniform
+    first_mode_hz: list[float] = dc.field(
+        default_factory=lambda: [0.05, 0.5]
+    )  # bare cantilever, log-uniform
     damping_ratio: list[float] = dc.field(default_factory=lambda: [0.005, 0.02])  # uniform
 
 
 def draw_trusses(spread, truss, tug_mass_kg, seed):
-    """`spread.count` copies of `truss` with drawn mass, first mode and damping (reproducible by seed)."""
+    """`spread.count` copies of `truss` with drawn mass, first mode and damping.
+
+    Reproducible by seed.
+    """
     rng = np.random.default_rng([seed, 7])  # its own stream: the disturbance uses `seed` alone
     trusses = []
     for _ in range(spread.count):
@@ -88,9 +98,14 @@ def draw_trusses(spread, truss, tug_mass_kg, seed):
         f1 = math.exp(rng.uniform(*np.log(spread.first_mode_hz)))
         zeta = rng.uniform(*spread.damping_ratio)
         drawn = truss_from_targets(truss.length_m, ratio * tug_mass_kg, f1, zeta)
-        trusses.append(dc.replace(truss, mass_per_length_kg_m=drawn.mass_per_length_kg_m,
-                                  bending_stiffness_n_m2=drawn.bending_stiffness_n_m2,
-                                  damping_ratio=zeta))
+        trusses.append(
+            dc.replace(
+                truss,
+                mass_per_length_kg_m=drawn.mass_per_length_kg_m,
+                bending_stiffness_n_m2=drawn.bending_stiffness_n_m2,
+                damping_ratio=zeta,
+            )
+        )
     return trusses
 
 
@@ -98,7 +113,11 @@ def cantilever_beta_l(count):
     """The first `count` roots beta_n L of 1 + cos cosh = 0 (clamped-free beam), dimensionless."""
     roots = []
     for n in range(count):
-        x = _CANTILEVER_ROOT_GUESSES[n] if n < len(_CANTILEVER_ROOT_GUESSES) else (n + 0.5) * math.pi
+        x = (
+            _CANTILEVER_ROOT_GUESSES[n]
+            if n < len(_CANTILEVER_ROOT_GUESSES)
+            else (n + 0.5) * math.pi
+        )
         for _ in range(50):  # Newton on f = cos x + 1 / cosh x, which has the same roots
             f = math.cos(x) + 1.0 / math.cosh(x)
             df = -math.sin(x) - math.tanh(x) / math.cosh(x)
@@ -110,8 +129,9 @@ def cantilever_beta_l(count):
 def cantilever_frequencies_rad_s(truss, count):
     """Closed-form bending frequencies of the bare uniform cantilever, in rad/s."""
     beta_l = cantilever_beta_l(count)
-    return beta_l**2 * math.sqrt(truss.bending_stiffness_n_m2 /
-                                 (truss.mass_per_length_kg_m * truss.length_m**4))
+    return beta_l**2 * math.sqrt(
+        truss.bending_stiffness_n_m2 / (truss.mass_per_length_kg_m * truss.length_m**4)
+    )
 
 
 def cantilever_mode_shapes(xi, beta_l):
@@ -157,7 +177,10 @@ def _beam_mass_points(truss):
 
 
 def modal_data(truss, basis=None):
-    """The truss's first `truss.modes` bending modes (assumed modes on `basis` cantilever functions)."""
+    """The truss's first `truss.modes` bending modes.
+
+    Assumed modes on `basis` cantilever functions.
+    """
     # With attached masses the assumed modes converge from above: 9 extra functions put the
     # first three frequencies of a tip mass of half the beam within 3.1e-4 of the closed form.
     basis = basis or truss.modes + (9 if truss.attached else 0)
@@ -172,12 +195,17 @@ def modal_data(truss, basis=None):
     chol = np.linalg.cholesky(mass)
     inv = np.linalg.inv(chol)
     w2, u = np.linalg.eigh(inv @ stiffness @ inv.T)
-    coefficients = (inv.T @ u)[:, :truss.modes]  # mass-normalised: v^T M v = 1
+    coefficients = (inv.T @ u)[:, : truss.modes]  # mass-normalised: v^T M v = 1
     shapes = phi @ coefficients
     participation = m @ shapes
     sign = np.sign(participation)  # convention: positive participation
-    return ModalData(frequencies_rad_s=np.sqrt(w2[:truss.modes]), participation_kg=participation * sign,
-                     coefficients=coefficients * sign, beta_l=beta_l, length_m=truss.length_m)
+    return ModalData(
+        frequencies_rad_s=np.sqrt(w2[: truss.modes]),
+        participation_kg=participation * sign,
+        coefficients=coefficients * sign,
+        beta_l=beta_l,
+        length_m=truss.length_m,
+    )
 
 
 def bending_directions(axis):
@@ -196,7 +224,9 @@ class TowedTruss:
     mass: np.ndarray  # M (3 + 2r square), kg
     stiffness: np.ndarray  # K: elastic (the modes), N/m
     damping: np.ndarray  # C: modal damping
-    field_stiffness: np.ndarray  # N = sum m J^T A_p J: the CW gravity-gradient and centrifugal terms
+    field_stiffness: (
+        np.ndarray
+    )  # N = sum m J^T A_p J: the CW gravity-gradient and centrifugal terms
     gyroscopic: np.ndarray  # G = sum m J^T A_v J: Coriolis, antisymmetric
     field_force: np.ndarray  # f0 = sum m J^T A_p x a: the CW field on the truss's extent
     modal: ModalData
@@ -220,8 +250,11 @@ class TowedTruss:
         undamped and unforced (the Coriolis terms do no work)."""
         size = self.mass.shape[0]
         g, v = x[:size], x[size:]
-        return (0.5 * v @ self.mass @ v + 0.5 * g @ (self.stiffness - self.field_stiffness) @ g
-                - g @ self.field_force)
+        return (
+            0.5 * v @ self.mass @ v
+            + 0.5 * g @ (self.stiffness - self.field_stiffness) @ g
+            - g @ self.field_force
+        )
 
     def point_jacobians(self, x_m):
         """J(x) (len(x), 3, 3 + 2r): position of the truss point at x from the root = J g + x a."""
@@ -236,19 +269,22 @@ class TowedTruss:
 
 
 def point_jacobians(modal, directions, x_m):
-    """J(x) (len(x), 3, 3 + 2r) of the points at x (m) from the root, for bending directions (2, 3)."""
+    """J(x) (len(x), 3, 3 + 2r) of the points at x (m) from the root.
+
+    For bending directions (2, 3).
+    """
     psi = modal.shapes(x_m)
     r = psi.shape[1]
     J = np.zeros((len(psi), 3, 3 + 2 * r))
     J[:, :, :3] = np.eye(3)
     for d, e in enumerate(directions):
-        J[:, :, 3 + d * r:3 + (d + 1) * r] = e[None, :, None] * psi[:, None, :]
+        J[:, :, 3 + d * r : 3 + (d + 1) * r] = e[None, :, None] * psi[:, None, :]
     return J
 
 
 def cw_field_matrices(n_rad_s):
     """A_p, A_v of the CW acceleration A_p r + A_v v in the paper's frame (docs/model.md §2.1)."""
-    A_p = np.diag([0.0, -n_rad_s**2, 3.0 * n_rad_s**2])
+    A_p = np.diag([0.0, -(n_rad_s**2), 3.0 * n_rad_s**2])
     A_v = np.zeros((3, 3))
     A_v[0, 2] = 2.0 * n_rad_s
     A_v[2, 0] = -2.0 * n_rad_s
@@ -269,11 +305,17 @@ def towed_truss(truss, tug_mass_kg, n_rad_s):
     damping = np.zeros_like(elastic)
     elastic[3:, 3:] = np.diag(np.tile(w**2, 2))
     damping[3:, 3:] = np.diag(np.tile(2.0 * truss.damping_ratio * w, 2))
-    return TowedTruss(mass=np.einsum("p,pia,pib->ab", m, J, J), stiffness=elastic, damping=damping,
-                      field_stiffness=np.einsum("p,pia,ij,pjb->ab", m, J, A_p, J),
-                      gyroscopic=np.einsum("p,pia,ij,pjb->ab", m, J, A_v, J),
-                      field_force=np.einsum("p,pia,ij,j->a", m * x, J, A_p, axis),
-                      modal=modal, axis=axis, directions=directions)
+    return TowedTruss(
+        mass=np.einsum("p,pia,pib->ab", m, J, J),
+        stiffness=elastic,
+        damping=damping,
+        field_stiffness=np.einsum("p,pia,ij,pjb->ab", m, J, A_p, J),
+        gyroscopic=np.einsum("p,pia,ij,pjb->ab", m, J, A_v, J),
+        field_force=np.einsum("p,pia,ij,j->a", m * x, J, A_p, axis),
+        modal=modal,
+        axis=axis,
+        directions=directions,
+    )
 
 
 def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs):
@@ -281,8 +323,13 @@ def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs
     rho = mass_kg / length_m
     w1 = 2.0 * math.pi * first_mode_hz
     ei = rho * length_m**4 * (w1 / cantilever_beta_l(1)[0] ** 2) ** 2
-    return Truss(length_m=length_m, mass_per_length_kg_m=rho, bending_stiffness_n_m2=ei,
-                 damping_ratio=damping_ratio, **kwargs)
+    return Truss(
+        length_m=length_m,
+        mass_per_length_kg_m=rho,
+        bending_stiffness_n_m2=ei,
+        damping_ratio=damping_ratio,
+        **kwargs,
+    )
 
 
 def deflection_bound_m(model, force_limit_n, x_m, samples_per_period=100, decay=1e-7):
@@ -302,15 +349,24 @@ def deflection_bound_m(model, force_limit_n, x_m, samples_per_period=100, decay=
     r = model.modal.frequencies_rad_s.size
     total = model.mass[0, 0]
     # Eliminating the tug's acceleration: (I - L L^T / M) q'' + C q' + K q = -L F_d / M.
-    coupling = model.mass[3:3 + r, :3] @ model.directions[0]
+    coupling = model.mass[3 : 3 + r, :3] @ model.directions[0]
     reduced_mass = np.eye(r) - np.outer(coupling, coupling) / total
     inv = np.linalg.inv(reduced_mass)
-    A = np.block([[np.zeros((r, r)), np.eye(r)],
-                  [-inv @ model.stiffness[3:3 + r, 3:3 + r], -inv @ model.damping[3:3 + r, 3:3 + r]]])
+    A = np.block(
+        [
+            [np.zeros((r, r)), np.eye(r)],
+            [
+                -inv @ model.stiffness[3 : 3 + r, 3 : 3 + r],
+                -inv @ model.damping[3 : 3 + r, 3 : 3 + r],
+            ],
+        ]
+    )
     b = np.concatenate([np.zeros(r), -inv @ coupling / total])
     values, vectors = np.linalg.eig(A)
     weights = np.linalg.solve(vectors, b)
-    outputs = np.hstack([model.modal.shapes(x_m), np.zeros((len(x_m), r))]) @ vectors  # (points, 2r)
+    outputs = (
+        np.hstack([model.modal.shapes(x_m), np.zeros((len(x_m), r))]) @ vectors
+    )  # (points, 2r)
     # Sample the impulse response finely against the fastest mode until it has decayed.
     dt = 2 * np.pi / np.abs(values.imag).max() / samples_per_period
     horizon = np.log(1.0 / decay) / np.abs(values.real).min()

@@ -33,9 +33,11 @@ def write_json(path, data):
 
 def write_csv(path, rows, fieldnames=None):
     """Write dict rows as CSV (header first; fieldnames default to the first row's keys)."""
+
     def write(tmp):
         with open(tmp, "w", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=fieldnames or list(rows[0]))
             writer.writeheader()
             writer.writerows(rows)
+
     write_atomic(path, write)

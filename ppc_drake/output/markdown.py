@@ -3,8 +3,10 @@
 
 def table_lines(header, rows):
     """A Markdown table as lines; a pipe inside a cell would end it, so it is escaped."""
+
     def row(cells):
         return "| " + " | ".join(str(c).replace("|", "\\|") for c in cells) + " |"
+
     return [row(header), "|" + "---|" * len(header)] + [row(r) for r in rows]
 
 

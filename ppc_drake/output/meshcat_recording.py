@@ -10,7 +10,11 @@ from ppc_drake.models.truss import towed_truss
 
 TRUSS_SEGMENTS = 12
 TUBE_STEP_S = 10.0
-_GREY, _TUG, _TRUSS = Rgba(0.55, 0.55, 0.6, 1.0), Rgba(0.9, 0.7, 0.2, 1.0), Rgba(0.6, 0.35, 0.2, 1.0)
+_GREY, _TUG, _TRUSS = (
+    Rgba(0.55, 0.55, 0.6, 1.0),
+    Rgba(0.9, 0.7, 0.2, 1.0),
+    Rgba(0.6, 0.35, 0.2, 1.0),
+)
 _CORRIDOR = Rgba(0.2, 0.5, 1.0, 0.4)
 _TUBE = Rgba(0.2, 0.5, 1.0, 0.08)
 
@@ -18,17 +22,23 @@ _TUBE = Rgba(0.2, 0.5, 1.0, 0.08)
 def _segment_pose(a, b):
     """Pose of a z-axis cylinder spanning the points a and b."""
     axis = b - a
-    return RigidTransform(RotationMatrix.MakeFromOneVector(axis / np.linalg.norm(axis), 2), 0.5 * (a + b))
+    return RigidTransform(
+        RotationMatrix.MakeFromOneVector(axis / np.linalg.norm(axis), 2), 0.5 * (a + b)
+    )
 
 
-def record_towing(meshcat, scenario, result, frame_step_s=1.0, playback_speed=30.0, deflection_scale=1.0):
+def record_towing(
+    meshcat, scenario, result, frame_step_s=1.0, playback_speed=30.0, deflection_scale=1.0
+):
     """Draw the site and record the run: one frame per frame_step_s of simulated time, played
     back playback_speed times faster than real time; bending drawn deflection_scale times."""
     truss = scenario.truss
     model = towed_truss(truss, scenario.orbit.mass_kg, scenario.orbit.mean_motion_rad_s())
     for box in scenario.site.boxes:
         meshcat.SetObject(f"site/{box.name}", Box(*box.size_m), _GREY)
-        meshcat.SetTransform(f"site/{box.name}", RigidTransform(np.asarray(box.center_m, dtype=float)))
+        meshcat.SetTransform(
+            f"site/{box.name}", RigidTransform(np.asarray(box.center_m, dtype=float))
+        )
     s = result.series
     meshcat.SetLine("path", s["reference"][:, :3].T.copy(), 2.0, Rgba(0.1, 0.1, 0.1, 1.0))
     meshcat.SetObject("tug", Box(1.0, 1.0, 1.0), _TUG)
@@ -53,8 +63,9 @@ def record_towing(meshcat, scenario, result, frame_step_s=1.0, playback_speed=30
     size = model.mass.shape[0]
     step = max(1, int(round(frame_step_s / scenario.control_period_s)))
     frames = range(0, s["t"].size, step)
-    animation = meshcat.StartRecording(frames_per_second=playback_speed / frame_step_s,
-                                       set_visualizations_while_recording=False)
+    animation = meshcat.StartRecording(
+        frames_per_second=playback_speed / frame_step_s, set_visualizations_while_recording=False
+    )
     for k in frames:
         t_play = s["t"][k] / playback_speed
         g = s["truss_state"][k, :size].copy()

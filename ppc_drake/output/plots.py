@@ -9,10 +9,13 @@ from matplotlib.patches import Rectangle
 
 from ppc_drake.models.prescribed_performance import prescribed_bound
 
-_STYLE = {"ppc": dict(color="tab:blue", label="PPC-RBFNN"), "pid": dict(color="tab:orange", label="PID"),
-          "ppc-only": dict(color="tab:green", label="PPC only"),
-          "rbfnn-only": dict(color="tab:purple", label="RBFNN only"),
-          "ppc-ff": dict(color="tab:red", label="PPC-FF (ours)")}
+_STYLE = {
+    "ppc": dict(color="tab:blue", label="PPC-RBFNN"),
+    "pid": dict(color="tab:orange", label="PID"),
+    "ppc-only": dict(color="tab:green", label="PPC only"),
+    "rbfnn-only": dict(color="tab:purple", label="RBFNN only"),
+    "ppc-ff": dict(color="tab:red", label="PPC-FF (ours)"),
+}
 
 
 def _save(fig, path):
@@ -40,15 +43,18 @@ def plot_tracking_error(results, path, scenario, title):
     and e_j in metres over the steady window with the corridor +-e_h drawn."""
     axis_names = scenario.axis_names()
     fig = Figure(figsize=(11.5, 2.6 * len(axis_names) + 1.2))
-    axes = fig.subplots(len(axis_names), 2, sharex="col", gridspec_kw={"width_ratios": [1.4, 1]},
-                        squeeze=False)
+    axes = fig.subplots(
+        len(axis_names), 2, sharex="col", gridspec_kw={"width_ratios": [1.4, 1]}, squeeze=False
+    )
     # The corridor over the whole planned run, not over what a run that stopped logged.
     t_plan = np.linspace(0.0, scenario.duration_s, 2001)
     e_h = prescribed_bound(t_plan, scenario.bound.a, scenario.bound.T, scenario.bound.b)
     start = scenario.steady_from()
     window = t_plan >= start
-    peak = max(float(np.nanmax(np.abs(r.series["error"]).max(axis=1) / r.series["bound"][:, 0]))
-               for r in results.values())
+    peak = max(
+        float(np.nanmax(np.abs(r.series["error"]).max(axis=1) / r.series["bound"][:, 0]))
+        for r in results.values()
+    )
     limit = 1.25 if peak <= 1.2 else min(1.05 * peak, RATIO_AXIS_LIMIT)
     handles = {}
     for row, axis_name in enumerate(axis_names):
@@ -64,7 +70,9 @@ def plot_tracking_error(results, path, scenario, title):
             t, e = result.series["t"], result.series["error"][:, row]
             ratio = e / result.series["bound"][:, 0]
             row_peak = max(row_peak, float(np.nanmax(np.abs(ratio))))
-            line, = ratio_ax.plot(t, np.clip(ratio, -limit, limit), lw=1.0, color=_STYLE[name]["color"])
+            (line,) = ratio_ax.plot(
+                t, np.clip(ratio, -limit, limit), lw=1.0, color=_STYLE[name]["color"]
+            )
             handles.setdefault(_run_label(name, result), line)
             steady = t >= start
             metre_ax.plot(t[steady], e[steady], lw=1.0, color=_STYLE[name]["color"])
@@ -72,12 +80,24 @@ def plot_tracking_error(results, path, scenario, title):
                 inner.append(np.abs(e[steady]).max())
             if result.breach and result.breach["axis"] == axis_name:
                 side = np.sign(e[np.argmin(np.abs(t - result.breach["t_s"]))]) or 1.0
-                mark, = ratio_ax.plot(result.breach["t_s"], side * min(result.breach["error_m"]
-                                      / result.breach["bound_m"], limit), "rx", ms=9, mew=2)
+                (mark,) = ratio_ax.plot(
+                    result.breach["t_s"],
+                    side * min(result.breach["error_m"] / result.breach["bound_m"], limit),
+                    "rx",
+                    ms=9,
+                    mew=2,
+                )
                 handles["first breach"] = mark
         if row_peak > limit:
-            ratio_ax.text(0.99, 0.03, f"clipped at {limit:g}: max |e|/e_h = {row_peak:.3g}",
-                          transform=ratio_ax.transAxes, ha="right", fontsize=7, color="0.3")
+            ratio_ax.text(
+                0.99,
+                0.03,
+                f"clipped at {limit:g}: max |e|/e_h = {row_peak:.3g}",
+                transform=ratio_ax.transAxes,
+                ha="right",
+                fontsize=7,
+                color="0.3",
+            )
         ratio_ax.set_ylim(-limit, limit)
         ratio_ax.set_ylabel(f"$e_{axis_name} / e_h$")
         ratio_ax.grid(alpha=0.3)
@@ -90,9 +110,17 @@ def plot_tracking_error(results, path, scenario, title):
         half = 1.1 * narrowest if narrowest <= 3 * largest else 1.3 * largest
         metre_ax.set_ylim(-half, half)
         if narrowest > half:
-            metre_ax.text(0.5, 0.97, f"corridor |e| < e_h = {narrowest:.3g}–{float(e_h[window].max()):.3g} m:"
-                          " beyond this view", transform=metre_ax.transAxes, ha="center", va="top",
-                          fontsize=7, color="0.3")
+            metre_ax.text(
+                0.5,
+                0.97,
+                f"corridor |e| < e_h = {narrowest:.3g}–{float(e_h[window].max()):.3g} m:"
+                " beyond this view",
+                transform=metre_ax.transAxes,
+                ha="center",
+                va="top",
+                fontsize=7,
+                color="0.3",
+            )
         metre_ax.set_ylabel(f"$e_{axis_name}$ (m)")
         metre_ax.grid(alpha=0.3)
     axes[0, 0].set_title("error relative to the corridor, e / e_h")
@@ -100,8 +128,14 @@ def plot_tracking_error(results, path, scenario, title):
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     fig.suptitle(f"{title}: tracking error, {', '.join(_STYLE[n]['label'] for n in results)}")
-    fig.legend(list(handles.values()), list(handles), loc="lower center", ncol=min(4, len(handles)),
-               fontsize=8, frameon=False)
+    fig.legend(
+        list(handles.values()),
+        list(handles),
+        loc="lower center",
+        ncol=min(4, len(handles)),
+        fontsize=8,
+        frameon=False,
+    )
     fig.tight_layout(rect=(0, 0.06, 1, 1))
     fig.savefig(path, dpi=110, format="png")
 
@@ -115,14 +149,28 @@ def plot_planar_path(results, path, title, table_size_m=3.0):
     ax.plot(ref[:, 0], ref[:, 1], "k--", lw=1.0, label="planned $y_r$")
     for name, result in results.items():
         state = result.series["state"]
-        ax.plot(state[:, 0], state[:, 1], lw=1.0, color=_STYLE[name]["color"],
-                label=_run_label(name, result))
+        ax.plot(
+            state[:, 0],
+            state[:, 1],
+            lw=1.0,
+            color=_STYLE[name]["color"],
+            label=_run_label(name, result),
+        )
     ax.set_title(f"{title}: planned and flown paths")
     # The paper does not say where the path lies on the table: centre the path's box on it.
     centre = (ref[:, :2].max(axis=0) + ref[:, :2].min(axis=0)) / 2.0
     half = table_size_m / 2.0
-    ax.add_patch(Rectangle(centre - half, table_size_m, table_size_m, fill=False, ec="0.4",
-                               lw=1.5, label=f"table {table_size_m:g} m x {table_size_m:g} m"))
+    ax.add_patch(
+        Rectangle(
+            centre - half,
+            table_size_m,
+            table_size_m,
+            fill=False,
+            ec="0.4",
+            lw=1.5,
+            label=f"table {table_size_m:g} m x {table_size_m:g} m",
+        )
+    )
     ax.set_xlim(centre[0] - 1.1 * half, centre[0] + 1.1 * half)
     ax.set_ylim(centre[1] - 1.1 * half, centre[1] + 1.1 * half)
     ax.set_aspect("equal")
@@ -139,8 +187,11 @@ def plot_campaign(campaign, summary):
     fig = Figure(figsize=(12, 4.5))
     ax_env, ax_hist = fig.subplots(1, 2)
     rows = campaign.read_rows()
-    all_errors = [float(r["steady_max_abs_error_m"]) for r in rows
-                  if r["steady_max_abs_error_m"] not in ("", None)]
+    all_errors = [
+        float(r["steady_max_abs_error_m"])
+        for r in rows
+        if r["steady_max_abs_error_m"] not in ("", None)
+    ]
     # One set of bins for every controller, so that their histograms compare.
     bins = np.linspace(min(all_errors), max(all_errors), 41) if all_errors else 20
     for controller in campaign.controllers:
@@ -153,17 +204,34 @@ def plot_campaign(campaign, summary):
         stack = np.array([s[:, 1] for s in full])
         t = full[0][:, 0]
         style = _STYLE.get(controller, {})
-        ax_env.fill_between(t, np.percentile(stack, 5, axis=0), np.percentile(stack, 95, axis=0),
-                            color=style.get("color"), alpha=0.2)
-        ax_env.plot(t, np.median(stack, axis=0), lw=1.0,
-                    label=f"{style.get('label', controller)} ({len(full)} full runs)",
-                    color=style.get("color"))
+        ax_env.fill_between(
+            t,
+            np.percentile(stack, 5, axis=0),
+            np.percentile(stack, 95, axis=0),
+            color=style.get("color"),
+            alpha=0.2,
+        )
+        ax_env.plot(
+            t,
+            np.median(stack, axis=0),
+            lw=1.0,
+            label=f"{style.get('label', controller)} ({len(full)} full runs)",
+            color=style.get("color"),
+        )
         bound = full[0][:, 2]
-        errors = [float(r["steady_max_abs_error_m"]) for r in rows
-                  if r["controller"] == controller and r["steady_max_abs_error_m"] not in ("", None)]
+        errors = [
+            float(r["steady_max_abs_error_m"])
+            for r in rows
+            if r["controller"] == controller and r["steady_max_abs_error_m"] not in ("", None)
+        ]
         if errors:
-            ax_hist.hist(errors, bins=bins, alpha=0.6, color=style.get("color"),
-                         label=style.get("label", controller))
+            ax_hist.hist(
+                errors,
+                bins=bins,
+                alpha=0.6,
+                color=style.get("color"),
+                label=style.get("label", controller),
+            )
     if campaign.controllers:
         ax_env.plot(t, bound, "k--", lw=0.8, label="$e_h$")
     ax_env.set_yscale("log")
@@ -177,10 +245,17 @@ def plot_campaign(campaign, summary):
     if ax_hist.get_legend_handles_labels()[0]:
         ax_hist.legend(fontsize=8)
     else:
-        ax_hist.text(0.5, 0.5, "no run flew its whole steady window", ha="center",
-                     transform=ax_hist.transAxes)
-    fig.suptitle(f"{summary['scenario']}: {summary['runs']} runs per controller "
-                 f"({', '.join(campaign.controllers)}), noise seed random_seed + run")
+        ax_hist.text(
+            0.5,
+            0.5,
+            "no run flew its whole steady window",
+            ha="center",
+            transform=ax_hist.transAxes,
+        )
+    fig.suptitle(
+        f"{summary['scenario']}: {summary['runs']} runs per controller "
+        f"({', '.join(campaign.controllers)}), noise seed random_seed + run"
+    )
     _save(fig, campaign.out / "envelopes.png")
 
 
@@ -193,11 +268,23 @@ def plot_search_history(path, history, controller):
     feasible = np.isfinite(objective)
     top = objective[feasible].max() * 1.5 if feasible.any() else 1.0
     ax.scatter(index[feasible], objective[feasible], s=14, label="feasible (no breach)")
-    ax.scatter(index[~feasible], np.full((~feasible).sum(), top), s=14, marker="x", c="tab:red",
-               label="infeasible (breach, stall or invalid)")
+    ax.scatter(
+        index[~feasible],
+        np.full((~feasible).sum(), top),
+        s=14,
+        marker="x",
+        c="tab:red",
+        label="infeasible (breach, stall or invalid)",
+    )
     best = np.minimum.accumulate(np.where(feasible, objective, np.inf))
-    ax.step(index, np.where(np.isfinite(best), best, np.nan), where="post", c="k", lw=1,
-            label="best so far")
+    ax.step(
+        index,
+        np.where(np.isfinite(best), best, np.nan),
+        where="post",
+        c="k",
+        lw=1,
+        label="best so far",
+    )
     ax.set_yscale("log")
     ax.set_xlabel("candidate (0 = the scenario's own gains)")
     ax.set_ylabel("worst steady max|e| over the seeds (m)")
@@ -223,27 +310,49 @@ def plot_towing(scenario, rows, series_dir, path):
         name = style.pop("label")
         label = name if row["controller"] not in drawn else None
         drawn.add(row["controller"])
-        top.plot(s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style)
+        top.plot(
+            s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style
+        )
         clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **style)
-        if worst_map is None or s["t"].size > worst_map[0].size:  # the plan is every run's: take the longest
-            worst_map = (s["t"], s["corridor_clearance_m"] - max(r["deflection_bound_m"] for r in rows),
-                         s["nominal_clearance_m"], s["reference_m"])
+        if (
+            worst_map is None or s["t"].size > worst_map[0].size
+        ):  # the plan is every run's: take the longest
+            worst_map = (
+                s["t"],
+                s["corridor_clearance_m"] - max(r["deflection_bound_m"] for r in rows),
+                s["nominal_clearance_m"],
+                s["reference_m"],
+            )
     # The plan's terms from the longest run (a stopped run covers part of it only).
     times, guaranteed, nominal, planned = worst_map
     top.plot(planned[:, 0], planned[:, 1], "k--", lw=0.8)
     clear.plot(times, nominal, "k--", lw=0.8, label="undeformed truss on the planned path")
     final = np.asarray(scenario.path.waypoints_m[-1])
-    tip = final + scenario.truss.length_m * np.asarray(scenario.truss.axis) / np.linalg.norm(scenario.truss.axis)
+    tip = final + scenario.truss.length_m * np.asarray(scenario.truss.axis) / np.linalg.norm(
+        scenario.truss.axis
+    )
     top.plot([final[0], tip[0]], [final[1], tip[1]], color="tab:brown", lw=4, alpha=0.5)
-    top.annotate("towed truss, placed", (final[0], final[1] + 0.3 * scenario.truss.length_m), rotation=90,
-                 ha="right", va="center", fontsize=8, color="tab:brown")
+    top.annotate(
+        "towed truss, placed",
+        (final[0], final[1] + 0.3 * scenario.truss.length_m),
+        rotation=90,
+        ha="right",
+        va="center",
+        fontsize=8,
+        color="tab:brown",
+    )
     top.set_aspect("equal")
     top.set_xlabel("X, along-track (m)")
     top.set_ylabel("Y (m)")
     top.set_title("top view: planned (dashed) and flown root paths")
     top.grid(alpha=0.3)
-    clear.plot(times, guaranteed, color="tab:gray", ls=":",
-               label="guaranteed by the clearance map (a-priori deflection bound), worst truss")
+    clear.plot(
+        times,
+        guaranteed,
+        color="tab:gray",
+        ls=":",
+        label="guaranteed by the clearance map (a-priori deflection bound), worst truss",
+    )
     clear.axhline(0.0, color="k", lw=0.6)
     clear.set_yscale("symlog", linthresh=1.0)
     clear.set_xlabel("t (s)")

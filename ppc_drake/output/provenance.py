@@ -14,17 +14,26 @@ def source_hash():
     package = Path(__file__).parent.parent
     digest = hashlib.sha256()
     # readme.py only renders the README from result files: it changes no result.
-    for path in sorted(p for p in package.rglob("*") if p.suffix in (".py", ".yaml") and p.is_file()
-                       and p.name != "readme.py"):
-        digest.update(path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0")
+    for path in sorted(
+        p
+        for p in package.rglob("*")
+        if p.suffix in (".py", ".yaml") and p.is_file() and p.name != "readme.py"
+    ):
+        digest.update(
+            path.relative_to(package).as_posix().encode() + b"\0" + path.read_bytes() + b"\0"
+        )
     return digest.hexdigest()[:16]
 
 
 def versions():
     """The versions that produced a result: Python, drake, numpy, ppc-drake and its source hash."""
-    return {"python": platform.python_version(), "drake": metadata.version("drake"),
-            "numpy": np.__version__, "ppc_drake": metadata.version("ppc-drake"),
-            "ppc_drake_source": source_hash()}
+    return {
+        "python": platform.python_version(),
+        "drake": metadata.version("drake"),
+        "numpy": np.__version__,
+        "ppc_drake": metadata.version("ppc-drake"),
+        "ppc_drake_source": source_hash(),
+    }
 
 
 def machine():

@@ -48,7 +48,7 @@ def _field_names(schema, seen=None):
 
 
 def unknown_field_hint(message, schema):
-    """" (did you mean 'K11'?)" for the first unknown field named in a yaml_load_typed message."""
+    """ " (did you mean 'K11'?)" for the first unknown field named in a yaml_load_typed message."""
     found = re.search(r"fields \['([^']+)'", message)
     if not found:
         return ""
@@ -163,5 +163,6 @@ def dump_scenario(scenario):
     import yaml  # PyYAML, which pydrake's own YAML support requires
 
     data = yaml.safe_load(yaml_dump_typed(scenario))
-    return yaml.safe_dump(_with_nulls(scenario, data), sort_keys=False, default_flow_style=None,
-                          width=100)
+    return yaml.safe_dump(
+        _with_nulls(scenario, data), sort_keys=False, default_flow_style=None, width=100
+    )

@@ -28,7 +28,10 @@ class ScenarioError(ValueError):
 
 @dc.dataclass
 class OrbitPlant:
-    """Clohessy-Wiltshire relative motion in the paper's orbit frame (docs/model.md §2.1); known to the plant only."""
+    """Clohessy-Wiltshire relative motion in the paper's orbit frame (docs/model.md §2.1).
+
+    Known to the plant only.
+    """
 
     mass_kg: float = 300.0
     gravitational_parameter_m3_s2: float = 3.9860044e14
@@ -92,7 +95,10 @@ class Bound:
 
 @dc.dataclass
 class PpcRbfnn:
-    """Gains of the PPC-RBFNN law (paper 3, docs/model.md §4). Defaults: the paper-orbit preset's."""
+    """Gains of the PPC-RBFNN law (paper 3, docs/model.md §4).
+
+    Defaults: the paper-orbit preset's.
+    """
 
     K11: float = 5.0
     K12: float = 1e-4
@@ -145,7 +151,9 @@ class Pid:
 class Scenario:
     """One simulated experiment: plant, planned path, corridor, both controllers, integrator."""
 
-    description: str = "Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass."
+    description: str = (
+        "Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass."
+    )
     # The preset it was made from (load_scenario sets it); scenario.yaml keeps it, so a rerun of
     # that file names its results after the same preset whatever preset it is laid over.
     name: str = ""
@@ -158,7 +166,8 @@ class Scenario:
     steady_from_s: float | None = None
     steady_fraction: float = 0.5
     # RunGuard ends a run whose integrator takes more steps than this within one control period
-    # (normal runs take one to four; thousands mean the step size collapsed, docs/model.md §10): a stall.
+    # (normal runs take one to four; thousands mean the step size collapsed, docs/model.md §10):
+    # a stall.
     max_steps_per_period: int = 5000
     # Exactly one plant: the orbit (paper 5, three axes) or the air-bearing table (paper 6, two).
     orbit: OrbitPlant | None = dc.field(default_factory=OrbitPlant)
@@ -186,8 +195,12 @@ class Scenario:
     # stiff: b1/r1 = 100 and a cubic decay) are better resolved by radau3: see the literal preset.
     simulator_config: SimulatorConfig = dc.field(
         default_factory=lambda: SimulatorConfig(
-            integration_scheme="runge_kutta3", max_step_size=0.1, accuracy=1e-4,
-            use_error_control=True))
+            integration_scheme="runge_kutta3",
+            max_step_size=0.1,
+            accuracy=1e-4,
+            use_error_control=True,
+        )
+    )
 
     def plant(self):
         """The plant's configuration, OrbitPlant or TablePlant."""
@@ -199,7 +212,7 @@ class Scenario:
 
     def axis_names(self):
         """The controlled axes: x, y, z in orbit; x, y on the table."""
-        return AXIS_NAMES[:len(self.plant().initial_position_m)]
+        return AXIS_NAMES[: len(self.plant().initial_position_m)]
 
     def planned_path_at(self, t):
         """(y_r, y_r', y_r'') at t (s) of the path or the sinusoid reference: m, m/s, m/s^2."""
@@ -220,11 +233,16 @@ class Scenario:
             plan = [self.planned_path_at(tk) for tk in t]
             y_r, y_r_dot = np.array([p[0] for p in plan]), np.array([p[1] for p in plan])
         e_h = prescribed_bound(t, self.bound.a, self.bound.T, self.bound.b)
-        return dc.replace(self.ppc, **plan_boxes(y_r, y_r_dot, e_h, self.bound.T, self.ppc,
-                                                 self.ppc.rbf_box_reach))
+        return dc.replace(
+            self.ppc,
+            **plan_boxes(y_r, y_r_dot, e_h, self.bound.T, self.ppc, self.ppc.rbf_box_reach),
+        )
 
     def force_limits_n(self):
-        """(n_axes, 2) largest force the actuators deliver along [-axis, +axis] (N), or None if ideal."""
+        """(n_axes, 2) largest force the actuators deliver along [-axis, +axis] (N).
+
+        None if the actuators are ideal.
+        """
         return force_limits_n(self.thrusters, self.servo_fans, len(self.axis_names()))
 
     def steady_from(self):

@@ -28,8 +28,13 @@ HOLD_SAMPLES = 400  # samples of the run at which the hold's rates are evaluated
 
 
 def _entry(held, measure, limit, first_t_s, unit):
-    return {"held": bool(held), "measure": float(measure), "limit": float(limit),
-            "first_t_s": None if held or first_t_s is None else float(first_t_s), "unit": unit}
+    return {
+        "held": bool(held),
+        "measure": float(measure),
+        "limit": float(limit),
+        "first_t_s": None if held or first_t_s is None else float(first_t_s),
+        "unit": unit,
+    }
 
 
 def _first(t, mask):
@@ -55,7 +60,13 @@ def saturation(force, limits, t):
         return None
     force, t = force[1:], t[:-1]
     over = ((force < -limits[:, 0]) | (force > limits[:, 1])).any(axis=1)
-    return _entry(not over.any(), over.mean() if over.size else 0.0, 0.0, _first(t, over), "fraction of samples")
+    return _entry(
+        not over.any(),
+        over.mean() if over.size else 0.0,
+        0.0,
+        _first(t, over),
+        "fraction of samples",
+    )
 
 
 def _measured(series):
@@ -67,21 +78,29 @@ def rbf_boxes(series, scenario, controller, ppc):
     ppc: the gains with the boxes resolved (Scenario.resolved_ppc)."""
     t, n = series["t"], len(scenario.axis_names())
     x = _measured(series)
-    x1, x2 = x[:, :n], x[:, n:2 * n]
-    y_r, y_r_dot = series["reference"][:, :n], series["reference"][:, n:2 * n]
+    x1, x2 = x[:, :n], x[:, n : 2 * n]
+    y_r, y_r_dot = series["reference"][:, :n], series["reference"][:, n : 2 * n]
     e_h = series["bound"][:, :1]
     e = x1 - y_r
     with np.errstate(all="ignore"):
-        lam = np.ones_like(e) if controller == "rbfnn-only" else \
-            e_h**2 * (e_h**2 + e**2) / (e_h**2 - e**2) ** 2
+        lam = (
+            np.ones_like(e)
+            if controller == "rbfnn-only"
+            else e_h**2 * (e_h**2 + e**2) / (e_h**2 - e**2) ** 2
+        )
     theta1 = series["theta_hat"][:, :n]
     out = {}
-    for net, inputs in (("rbf1", (x1, y_r, y_r_dot)), ("rbf2", (x1, x2, y_r, y_r_dot, lam, theta1))):
+    for net, inputs in (
+        ("rbf1", (x1, y_r, y_r_dot)),
+        ("rbf2", (x1, x2, y_r, y_r_dot, lam, theta1)),
+    ):
         low, high = getattr(ppc, f"{net}_low"), getattr(ppc, f"{net}_high")
         outside = np.zeros(len(t), dtype=bool)
         for value, lo, hi in zip(inputs, low, high):
             outside |= ~((value >= lo) & (value <= hi)).all(axis=1)
-        out[net] = _entry(not outside.any(), outside.mean(), 0.0, _first(t, outside), "fraction of samples")
+        out[net] = _entry(
+            not outside.any(), outside.mean(), 0.0, _first(t, outside), "fraction of samples"
+        )
     return out
 
 
@@ -90,7 +109,10 @@ def sensing(series, scenario):
     if "estimated_state" not in series:
         return _entry(True, 0.0, 0.0, None, "share of e_h")
     n = len(scenario.axis_names())
-    share = np.abs(series["estimated_state"][:, :n] - series["state"][:, :n]).max(axis=1) / series["bound"][:, 0]
+    share = (
+        np.abs(series["estimated_state"][:, :n] - series["state"][:, :n]).max(axis=1)
+        / series["bound"][:, 0]
+    )
     return _entry(False, share.max(), 0.0, _first(series["t"], share > 0), "share of e_h")
 
 
@@ -104,15 +126,23 @@ def hold_rates(series, scenario, controller, ppc, samples=HOLD_SAMPLES):
     mass_kg = plant_mass_kg(scenario)
     ratio = np.full(len(pick), np.nan)
     for i, k in enumerate(pick):
-        x1, x2 = x[k, :n], x[k, n:2 * n]
+        x1, x2 = x[k, :n], x[k, n : 2 * n]
         ref, th = series["reference"][k], series["theta_hat"][k]
         e_h = series["bound"][k, 0]
         e_h_dot = prescribed_bound_rate(t[k], bound.a, bound.T, bound.b)
 
         def law_at(x1, x2):
-            return law.evaluate(x1=x1, x2=x2, y_r=ref[:n], y_r_dot=ref[n:2 * n], e_h=e_h,
-                                e_h_dot=e_h_dot, theta1_hat=th[:n], theta2_hat=th[n:],
-                                y_r_ddot=ref[2 * n:])
+            return law.evaluate(
+                x1=x1,
+                x2=x2,
+                y_r=ref[:n],
+                y_r_dot=ref[n : 2 * n],
+                e_h=e_h,
+                e_h_dot=e_h_dot,
+                theta1_hat=th[:n],
+                theta2_hat=th[n:],
+                y_r_ddot=ref[2 * n :],
+            )
 
         # Central differences with steps of 1e-5 of the smallest |e| and |z2|: the square-root
         # terms curve on the scale of the error itself, not of the corridor.
@@ -121,8 +151,13 @@ def hold_rates(series, scenario, controller, ppc, samples=HOLD_SAMPLES):
         h1 = 1e-5 * max(float(np.abs(x1 - ref[:n]).min()), 1e-9 * e_h)
         h2 = 1e-5 * max(float(np.abs(z2).min()) if np.all(np.isfinite(z2)) else 0.0, 1e-12)
         with np.errstate(all="ignore"):
-            lam1 = np.abs((law_at(x1 + h1, x2).z2 - law_at(x1 - h1, x2).z2) / (2 * h1))  # d alpha1/dx1
-            lam2 = np.abs((law_at(x1, x2 + h2).force_n - law_at(x1, x2 - h2).force_n) / (2 * h2)) / mass_kg
+            lam1 = np.abs(
+                (law_at(x1 + h1, x2).z2 - law_at(x1 - h1, x2).z2) / (2 * h1)
+            )  # d alpha1/dx1
+            lam2 = (
+                np.abs((law_at(x1, x2 + h2).force_n - law_at(x1, x2 - h2).force_n) / (2 * h2))
+                / mass_kg
+            )
         ratio[i] = np.nanmax(np.concatenate([lam1, lam2])) * scenario.control_period_s
     return t[pick], ratio
 
@@ -176,10 +211,17 @@ def describe(name, assumptions):
     group, _, net = name.partition(".")
     entry = assumptions[group][net] if net else assumptions[group]
     first = f", first at t={entry['first_t_s']:.1f} s" if entry["first_t_s"] is not None else ""
-    words = {"mass": f"m phi_low_2 = {entry['measure']:.3g} > 1: the mass exceeds the law's bound 1/phi_low_2",
-             "saturation": f"the command exceeded the actuators in {100 * entry['measure']:.1f} % of the samples",
-             "rbf_boxes": f"{net}'s inputs left their box in {100 * entry['measure']:.1f} % of the samples",
-             "sensing": f"the estimate's error used up to {100 * entry['measure']:.1f} % of the corridor "
-                        "(the guarantee assumes the true state)",
-             "hold": f"the hold is slow against the loop it closes: max lam T = {entry['measure']:.3g} >= 1"}
+    words = {
+        "mass": f"m phi_low_2 = {entry['measure']:.3g} > 1: "
+        "the mass exceeds the law's bound 1/phi_low_2",
+        "saturation": "the command exceeded the actuators in "
+        f"{100 * entry['measure']:.1f} % of the samples",
+        "rbf_boxes": f"{net}'s inputs left their box in "
+        f"{100 * entry['measure']:.1f} % of the samples",
+        "sensing": "the estimate's error used up to "
+        f"{100 * entry['measure']:.1f} % of the corridor "
+        "(the guarantee assumes the true state)",
+        "hold": "the hold is slow against the loop it closes: "
+        f"max lam T = {entry['measure']:.3g} >= 1",
+    }
     return words[group] + first

@@ -71,9 +71,13 @@ def _actuator(scenario, n_axes):
 
 def _controller(scenario, controller, n_axes):
     if controller in PPC_FAMILY:
-        return PpcRbfnnController(ppc_config=scenario.resolved_ppc(), bound_config=scenario.bound,
-                                  n_axes=n_axes, period_s=scenario.control_period_s,
-                                  variant=controller)
+        return PpcRbfnnController(
+            ppc_config=scenario.resolved_ppc(),
+            bound_config=scenario.bound,
+            n_axes=n_axes,
+            period_s=scenario.control_period_s,
+            variant=controller,
+        )
     pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s)
     pid.set_name("pid_controller")
     return pid
@@ -82,8 +86,10 @@ def _controller(scenario, controller, n_axes):
 def _add_plant_and_disturbance(builder, scenario, n_axes):
     plant_config = scenario.plant()
     plant = builder.AddNamedSystem("plant", _plant(scenario))
-    noise = builder.AddNamedSystem("disturbance_noise", RandomSource(
-        RandomDistribution.kGaussian, n_axes, plant_config.disturbance_period_s))
+    noise = builder.AddNamedSystem(
+        "disturbance_noise",
+        RandomSource(RandomDistribution.kGaussian, n_axes, plant_config.disturbance_period_s),
+    )
     scale = builder.AddNamedSystem("disturbance_std", Gain(plant_config.disturbance_std_n, n_axes))
     builder.Connect(noise.get_output_port(), scale.get_input_port())
     builder.Connect(scale.get_output_port(), plant.GetInputPort("disturbance_force"))
@@ -108,12 +114,15 @@ def _add_sensing(builder, systems, scenario, n_axes):
     measured = plant.GetOutputPort("state")
     if scenario.camera is not None:
         camera = systems["camera"] = builder.AddSystem(CameraSensor(scenario.camera, n_axes))
-        estimator = systems["estimator"] = builder.AddSystem(VelocityEstimator(scenario.camera, n_axes))
+        estimator = systems["estimator"] = builder.AddSystem(
+            VelocityEstimator(scenario.camera, n_axes)
+        )
         if scenario.camera.model_mass_kg is not None:
             builder.Connect(control.GetOutputPort("force"), estimator.GetInputPort("force_command"))
         builder.Connect(plant.GetOutputPort("state"), camera.GetInputPort("state"))
-        builder.Connect(camera.GetOutputPort("measured_position"),
-                        estimator.GetInputPort("measured_position"))
+        builder.Connect(
+            camera.GetOutputPort("measured_position"), estimator.GetInputPort("measured_position")
+        )
         measured = estimator.GetOutputPort("estimated_state")
     builder.Connect(measured, control.GetInputPort("state"))
 
@@ -130,8 +139,9 @@ def _add_loggers(builder, systems, scenario, controller):
         logged["truss_state"] = ("plant", "truss_state")
     loggers = {}
     for name, (system, port) in logged.items():
-        loggers[name] = LogVectorOutput(systems[system].GetOutputPort(port), builder,
-                                        scenario.control_period_s)
+        loggers[name] = LogVectorOutput(
+            systems[system].GetOutputPort(port), builder, scenario.control_period_s
+        )
         loggers[name].set_name(f"log_{name}")
     return loggers
 
@@ -145,20 +155,25 @@ def build_closed_loop(scenario, controller):
     builder = DiagramBuilder()
     systems = {"plant": _add_plant_and_disturbance(builder, scenario, n)}
     systems["reference"] = builder.AddSystem(
-        TransferPathSource(scenario.path) if scenario.path is not None
-        else SinusoidReferenceSource(scenario.reference))
+        TransferPathSource(scenario.path)
+        if scenario.path is not None
+        else SinusoidReferenceSource(scenario.reference)
+    )
     systems["error"] = builder.AddSystem(TrackingError(n))
     # Past the corridor the transformed laws are undefined; rbfnn-only and PID are not.
-    systems["corridor"] = builder.AddNamedSystem("corridor", CorridorMonitor(
-        scenario.bound, n, stop_on_breach=controller not in ("rbfnn-only", "pid")))
+    systems["corridor"] = builder.AddNamedSystem(
+        "corridor",
+        CorridorMonitor(scenario.bound, n, stop_on_breach=controller not in ("rbfnn-only", "pid")),
+    )
     systems["controller"] = builder.AddSystem(_controller(scenario, controller, n))
     _add_actuation(builder, systems, scenario, n)
     _add_sensing(builder, systems, scenario, n)
     # The corridor is a physical fact: the error is always that of the true state.
     builder.Connect(systems["plant"].GetOutputPort("state"), systems["error"].GetInputPort("state"))
     for consumer in ("controller", "error"):
-        builder.Connect(systems["reference"].get_output_port(),
-                        systems[consumer].GetInputPort("reference"))
+        builder.Connect(
+            systems["reference"].get_output_port(), systems[consumer].GetInputPort("reference")
+        )
     builder.Connect(systems["error"].get_output_port(), systems["corridor"].GetInputPort("error"))
     loggers = _add_loggers(builder, systems, scenario, controller)
     diagram = builder.Build()

@@ -15,12 +15,18 @@ def steady_window(scenario, completed_s):
     """The steady window [from_s, to_s] and whether the run flew all of it (to its duration)."""
     start, end = scenario.steady_from(), scenario.duration_s
     complete = completed_s >= end - 1e-9 * max(1.0, end)
-    return {"from_s": float(start), "to_s": float(end), "flown_to_s": float(min(completed_s, end)),
-            "complete": bool(complete)}
+    return {
+        "from_s": float(start),
+        "to_s": float(end),
+        "flown_to_s": float(min(completed_s, end)),
+        "complete": bool(complete),
+    }
 
 
 def run_metrics(result, scenario):
-    """metrics.json's entry for one run: status, breach, steady error (m), bound ratio, impulse (N s), force (N).
+    """metrics.json's entry for one run.
+
+    Status, breach, steady error (m), bound ratio, impulse (N s), force (N).
 
     The steady statistics are None unless the run flew its whole steady window: a stalled or
     stopped run's numbers over part of it would read as complete ones.
@@ -73,8 +79,15 @@ def run_metrics(result, scenario):
         "assumptions": checked,
         "assumptions_broken": broken(checked),
         # The PPC family's network input boxes, as given or placed by the rule: what it rests on.
-        **({"rbf_boxes": {k: getattr(ppc, k) for k in RBF_BOX_FIELDS},
-            "rbf_width": ppc.rbf_width, "adaptive_drive": ppc.adaptive_drive} if ppc else {}),
+        **(
+            {
+                "rbf_boxes": {k: getattr(ppc, k) for k in RBF_BOX_FIELDS},
+                "rbf_width": ppc.rbf_width,
+                "adaptive_drive": ppc.adaptive_drive,
+            }
+            if ppc
+            else {}
+        ),
     }
 
 
@@ -93,8 +106,10 @@ def breach_line(breach):
     """The one-line report of a corridor breach, or 'none'."""
     if breach is None:
         return "none"
-    return (f"corridor breached at t={breach['t_s']:.3f} s, axis={breach['axis']}, "
-            f"|e|={breach['error_m']:.4g} m, e_h={breach['bound_m']:.4g} m")
+    return (
+        f"corridor breached at t={breach['t_s']:.3f} s, axis={breach['axis']}, "
+        f"|e|={breach['error_m']:.4g} m, e_h={breach['bound_m']:.4g} m"
+    )
 
 
 def run_row(m):

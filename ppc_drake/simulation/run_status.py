@@ -1,4 +1,6 @@
-"""How a run ended: the one vocabulary that metrics, tables, campaign rows, summaries and verdicts read.
+"""How a run ended.
+
+The one vocabulary that metrics, tables, campaign rows, summaries and verdicts read.
 
 A run is `ok` only if it flew its whole duration inside the corridor. For the corridor claim of
 the PPC family, `stalled` and `failed` count as failures like `breached`: the law did not keep the
@@ -20,7 +22,10 @@ INCOMPLETE = (STALLED, FAILED)
 
 
 def status_counts(statuses):
-    """{status: count} for every status in ALL_STATUSES (zeros included), from an iterable of words."""
+    """{status: count} for every status in ALL_STATUSES (zeros included).
+
+    From an iterable of words.
+    """
     counts = dict.fromkeys(ALL_STATUSES, 0)
     for status in statuses:
         if status not in counts:

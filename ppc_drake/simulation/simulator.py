@@ -48,8 +48,11 @@ def make_simulator(scenario, loop):
     context.SetAccuracy(scenario.simulator_config.accuracy)
     loop.diagram.SetRandomContext(context, RandomGenerator(scenario.random_seed))
     plant, plant_config = loop.systems["plant"], scenario.plant()
-    plant.set_initial_state(plant.GetMyMutableContextFromRoot(context),
-                            plant_config.initial_position_m, plant_config.initial_velocity_m_s)
+    plant.set_initial_state(
+        plant.GetMyMutableContextFromRoot(context),
+        plant_config.initial_position_m,
+        plant_config.initial_velocity_m_s,
+    )
     if "camera" in loop.systems:
         # The frames held before the first one is latched are the initial position, not 0: a
         # frame of 0 would tell the filter the tug jumped by its whole distance from the origin.
@@ -58,13 +61,15 @@ def make_simulator(scenario, loop):
         # As if initialised from the first frames: the estimate starts at the true initial state.
         estimator = loop.systems["estimator"]
         estimator.GetMyMutableContextFromRoot(context).SetDiscreteState(
-            np.concatenate([plant_config.initial_position_m, plant_config.initial_velocity_m_s]))
+            np.concatenate([plant_config.initial_position_m, plant_config.initial_velocity_m_s])
+        )
     if loop.controller_name in PPC_FAMILY:
         control = loop.systems["controller"]
         # ppc-only has no adaptation: its estimates are held at 0.
         theta0 = np.zeros(2) if loop.controller_name == "ppc-only" else scenario.ppc.theta_hat0
-        control.set_initial_estimates(control.GetMyMutableContextFromRoot(context), theta0,
-                                      len(scenario.axis_names()))
+        control.set_initial_estimates(
+            control.GetMyMutableContextFromRoot(context), theta0, len(scenario.axis_names())
+        )
     return simulator
 
 
@@ -96,11 +101,17 @@ class RunGuard:
             self._period_index, self._steps_at_start = index, steps
             # Once per control period, not per step: this runs in Python at every step.
             if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
-                return self._end(run_status.FAILED, f"non-finite continuous state in "
-                                 f"{self._non_finite_system(root_context)} at t={t:.6g} s")
+                return self._end(
+                    run_status.FAILED,
+                    f"non-finite continuous state in "
+                    f"{self._non_finite_system(root_context)} at t={t:.6g} s",
+                )
         elif steps - self._steps_at_start > self._max_steps:
-            return self._end(run_status.STALLED, f"integrator stalled: more than {self._max_steps} "
-                             f"steps within the control period starting at t={index * self._period:.6g} s")
+            return self._end(
+                run_status.STALLED,
+                f"integrator stalled: more than {self._max_steps} "
+                f"steps within the control period starting at t={index * self._period:.6g} s",
+            )
         return EventStatus.DidNothing()
 
     def _end(self, status, message):
@@ -160,8 +171,9 @@ def _advance(simulator, scenario, pwm, progress):
             # With thrusters, stop at every off instant so that each switch is a step boundary.
             status = advance_exactly(simulator, pwm, t_stop) if pwm else simulator.AdvanceTo(t_stop)
         except RuntimeError as err:  # e.g. the integrator gave up (step size below its minimum)
-            return status, (f"simulation failed at t={context.get_time():.6g} s: "
-                            f"{' '.join(str(err).split())}")
+            return status, (
+                f"simulation failed at t={context.get_time():.6g} s: {' '.join(str(err).split())}"
+            )
         if progress:
             progress(context.get_time(), scenario.duration_s)
         if context.get_time() < t_stop:
@@ -170,7 +182,12 @@ def _advance(simulator, scenario, pwm, progress):
 
 
 def _breach_entry(t_s, axis_name, error_m, bound_m):
-    return {"t_s": float(t_s), "axis": axis_name, "error_m": float(error_m), "bound_m": float(bound_m)}
+    return {
+        "t_s": float(t_s),
+        "axis": axis_name,
+        "error_m": float(error_m),
+        "bound_m": float(bound_m),
+    }
 
 
 def _first_breach(loop, context, scenario, stopped_early):
@@ -206,8 +223,10 @@ def _pwm_totals(pwm, context):
     if not pwm:
         return {}
     pwm_context = pwm[0].GetMyContextFromRoot(context)
-    return {"delivered_impulse_n_s": float(pwm[0].GetOutputPort("impulse_n_s").Eval(pwm_context).sum()),
-            "propellant_kg": float(pwm[0].GetOutputPort("propellant_kg").Eval(pwm_context)[0])}
+    return {
+        "delivered_impulse_n_s": float(pwm[0].GetOutputPort("impulse_n_s").Eval(pwm_context).sum()),
+        "propellant_kg": float(pwm[0].GetOutputPort("propellant_kg").Eval(pwm_context)[0]),
+    }
 
 
 def simulate(scenario, controller, loop=None, progress=None):
@@ -220,10 +239,13 @@ def simulate(scenario, controller, loop=None, progress=None):
     loop = loop or build_closed_loop(scenario, controller)
     simulator = make_simulator(scenario, loop)
     context = simulator.get_mutable_context()
-    guard = RunGuard(simulator, loop.diagram, scenario.control_period_s,
-                     scenario.max_steps_per_period)
+    guard = RunGuard(
+        simulator, loop.diagram, scenario.control_period_s, scenario.max_steps_per_period
+    )
     simulator.set_monitor(guard)
-    pwm = [loop.systems["actuator"]] if isinstance(loop.systems.get("actuator"), ThrusterPwm) else []
+    pwm = (
+        [loop.systems["actuator"]] if isinstance(loop.systems.get("actuator"), ThrusterPwm) else []
+    )
 
     start = time.perf_counter()
     status, failure = _advance(simulator, scenario, pwm, progress)
@@ -245,9 +267,16 @@ def simulate(scenario, controller, loop=None, progress=None):
     else:  # the integrator threw, or the run ended for a reason nothing here foresaw
         ended = run_status.FAILED
     integrator = simulator.get_integrator()
-    return RunResult(controller=controller, series=_series(loop, context), breach=breach,
-                     stopped_early=stopped_early, status_message=message, status=ended,
-                     wall_time_s=wall, sim_time_s=context.get_time(),
-                     integrator_steps=integrator.get_num_steps_taken(),
-                     derivative_evaluations=integrator.get_num_derivative_evaluations(),
-                     extras=_pwm_totals(pwm, context))
+    return RunResult(
+        controller=controller,
+        series=_series(loop, context),
+        breach=breach,
+        stopped_early=stopped_early,
+        status_message=message,
+        status=ended,
+        wall_time_s=wall,
+        sim_time_s=context.get_time(),
+        integrator_steps=integrator.get_num_steps_taken(),
+        derivative_evaluations=integrator.get_num_derivative_evaluations(),
+        extras=_pwm_totals(pwm, context),
+    )

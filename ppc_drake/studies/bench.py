@@ -1,4 +1,4 @@
-"""`ppc-drake bench`: speed and memory of the closed loops, against a floor and a peer measured alike.
+"""`ppc-drake bench`: closed-loop speed and memory, against a floor and a peer measured alike.
 
 Absolute times drift on shared machines, so the figures to quote are ratios between runs made
 in the same process minutes apart: ppc-drake / floor (a Drake loop of C++ systems only) and
@@ -49,10 +49,16 @@ def time_closed_loop(scenario, controller):
     """Wall and CPU time (s), real-time factor and integrator work of one simulated run."""
     cpu = time.process_time()
     result = simulate(scenario, controller)
-    return {"wall_s": result.wall_time_s, "cpu_s": time.process_time() - cpu,
-            "sim_s": result.sim_time_s, "rtf": result.sim_time_s / result.wall_time_s,
-            "steps": result.integrator_steps, "derivatives": result.derivative_evaluations,
-            "status": result.status, "breached": result.breach is not None}
+    return {
+        "wall_s": result.wall_time_s,
+        "cpu_s": time.process_time() - cpu,
+        "sim_s": result.sim_time_s,
+        "rtf": result.sim_time_s / result.wall_time_s,
+        "steps": result.integrator_steps,
+        "derivatives": result.derivative_evaluations,
+        "status": result.status,
+        "breached": result.breach is not None,
+    }
 
 
 def floor_loop(scenario):
@@ -78,8 +84,12 @@ def floor_loop(scenario):
     simulator.Initialize()
     simulator.AdvanceTo(scenario.duration_s)
     wall = time.perf_counter() - start
-    return {"wall_s": wall, "cpu_s": time.process_time() - cpu, "rtf": scenario.duration_s / wall,
-            "steps": simulator.get_integrator().get_num_steps_taken()}
+    return {
+        "wall_s": wall,
+        "cpu_s": time.process_time() - cpu,
+        "rtf": scenario.duration_s / wall,
+        "steps": simulator.get_integrator().get_num_steps_taken(),
+    }
 
 
 def numpy_peer(scenario, step_s=0.01):
@@ -109,10 +119,16 @@ def numpy_peer(scenario, step_s=0.01):
         t = k * period
         y_r, y_r_dot, _ = sinusoid_at(scenario.reference, t)
         errors[k] = x[:3] - y_r
-        sample = law.evaluate(x1=x[:3], x2=x[3:], y_r=y_r, y_r_dot=y_r_dot,
-                              e_h=prescribed_bound(t, b.a, b.T, b.b),
-                              e_h_dot=prescribed_bound_rate(t, b.a, b.T, b.b),
-                              theta1_hat=theta[:3], theta2_hat=theta[3:])
+        sample = law.evaluate(
+            x1=x[:3],
+            x2=x[3:],
+            y_r=y_r,
+            y_r_dot=y_r_dot,
+            e_h=prescribed_bound(t, b.a, b.T, b.b),
+            e_h_dot=prescribed_bound_rate(t, b.a, b.T, b.b),
+            theta1_hat=theta[:3],
+            theta2_hat=theta[3:],
+        )
         if not np.all(np.isfinite(sample.force_n)):
             errors = errors[:k]
             break
@@ -130,9 +146,14 @@ def numpy_peer(scenario, step_s=0.01):
     # Only a peer that flew the whole run has a steady error; one that stopped has none.
     complete = len(errors) == samples
     steady = np.abs(errors[t >= scenario.steady_from()]).max(axis=0) if complete else None
-    return {"wall_s": wall, "cpu_s": time.process_time() - cpu, "rtf": scenario.duration_s / wall,
-            "step_s": h, "status": OK if complete else FAILED,
-            "steady_max_abs_error_m": None if steady is None else steady.tolist()}
+    return {
+        "wall_s": wall,
+        "cpu_s": time.process_time() - cpu,
+        "rtf": scenario.duration_s / wall,
+        "step_s": h,
+        "status": OK if complete else FAILED,
+        "steady_max_abs_error_m": None if steady is None else steady.tolist(),
+    }
 
 
 def _mean_time_us(call, repeats=2000):
@@ -160,7 +181,8 @@ def unit_costs(scenario):
         clock = iter(range(10**9))
 
         def update():
-            # A new time invalidates the cached update and the inputs it reads, as a new sample does.
+            # A new time invalidates the cached update and the inputs it reads, as a new sample
+            # does.
             context.SetTime(50.0 + 1e-9 * next(clock))
             system.EvalUniquePeriodicDiscreteUpdate(sub_context)
 
@@ -169,7 +191,8 @@ def unit_costs(scenario):
     plant_context = plant.GetMyContextFromRoot(context)
     derivatives = plant.AllocateTimeDerivatives()
     costs["plant_derivative_us"] = _mean_time_us(
-        lambda: plant.CalcTimeDerivatives(plant_context, derivatives))
+        lambda: plant.CalcTimeDerivatives(plant_context, derivatives)
+    )
     return costs
 
 
@@ -195,10 +218,18 @@ print(peaks[0], peaks[-1])
 def peak_memory_mib(duration_s, runs):
     """Peak resident size (MiB) of a fresh process after its first and after its last of `runs`
     PPC runs over seeds: flat in the number of runs when nothing is held from run to run."""
-    out = subprocess.run([sys.executable, "-c", _MEMORY_SCRIPT, str(duration_s), str(runs)],
-                         capture_output=True, text=True, check=True).stdout.split()
-    return {"runs": runs, "duration_s": duration_s, "after_first_mib": int(out[0]) / 1024,
-            "after_last_mib": int(out[1]) / 1024}
+    out = subprocess.run(
+        [sys.executable, "-c", _MEMORY_SCRIPT, str(duration_s), str(runs)],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.split()
+    return {
+        "runs": runs,
+        "duration_s": duration_s,
+        "after_first_mib": int(out[0]) / 1024,
+        "after_last_mib": int(out[1]) / 1024,
+    }
 
 
 def run_bench(quick=False, log=print):
@@ -230,40 +261,58 @@ def run_bench(quick=False, log=print):
     mem = report["memory"]["campaign"]
     report["targets"] = {
         f"paper-orbit/ppc >= {TARGET_RTF_PPC:g}x real time": ppc["rtf"] >= TARGET_RTF_PPC,
-        f"paper-orbit/ppc <= {TARGET_FLOOR_RATIO:g}x floor": report["ratios"]["ppc_over_floor"] <= TARGET_FLOOR_RATIO,
-        "at least as fast as the numpy peer": report["ratios"]["peer_over_ppc"] >= TARGET_PEER_RATIO,
-        "campaign memory flat (last/first <= 1.1)": mem["after_last_mib"] <= 1.1 * mem["after_first_mib"],
+        f"paper-orbit/ppc <= {TARGET_FLOOR_RATIO:g}x floor": report["ratios"]["ppc_over_floor"]
+        <= TARGET_FLOOR_RATIO,
+        "at least as fast as the numpy peer": report["ratios"]["peer_over_ppc"]
+        >= TARGET_PEER_RATIO,
+        "campaign memory flat (last/first <= 1.1)": mem["after_last_mib"]
+        <= 1.1 * mem["after_first_mib"],
     }
     for name in preset_names():
         if load_scenario(name).camera is not None:
             for controller in bench_controllers(name):
                 rtf = report["loops"][f"{name}/{controller}"]["rtf"]
-                report["targets"][f"{name}/{controller} (actuators, camera, estimator) >= "
-                                  f"{TARGET_RTF_SENSED:g}x real time"] = rtf >= TARGET_RTF_SENSED
+                report["targets"][
+                    f"{name}/{controller} (actuators, camera, estimator) >= "
+                    f"{TARGET_RTF_SENSED:g}x real time"
+                ] = rtf >= TARGET_RTF_SENSED
     return report
 
 
 def format_report(report):
     """The benchmark as a plain-text table."""
-    lines = [f"machine: {report['machine']['cpu']}, Python {report['machine']['python']}, "
-             f"drake {report['machine']['drake']}; {report['duration_s']:g} s simulated, best of "
-             f"{report['repeats']}",
-             f"{'loop':32} {'wall (s)':>9} {'cpu (s)':>8} {'x real time':>11} {'steps':>7} {'derivs':>8} status"]
+    lines = [
+        f"machine: {report['machine']['cpu']}, Python {report['machine']['python']}, "
+        f"drake {report['machine']['drake']}; {report['duration_s']:g} s simulated, best of "
+        f"{report['repeats']}",
+        f"{'loop':32} {'wall (s)':>9} {'cpu (s)':>8} {'x real time':>11} "
+        f"{'steps':>7} {'derivs':>8} status",
+    ]
     rows = dict(report["loops"])
     rows["floor (C++ only)"] = report["floor"]
     rows["peer (numpy RK4 0.01 s)"] = report["peer"]
     for name, r in rows.items():
-        lines.append(f"{name:32} {r['wall_s']:9.3f} {r['cpu_s']:8.3f} {r['rtf']:11.0f} "
-                     f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8} {r.get('status', '')}")
+        lines.append(
+            f"{name:32} {r['wall_s']:9.3f} {r['cpu_s']:8.3f} {r['rtf']:11.0f} "
+            f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8} {r.get('status', '')}"
+        )
     u = report["unit_costs_us"]
-    lines.append(f"one update: ppc {u['ppc_update_us']:.1f} us, pid {u['pid_update_us']:.1f} us; "
-                 f"one plant derivative {u['plant_derivative_us']:.2f} us")
+    lines.append(
+        f"one update: ppc {u['ppc_update_us']:.1f} us, pid {u['pid_update_us']:.1f} us; "
+        f"one plant derivative {u['plant_derivative_us']:.2f} us"
+    )
     m = report["memory"]
-    lines.append(f"peak RSS: one {m['one_run']['duration_s']:g} s run {m['one_run']['after_first_mib']:.0f} MiB; "
-                 f"{m['campaign']['runs']} runs {m['campaign']['after_first_mib']:.0f} -> "
-                 f"{m['campaign']['after_last_mib']:.0f} MiB")
+    lines.append(
+        f"peak RSS: one {m['one_run']['duration_s']:g} s run "
+        f"{m['one_run']['after_first_mib']:.0f} MiB; "
+        f"{m['campaign']['runs']} runs {m['campaign']['after_first_mib']:.0f} -> "
+        f"{m['campaign']['after_last_mib']:.0f} MiB"
+    )
     r = report["ratios"]
-    lines.append(f"ratios: ppc-drake/floor {r['ppc_over_floor']:.1f}, peer/ppc-drake {r['peer_over_ppc']:.2f}")
+    lines.append(
+        f"ratios: ppc-drake/floor {r['ppc_over_floor']:.1f}, "
+        f"peer/ppc-drake {r['peer_over_ppc']:.2f}"
+    )
     for target, ok in report["targets"].items():
         lines.append(f"  [{'met' if ok else 'MISSED'}] {target}")
     return "\n".join(lines)

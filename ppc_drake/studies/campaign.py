@@ -21,8 +21,16 @@ from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscr
 from ppc_drake.output.files import write_csv, write_json, write_text
 from ppc_drake.output.plots import plot_campaign
 from ppc_drake.output.provenance import versions
-from ppc_drake.scenario import (Scenario, ScenarioError, assignment, dump_scenario, field_value,
-                                load_scenario, load_yaml_file, validate)
+from ppc_drake.scenario import (
+    Scenario,
+    ScenarioError,
+    assignment,
+    dump_scenario,
+    field_value,
+    load_scenario,
+    load_yaml_file,
+    validate,
+)
 from ppc_drake.simulation.metrics import run_metrics, run_row
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, INVALID, NOT_KEPT, status_counts
 from ppc_drake.simulation.simulator import simulate
@@ -66,7 +74,9 @@ def draw_dispersions(config, seed):
     drawn = {}
     for key in sorted(config.dispersions):
         distribution = config.dispersions[key]
-        drawn[key] = distribution if isinstance(distribution, float) else distribution.Sample(generator)
+        drawn[key] = (
+            distribution if isinstance(distribution, float) else distribution.Sample(generator)
+        )
     return drawn
 
 
@@ -92,7 +102,9 @@ def run_task(task):
         return {**row, "status": INVALID, "message": str(err)}
     result = simulate(scenario, task.controller)
     m = run_metrics(result, scenario)
-    row.update({"seed": scenario.random_seed, **run_row(m), **_assumption_measures(m["assumptions"])})
+    row.update(
+        {"seed": scenario.random_seed, **run_row(m), **_assumption_measures(m["assumptions"])}
+    )
     # None unless the whole steady window was flown; a CSV writes None as an empty cell.
     for axis, value in zip(scenario.axis_names(), m["steady_max_abs_error_m"] or []):
         row[f"steady_max_abs_error_{axis}_m"] = value
@@ -100,20 +112,34 @@ def run_task(task):
     # that memory stays flat in the number of runs.
     s = result.series
     keep = np.isclose(np.mod(s["t"] + 1e-9, ENVELOPE_STEP_S), 1e-9, atol=1e-6)
-    np.save(task.envelope_path, np.column_stack([
-        s["t"][keep], np.abs(s["error"][keep]).max(axis=1), s["bound"][keep, 0]]))
+    np.save(
+        task.envelope_path,
+        np.column_stack([s["t"][keep], np.abs(s["error"][keep]).max(axis=1), s["bound"][keep, 0]]),
+    )
     return row
 
 
-ASSUMPTION_COLUMNS = ("mass_ratio", "saturated_fraction", "rbf1_outside_fraction",
-                      "rbf2_outside_fraction", "sensing_share", "hold_lam_t")
+ASSUMPTION_COLUMNS = (
+    "mass_ratio",
+    "saturated_fraction",
+    "rbf1_outside_fraction",
+    "rbf2_outside_fraction",
+    "sensing_share",
+    "hold_lam_t",
+)
 
 
 def _assumption_measures(assumptions):
     """The assumptions' measures as CSV columns ("" where one does not apply)."""
     a, boxes = assumptions, assumptions.get("rbf_boxes", {})
-    values = (a.get("mass"), a.get("saturation"), boxes.get("rbf1"), boxes.get("rbf2"),
-              a.get("sensing"), a.get("hold"))
+    values = (
+        a.get("mass"),
+        a.get("saturation"),
+        boxes.get("rbf1"),
+        boxes.get("rbf2"),
+        a.get("sensing"),
+        a.get("hold"),
+    )
     return {k: (v["measure"] if v is not None else "") for k, v in zip(ASSUMPTION_COLUMNS, values)}
 
 
@@ -149,8 +175,9 @@ class Campaign:
             except ScenarioError as err:
                 raise ScenarioError(f"--config dispersions: {err}") from None
             if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ScenarioError(f"--config dispersions: {key!r} is not a number "
-                                    f"(got {type(value).__name__})")
+                raise ScenarioError(
+                    f"--config dispersions: {key!r} is not a number (got {type(value).__name__})"
+                )
 
     def tasks(self):
         """Every (run, controller) not yet in results.csv, in a fixed order."""
@@ -158,11 +185,19 @@ class Campaign:
         for index in range(self.runs):
             seed = self.base.random_seed + index
             drawn = draw_dispersions(self.config, seed)
-            assignments = (f"random_seed={seed}",) + tuple(assignment(k, v) for k, v in drawn.items())
+            assignments = (f"random_seed={seed}",) + tuple(
+                assignment(k, v) for k, v in drawn.items()
+            )
             for controller in self.controllers:
                 if (index, controller) not in done:
-                    yield RunTask(self.scenario_name, self.scenario_yaml, assignments, index,
-                                  controller, str(self.out / "series" / f"{index}-{controller}.npy"))
+                    yield RunTask(
+                        self.scenario_name,
+                        self.scenario_yaml,
+                        assignments,
+                        index,
+                        controller,
+                        str(self.out / "series" / f"{index}-{controller}.npy"),
+                    )
 
     def manifest(self):
         """What the rows of this folder depend on, section by section: the preset, the
@@ -171,16 +206,22 @@ class Campaign:
 
         v = versions()
         dispersions = yaml_dump_typed(_Dispersions(self.config.dispersions)).strip()
-        return "\n".join([
-            "# Everything this folder's rows depend on: reusing the folder with any of it different",
-            "# is refused (the number of runs may grow; runs already done are kept).",
-            f"preset: {self.scenario_name}",
-            f"controllers: [{', '.join(self.controllers)}]",
-            f"seeds: random_seed + run index, random_seed = {self.base.random_seed}",
-            f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, drake: {v['drake']}}}",
-            dispersions,
-            "scenario:",
-            *(f"  {line}" for line in self.scenario_yaml.splitlines()), ""])
+        return "\n".join(
+            [
+                "# Everything this folder's rows depend on: "
+                "reusing the folder with any of it different",
+                "# is refused (the number of runs may grow; runs already done are kept).",
+                f"preset: {self.scenario_name}",
+                f"controllers: [{', '.join(self.controllers)}]",
+                f"seeds: random_seed + run index, random_seed = {self.base.random_seed}",
+                f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
+                f"drake: {v['drake']}}}",
+                dispersions,
+                "scenario:",
+                *(f"  {line}" for line in self.scenario_yaml.splitlines()),
+                "",
+            ]
+        )
 
     def prepare(self, replace_stale=False):
         """Create the folders; rewrite results.csv without a torn last line (a killed writer).
@@ -197,8 +238,10 @@ class Campaign:
         elif self.csv_path.exists():
             differ = ["campaign.yaml (missing)"]
         if differ and not replace_stale:
-            raise ScenarioError(f"--out {self.out}: its runs were made with other {', '.join(differ)} "
-                                "(see its campaign.yaml); use another folder, or delete it")
+            raise ScenarioError(
+                f"--out {self.out}: its runs were made with other {', '.join(differ)} "
+                "(see its campaign.yaml); use another folder, or delete it"
+            )
         if differ:
             for name in ("results.csv", "summary.json", "envelopes.png", "campaign.yaml"):
                 (self.out / name).unlink(missing_ok=True)
@@ -220,7 +263,7 @@ class Campaign:
             return []
         text = self.csv_path.read_text()
         if not text.endswith("\n"):
-            text = text[:text.rfind("\n") + 1]
+            text = text[: text.rfind("\n") + 1]
         return list(csv.DictReader(text.splitlines()))
 
     def _rewrite(self, rows):
@@ -228,19 +271,40 @@ class Campaign:
 
     def fieldnames(self):
         """results.csv's columns, in order."""
-        keys = ["run", "controller", "seed", "status", "completed_s", "breached", "breach_t_s",
-                "breach_axis", "steady_max_abs_error_m"]
+        keys = [
+            "run",
+            "controller",
+            "seed",
+            "status",
+            "completed_s",
+            "breached",
+            "breach_t_s",
+            "breach_axis",
+            "steady_max_abs_error_m",
+        ]
         keys += [f"steady_max_abs_error_{a}_m" for a in self.base.axis_names()]
-        keys += ["max_bound_ratio", "steady_max_bound_ratio", "commanded_impulse_n_s",
-                 "delivered_impulse_n_s", "sim_time_s", "wall_time_s"]
+        keys += [
+            "max_bound_ratio",
+            "steady_max_bound_ratio",
+            "commanded_impulse_n_s",
+            "delivered_impulse_n_s",
+            "sim_time_s",
+            "wall_time_s",
+        ]
         keys += ["assumptions_broken", *ASSUMPTION_COLUMNS]
         keys += [f"drawn:{k}" for k in sorted(self.config.dispersions)] + ["message"]
         return keys
 
     def append(self, task, row):
         """Append one finished run, flushed to disk before the next is taken."""
-        row = {**row, **{f"drawn:{a.split('=')[0]}": a.split("=", 1)[1] for a in task.assignments
-                         if a.split("=")[0] in self.config.dispersions}}
+        row = {
+            **row,
+            **{
+                f"drawn:{a.split('=')[0]}": a.split("=", 1)[1]
+                for a in task.assignments
+                if a.split("=")[0] in self.config.dispersions
+            },
+        }
         new = not self.csv_path.exists()
         with open(self.csv_path, "a", newline="") as f:
             writer = csv.DictWriter(f, fieldnames=self.fieldnames(), extrasaction="ignore")
@@ -287,7 +351,13 @@ def execute(campaign, executor=Executor(), log=None):
         count["done"] += 1
         count["breaches"] += row.get("status") == BREACHED
         count["stalls"] += row.get("status") in INCOMPLETE
-        log(count["done"], count["breaches"], count["stalls"], time.perf_counter() - start, len(tasks))
+        log(
+            count["done"],
+            count["breaches"],
+            count["stalls"],
+            time.perf_counter() - start,
+            len(tasks),
+        )
 
     if tasks:
         map_tasks(tasks, record, run_task, executor)
@@ -300,12 +370,16 @@ def _progress_printer(total):
     def report(done, breaches, stalls, elapsed, pending):
         finished_now = done - (total - pending)
         left = elapsed / finished_now * (total - done) if finished_now else float("nan")
-        line = f"  {done}/{total} runs, {breaches} breached, {stalls} stalled or failed so far, {left:.0f} s left"
+        line = (
+            f"  {done}/{total} runs, {breaches} breached, {stalls} stalled or failed so far, "
+            f"{left:.0f} s left"
+        )
         if tty:
             print("\r" + line, end="" if done < total else "\n", file=sys.stderr, flush=True)
         elif done == total or done / total >= last[0] + 0.1:
             last[0] = done / total
             print(line, file=sys.stderr, flush=True)
+
     return report
 
 
@@ -315,33 +389,53 @@ def summarize(campaign):
     # Only this campaign's runs: a folder may hold more runs from an earlier, larger command.
     rows = [r for r in campaign.read_rows() if int(r["run"]) < campaign.runs]
 
-    summary = {"scenario": campaign.scenario_name, "runs": campaign.runs, "versions": versions(),
-               "controllers": {}}
+    summary = {
+        "scenario": campaign.scenario_name,
+        "runs": campaign.runs,
+        "versions": versions(),
+        "controllers": {},
+    }
     for controller in campaign.controllers:
         mine = [r for r in rows if r["controller"] == controller]
         counts = status_counts(r["status"] for r in mine)
         simulated = len(mine) - counts[INVALID]
         breached = counts[BREACHED]
         not_kept = sum(counts[s] for s in NOT_KEPT)
-        errors = np.array([float(r["steady_max_abs_error_m"]) for r in mine
-                           if r["status"] != INVALID and r["steady_max_abs_error_m"] not in ("", None)])
+        errors = np.array(
+            [
+                float(r["steady_max_abs_error_m"])
+                for r in mine
+                if r["status"] != INVALID and r["steady_max_abs_error_m"] not in ("", None)
+            ]
+        )
         summary["controllers"][controller] = {
-            "runs": len(mine), "complete": len(mine) == campaign.runs, "simulated": simulated,
+            "runs": len(mine),
+            "complete": len(mine) == campaign.runs,
+            "simulated": simulated,
             **counts,
             "breach_rate": breached / simulated if simulated else None,
             "breach_rate_95ci": list(wilson_interval(breached, simulated)),
             # Breached, stalled or failed: the corridor was not kept by finite control to the end.
             "breach_or_stall_rate": not_kept / simulated if simulated else None,
             "breach_or_stall_rate_95ci": list(wilson_interval(not_kept, simulated)),
-            "steady_max_abs_error_m": None if not errors.size else {
-                "p5": float(np.percentile(errors, 5)), "p50": float(np.percentile(errors, 50)),
-                "p95": float(np.percentile(errors, 95)), "max": float(errors.max()),
-                "runs": int(errors.size)},
-            "mean_wall_time_s": (float(np.mean([float(r["wall_time_s"]) for r in mine if r["status"] != INVALID]))
-                                 if simulated else None),
+            "steady_max_abs_error_m": None
+            if not errors.size
+            else {
+                "p5": float(np.percentile(errors, 5)),
+                "p50": float(np.percentile(errors, 50)),
+                "p95": float(np.percentile(errors, 95)),
+                "max": float(errors.max()),
+                "runs": int(errors.size),
+            },
+            "mean_wall_time_s": (
+                float(np.mean([float(r["wall_time_s"]) for r in mine if r["status"] != INVALID]))
+                if simulated
+                else None
+            ),
             # How many runs broke each of the guarantee's assumptions (assumptions.py).
-            "assumptions_broken": _count_words(r.get("assumptions_broken", "") for r in mine
-                                               if r["status"] != INVALID),
+            "assumptions_broken": _count_words(
+                r.get("assumptions_broken", "") for r in mine if r["status"] != INVALID
+            ),
         }
     return summary
 
@@ -356,10 +450,12 @@ def _count_words(texts):
 
 def format_summary(summary):
     """The summary as a plain-text table: every status counted, both rates, the steady error."""
-    lines = [f"{summary['scenario']}: {summary['runs']} runs per controller",
-             f"{'controller':11} {'ok':>4} {'breached':>8} {'stalled':>7} {'failed':>6} {'invalid':>7} "
-             f"{'breach rate (95% CI)':>22} {'breach or stall (95% CI)':>24} "
-             f"{'steady max|e| p5 / p50 / p95 (m)':>34} {'of':>4}"]
+    lines = [
+        f"{summary['scenario']}: {summary['runs']} runs per controller",
+        f"{'controller':11} {'ok':>4} {'breached':>8} {'stalled':>7} {'failed':>6} {'invalid':>7} "
+        f"{'breach rate (95% CI)':>22} {'breach or stall (95% CI)':>24} "
+        f"{'steady max|e| p5 / p50 / p95 (m)':>34} {'of':>4}",
+    ]
 
     def rate(value, interval):
         return f"{value:.3f} [{interval[0]:.3f}, {interval[1]:.3f}]" if value is not None else "n/a"
@@ -367,18 +463,29 @@ def format_summary(summary):
     for name, c in summary["controllers"].items():
         e = c["steady_max_abs_error_m"]
         err = f"{e['p5']:.4f} / {e['p50']:.4f} / {e['p95']:.4f}" if e else "n/a"
-        lines.append(f"{name:11} {c['ok']:>4} {c['breached']:>8} {c['stalled']:>7} {c['failed']:>6} "
-                     f"{c['invalid']:>7} {rate(c['breach_rate'], c['breach_rate_95ci']):>22} "
-                     f"{rate(c['breach_or_stall_rate'], c['breach_or_stall_rate_95ci']):>24} "
-                     f"{err:>34} {e['runs'] if e else 0:>4}")
+        lines.append(
+            f"{name:11} {c['ok']:>4} {c['breached']:>8} {c['stalled']:>7} {c['failed']:>6} "
+            f"{c['invalid']:>7} {rate(c['breach_rate'], c['breach_rate_95ci']):>22} "
+            f"{rate(c['breach_or_stall_rate'], c['breach_or_stall_rate_95ci']):>24} "
+            f"{err:>34} {e['runs'] if e else 0:>4}"
+        )
     for name, c in summary["controllers"].items():
         if c.get("assumptions_broken"):
-            lines.append(f"{name}: assumptions broken (runs): "
-                         + ", ".join(f"{k} {v}" for k, v in c["assumptions_broken"].items()))
-    missing = {n: summary["runs"] - c["runs"] for n, c in summary["controllers"].items() if not c["complete"]}
+            lines.append(
+                f"{name}: assumptions broken (runs): "
+                + ", ".join(f"{k} {v}" for k, v in c["assumptions_broken"].items())
+            )
+    missing = {
+        n: summary["runs"] - c["runs"]
+        for n, c in summary["controllers"].items()
+        if not c["complete"]
+    }
     if missing:
-        lines.append("INCOMPLETE: runs missing: " + ", ".join(f"{n} {k}" for n, k in missing.items())
-                     + " (run the same command again to finish)")
+        lines.append(
+            "INCOMPLETE: runs missing: "
+            + ", ".join(f"{n} {k}" for n, k in missing.items())
+            + " (run the same command again to finish)"
+        )
     return "\n".join(lines)
 
 
@@ -388,11 +495,20 @@ def write_summary(campaign, summary):
     # The per-run series behind the envelopes are bulk, regenerated by the runs, and not
     # committed: a folder whose rows are all done but whose series are not here keeps its figure
     # rather than draw one from part of the runs.
-    rows = [r for r in campaign.read_rows() if r["status"] != INVALID and int(r["run"]) < campaign.runs]
-    missing = [r for r in rows if not (campaign.out / "series" / f"{r['run']}-{r['controller']}.npy").exists()]
+    rows = [
+        r for r in campaign.read_rows() if r["status"] != INVALID and int(r["run"]) < campaign.runs
+    ]
+    missing = [
+        r
+        for r in rows
+        if not (campaign.out / "series" / f"{r['run']}-{r['controller']}.npy").exists()
+    ]
     if missing and (campaign.out / "envelopes.png").exists():
-        print(f"  {campaign.out.name}: envelopes.png kept: the series of {len(missing)} runs are not "
-              "in this folder (rerun the campaign in a new folder to redraw it)", file=sys.stderr)
+        print(
+            f"  {campaign.out.name}: envelopes.png kept: the series of {len(missing)} runs are not "
+            "in this folder (rerun the campaign in a new folder to redraw it)",
+            file=sys.stderr,
+        )
         return
     plot_campaign(campaign, summary)
 

@@ -23,15 +23,17 @@ class WorkerDied(RuntimeError):
     """A worker process ended abruptly (a crash inside the simulation, or killed)."""
 
     def __init__(self, task):
-        super().__init__(f"a worker process died while running {getattr(task, 'controller', '')} "
-                         f"task {getattr(task, 'index', '?')} (a crash in the simulation, or it was "
-                         "killed); the rows finished before it are kept")
+        super().__init__(
+            f"a worker process died while running {getattr(task, 'controller', '')} "
+            f"task {getattr(task, 'index', '?')} (a crash in the simulation, or it was "
+            "killed); the rows finished before it are kept"
+        )
 
 
 def _map_processes(tasks, on_result, function, workers):
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
-    import multiprocessing
 
     # Fresh spawned workers every RUNS_PER_WORKER runs each: pydrake 1.51 never frees a
     # Diagram holding a Python system (drake #22515), so a long-lived worker would grow
@@ -39,9 +41,10 @@ def _map_processes(tasks, on_result, function, workers):
     workers = workers or os.cpu_count()
     batch = workers * RUNS_PER_WORKER
     for first in range(0, len(tasks), batch):
-        with ProcessPoolExecutor(max_workers=workers,
-                                 mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = {pool.submit(function, t): t for t in tasks[first:first + batch]}
+        with ProcessPoolExecutor(
+            max_workers=workers, mp_context=multiprocessing.get_context("spawn")
+        ) as pool:
+            futures = {pool.submit(function, t): t for t in tasks[first : first + batch]}
             for future in as_completed(futures):
                 try:
                     row = future.result()
@@ -54,10 +57,14 @@ def _map_dask(tasks, on_result, function, workers, scheduler):
     try:
         from dask.distributed import Client, LocalCluster, as_completed
     except ImportError:
-        raise ScenarioError("--executor dask: dask.distributed is not installed "
-                            "(pip install 'ppc-drake[cluster]')") from None
-    cluster = None if scheduler else LocalCluster(n_workers=workers or os.cpu_count(),
-                                                  threads_per_worker=1, processes=True)
+        raise ScenarioError(
+            "--executor dask: dask.distributed is not installed (pip install 'ppc-drake[cluster]')"
+        ) from None
+    cluster = (
+        None
+        if scheduler
+        else LocalCluster(n_workers=workers or os.cpu_count(), threads_per_worker=1, processes=True)
+    )
     with Client(scheduler or cluster) as client:
         futures = {client.submit(function, t, pure=False): t for t in tasks}
         for future in as_completed(list(futures)):

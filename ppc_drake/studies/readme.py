@@ -20,8 +20,11 @@ from ppc_drake.output.markdown import table
 from ppc_drake.studies.design_choices import row_outcome
 from ppc_drake.studies.verdicts import outcome
 
-BLOCK = re.compile(r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)(?P<body>.*?)(<!-- end generated: (?P=name) -->)",
-                   re.S)
+BLOCK = re.compile(
+    r"(<!-- begin generated: (?P<name>[\w-]+) -->\n)"
+    r"(?P<body>.*?)(<!-- end generated: (?P=name) -->)",
+    re.S,
+)
 
 
 def _mm(value):
@@ -36,16 +39,19 @@ def headline(report):
     low, high = ppc["breach_or_stall_rate_95ci"]
     lines = [
         f"- In a {h['campaign_runs']}-run paper-orbit campaign (dispersions in "
-        "`ppc_drake/campaigns/paper-orbit.yaml`), the tuned PPC: "
-        f"{ppc['ok']} of {ppc['simulated']} runs ok, {ppc['breached']} breached, {ppc['stalled']} stalled, "
+        "`ppc_drake/scenario/campaigns/paper-orbit.yaml`), the tuned PPC: "
+        f"{ppc['ok']} of {ppc['simulated']} runs ok, {ppc['breached']} breached, "
+        f"{ppc['stalled']} stalled, "
         f"{ppc['failed']} failed; the breach-or-stall rate's 95 % Wilson interval is "
         f"{100 * low:.1f}–{100 * high:.1f} %.",
-        f"- Its median steady max|e| is {_mm(ppc['median_steady_max_abs_error_m'])} mm against PID's "
+        f"- Its median steady max|e| is {_mm(ppc['median_steady_max_abs_error_m'])} mm "
+        "against PID's "
         f"{_mm(pid['median_steady_max_abs_error_m'])} mm "
         f"({pid['median_steady_max_abs_error_m'] / ppc['median_steady_max_abs_error_m']:.1f}x).",
         f"- The paper's printed gains: {outcome(lit['ppc'], digits=2)}.",
-        f"- Ablations with the paper's gains: PPC only {outcome(lit['ppc-only'], digits=2)}, RBFNN only "
-        f"{outcome(lit['rbfnn-only'], digits=2)}, the full law {outcome(lit['ppc'], digits=2)}. With ours, "
+        f"- Ablations with the paper's gains: PPC only {outcome(lit['ppc-only'], digits=2)}, "
+        f"RBFNN only {outcome(lit['rbfnn-only'], digits=2)}, "
+        f"the full law {outcome(lit['ppc'], digits=2)}. With ours, "
         "campaign medians: "
         f"PPC only {_mm(c['ppc-only']['median_steady_max_abs_error_m'])} mm, RBFNN only "
         f"{_mm(c['rbfnn-only']['median_steady_max_abs_error_m'])} mm, full law "
@@ -56,21 +62,29 @@ def headline(report):
         f"{' / '.join(_mm(v) for v in ab['pid']['steady_max_abs_error_m'] or [None])} mm.",
         f"- ppc-ff (ours, tuned): median {_mm(t['ppc-ff']['median_steady_max_abs_error_m'])} mm "
         f"(p95 {_mm(t['ppc-ff']['p95_steady_max_abs_error_m'])} mm), {t['ppc-ff']['ok']} of "
-        f"{t['ppc-ff']['simulated']} ok; the tuned PID {_mm(t['pid']['median_steady_max_abs_error_m'])} mm.",
+        f"{t['ppc-ff']['simulated']} ok; "
+        f"the tuned PID {_mm(t['pid']['median_steady_max_abs_error_m'])} mm.",
     ]
     return "\n".join(lines)
 
 
 def claims(report):
     """The report's claims table, as the report has it."""
-    return table(("claim", "tested by", "measured", "verdict"),
-                  [(r["claim"], r["tested_by"], r["measured"], r["verdict"]) for r in report["claims"]])
+    return table(
+        ("claim", "tested by", "measured", "verdict"),
+        [(r["claim"], r["tested_by"], r["measured"], r["verdict"]) for r in report["claims"]],
+    )
 
 
 def beyond(report):
     """The report's beyond-the-paper targets."""
-    return table(("target", "tested by", "measured", "result"),
-                  [(r["target"], r["tested_by"], r["measured"], r["result"]) for r in report["beyond_the_paper"]])
+    return table(
+        ("target", "tested by", "measured", "result"),
+        [
+            (r["target"], r["tested_by"], r["measured"], r["result"])
+            for r in report["beyond_the_paper"]
+        ],
+    )
 
 
 def rbf_design(report):
@@ -81,16 +95,29 @@ def rbf_design(report):
         counts = {}
         for d in grid:
             counts[d[key]] = counts.get(d[key], 0) + 1
-        lines.append(f"- {name}, over {len(grid)} designs: "
-                     + "; ".join(f"{v} ({k})" for v, k in counts.items()) + ".")
-    times = [d["literal"]["ppc"]["breach_t_s"] for d in grid if d["literal"]["ppc"]["breach_t_s"] is not None]
+        lines.append(
+            f"- {name}, over {len(grid)} designs: "
+            + "; ".join(f"{v} ({k})" for v, k in counts.items())
+            + "."
+        )
+    times = [
+        d["literal"]["ppc"]["breach_t_s"]
+        for d in grid
+        if d["literal"]["ppc"]["breach_t_s"] is not None
+    ]
     ends = {}
     for d in grid:
         ends[d["literal"]["ppc"]["status"]] = ends.get(d["literal"]["ppc"]["status"], 0) + 1
-    how = (f"{next(iter(ends))} in every design" if len(ends) == 1 else
-           ", ".join(f"{status} in {k}" for status, k in ends.items()) + f" of {len(grid)} designs")
-    lines.append(f"- The literal full law ends {how}"
-                 + (f"; its breach comes between {min(times):.1f} and {max(times):.1f} s." if times else "."))
+    how = (
+        f"{next(iter(ends))} in every design"
+        if len(ends) == 1
+        else ", ".join(f"{status} in {k}" for status, k in ends.items())
+        + f" of {len(grid)} designs"
+    )
+    lines.append(
+        f"- The literal full law ends {how}"
+        + (f"; its breach comes between {min(times):.1f} and {max(times):.1f} s." if times else ".")
+    )
     return "\n".join(lines)
 
 
@@ -98,8 +125,14 @@ def adaptive_drive(report):
     """Held against continuous drives, per run of the comparison."""
     drives = report["adaptive_drive"]
     continuous = {(r["scenario"], r["controller"]): r for r in drives["continuous"]}
-    rows = [(f"{r['scenario']} / {r['controller']}", row_outcome(r),
-             row_outcome(continuous[(r["scenario"], r["controller"])])) for r in drives["held"]]
+    rows = [
+        (
+            f"{r['scenario']} / {r['controller']}",
+            row_outcome(r),
+            row_outcome(continuous[(r["scenario"], r["controller"])]),
+        )
+        for r in drives["held"]
+    ]
     return table(("run", "held drives (default)", "continuous drives"), rows)
 
 
@@ -112,43 +145,113 @@ def assumptions(report):
 
 def bench(data):
     """The bench table, from bench.json."""
-    rows = [(name, f"{r['wall_s']:.2f}", f"{r['rtf']:,.0f}", f"{r.get('steps', ''):,}" if r.get("steps") else "",
-             r.get("status", "")) for name, r in data["loops"].items()]
-    rows.append(("floor (C++ systems only)", f"{data['floor']['wall_s']:.3f}", f"{data['floor']['rtf']:,.0f}",
-                 f"{data['floor'].get('steps', 0):,}", ""))
-    rows.append(("peer (numpy RK4)", f"{data['peer']['wall_s']:.2f}", f"{data['peer']['rtf']:,.0f}", "",
-                 data["peer"].get("status", "")))
+    rows = [
+        (
+            name,
+            f"{r['wall_s']:.2f}",
+            f"{r['rtf']:,.0f}",
+            f"{r.get('steps', ''):,}" if r.get("steps") else "",
+            r.get("status", ""),
+        )
+        for name, r in data["loops"].items()
+    ]
+    rows.append(
+        (
+            "floor (C++ systems only)",
+            f"{data['floor']['wall_s']:.3f}",
+            f"{data['floor']['rtf']:,.0f}",
+            f"{data['floor'].get('steps', 0):,}",
+            "",
+        )
+    )
+    rows.append(
+        (
+            "peer (numpy RK4)",
+            f"{data['peer']['wall_s']:.2f}",
+            f"{data['peer']['rtf']:,.0f}",
+            "",
+            data["peer"].get("status", ""),
+        )
+    )
     m = data["machine"]
-    head = (f"{m['cpu']}, Python {m['python']}, drake {m['drake']}, {data['duration_s']:g} s simulated per "
-            f"loop, best of {data['repeats']}.\n\n")
-    targets = "\n".join(f"- {'met' if ok else '**missed**'}: {name}" for name, ok in data["targets"].items())
+    head = (
+        f"{m['cpu']}, Python {m['python']}, drake {m['drake']}, "
+        f"{data['duration_s']:g} s simulated per "
+        f"loop, best of {data['repeats']}.\n\n"
+    )
+    targets = "\n".join(
+        f"- {'met' if ok else '**missed**'}: {name}" for name, ok in data["targets"].items()
+    )
     r, u, mem = data["ratios"], data["unit_costs_us"], data["memory"]
-    ratios = (f"\n\nRatios in the same run: paper-orbit PPC / floor {r['ppc_over_floor']:.1f}, "
-              f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}. One update through Drake's event path: "
-              f"PPC {u['ppc_update_us']:.0f} µs, PID {u['pid_update_us']:.0f} µs; one plant derivative "
-              f"{u['plant_derivative_us']:.1f} µs. Peak RSS: {mem['one_run']['after_first_mib']:.0f} MiB "
-              f"after one {mem['one_run']['duration_s']:g} s run; {mem['campaign']['after_first_mib']:.0f} → "
-              f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
-              "Diagram.\n\nTargets:\n\n")
-    return head + table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows) + ratios + targets
+    ratios = (
+        f"\n\nRatios in the same run: paper-orbit PPC / floor {r['ppc_over_floor']:.1f}, "
+        f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}. One update through Drake's event path: "
+        f"PPC {u['ppc_update_us']:.0f} µs, PID {u['pid_update_us']:.0f} µs; one plant derivative "
+        f"{u['plant_derivative_us']:.1f} µs. Peak RSS: {mem['one_run']['after_first_mib']:.0f} MiB "
+        f"after one {mem['one_run']['duration_s']:g} s run; "
+        f"{mem['campaign']['after_first_mib']:.0f} → "
+        f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
+        "Diagram.\n\nTargets:\n\n"
+    )
+    return (
+        head
+        + table(("loop", "wall (s)", "x real time", "integrator steps", "status"), rows)
+        + ratios
+        + targets
+    )
 
 
 def towing(summary):
     """The towing study's per-controller summary."""
     rows = []
     for name, s in summary["controllers"].items():
-        clearance = f"{s['min_clearance_m']:.3f} m" if s["min_clearance_m"] is not None else "none flew to the end"
-        steady = _mm(s["median_steady_max_abs_error_m"]) + " mm" if s["median_steady_max_abs_error_m"] else "none"
-        rows.append((name, s["trusses"], s["ok"], s["breached"], s["stalled"], s["failed"], clearance, steady))
-    return table(("controller", "trusses", "ok", "breached", "stalled", "failed",
-                   "worst clearance (runs that flew to the end)", "median steady max|e|"), rows)
+        clearance = (
+            f"{s['min_clearance_m']:.3f} m"
+            if s["min_clearance_m"] is not None
+            else "none flew to the end"
+        )
+        steady = (
+            _mm(s["median_steady_max_abs_error_m"]) + " mm"
+            if s["median_steady_max_abs_error_m"]
+            else "none"
+        )
+        rows.append(
+            (
+                name,
+                s["trusses"],
+                s["ok"],
+                s["breached"],
+                s["stalled"],
+                s["failed"],
+                clearance,
+                steady,
+            )
+        )
+    return table(
+        (
+            "controller",
+            "trusses",
+            "ok",
+            "breached",
+            "stalled",
+            "failed",
+            "worst clearance (runs that flew to the end)",
+            "median steady max|e|",
+        ),
+        rows,
+    )
 
 
-RENDERERS = {"headline": ("report.json", headline), "claims": ("report.json", claims),
-             "beyond": ("report.json", beyond), "rbf-design": ("report.json", rbf_design),
-             "adaptive-drive": ("report.json", adaptive_drive), "assumptions": ("report.json", assumptions),
-             "bench": ("bench.json", bench),
-             "towing": ("towing/summary.json", towing)}
+RENDERERS = {
+    "headline": ("report.json", headline),
+    "claims": ("report.json", claims),
+    "beyond": ("report.json", beyond),
+    "rbf-design": ("report.json", rbf_design),
+    "adaptive-drive": ("report.json", adaptive_drive),
+    "assumptions": ("report.json", assumptions),
+    "bench": ("bench.json", bench),
+    "towing": ("towing/summary.json", towing),
+}
 
 
 def render(text, report_dir):
@@ -158,7 +261,9 @@ def render(text, report_dir):
     def block(match):
         name = match.group("name")
         if name not in RENDERERS:
-            raise ValueError(f"README: unknown generated block {name!r}; known: {', '.join(RENDERERS)}")
+            raise ValueError(
+                f"README: unknown generated block {name!r}; known: {', '.join(RENDERERS)}"
+            )
         filename, renderer = RENDERERS[name]
         if filename not in cache:
             cache[filename] = json.loads((Path(report_dir) / filename).read_text())

@@ -21,17 +21,33 @@ from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.campaign import Campaign, format_summary, load_campaign_config, run_campaign
-from ppc_drake.studies.design_choices import (TUNED_SEEDS, drive_markdown, drive_table, rbf_json,
-                                              rbf_markdown, rbf_table, run_studies)
+from ppc_drake.studies.design_choices import (
+    TUNED_SEEDS,
+    drive_markdown,
+    drive_table,
+    rbf_json,
+    rbf_markdown,
+    rbf_table,
+    run_studies,
+)
 from ppc_drake.studies.executors import Executor
-from ppc_drake.studies.verdicts import (ablation_verdict, about_verdict, accuracy_verdict,
-                                        corridor_verdict, outcome, outside_assumptions,
-                                        same_as_full_law_verdict, single_run_corridor_verdict,
-                                        transient_verdict)
+from ppc_drake.studies.verdicts import (
+    ablation_verdict,
+    about_verdict,
+    accuracy_verdict,
+    corridor_verdict,
+    outcome,
+    outside_assumptions,
+    same_as_full_law_verdict,
+    single_run_corridor_verdict,
+    transient_verdict,
+)
 
 CAMPAIGN_FILE = package_file("campaigns", "paper-orbit.yaml")
-TUNED_FILES = [package_file("tuned", "paper-orbit-ppc-ff.yaml"),
-               package_file("tuned", "paper-orbit-pid.yaml")]
+TUNED_FILES = [
+    package_file("tuned", "paper-orbit-ppc-ff.yaml"),
+    package_file("tuned", "paper-orbit-pid.yaml"),
+]
 
 
 def _runs(name, controllers, log):
@@ -57,11 +73,20 @@ def _window_max(result, t0, t1):
 
 # The table preset re-tunes the law and feeds the commanded force to the Kalman filter; without
 # that filter input the best tuning held 13-18 mm (README): every table verdict rests on both.
-TABLE_RESTS_ON = "; rests on our table tuning (K11 0.5, eps 1e-5 / 1e-6) and the force-fed Kalman filter"
+TABLE_RESTS_ON = (
+    "; rests on our table tuning (K11 0.5, eps 1e-5 / 1e-6) and the force-fed Kalman filter"
+)
 
 
-ASSUMPTION_HEADER = ("run", "mass (m phi_low_2 <= 1)", "saturation (fraction)", "rbf1 outside",
-                     "rbf2 outside", "sensing (share of e_h)", "hold (max lam T < 1)")
+ASSUMPTION_HEADER = (
+    "run",
+    "mass (m phi_low_2 <= 1)",
+    "saturation (fraction)",
+    "rbf1 outside",
+    "rbf2 outside",
+    "sensing (share of e_h)",
+    "hold (max lam T < 1)",
+)
 
 
 def _assumption_row(label, metrics):
@@ -73,8 +98,16 @@ def _assumption_row(label, metrics):
         if entry is None:
             return "-"
         return "held" if entry["held"] else f"**{entry['measure']:.{digits}g}**"
-    return (label, cell(a.get("mass")), cell(a.get("saturation")), cell(boxes.get("rbf1")),
-            cell(boxes.get("rbf2")), cell(a.get("sensing")), cell(a.get("hold")))
+
+    return (
+        label,
+        cell(a.get("mass")),
+        cell(a.get("saturation")),
+        cell(boxes.get("rbf1")),
+        cell(boxes.get("rbf2")),
+        cell(a.get("sensing")),
+        cell(a.get("hold")),
+    )
 
 
 def _worst_mm(metrics):
@@ -109,8 +142,10 @@ def _ci(c, name):
     """A campaign controller's statuses and its breach-or-stall rate interval, in words."""
     low, high = c[name]["breach_or_stall_rate_95ci"]
     e = c[name]
-    return (f"{e['breached']} breached, {e['stalled']} stalled, {e['failed']} failed of "
-            f"{e['simulated']} (95 % CI of the breach-or-stall rate {100 * low:.1f}–{100 * high:.1f} %)")
+    return (
+        f"{e['breached']} breached, {e['stalled']} stalled, {e['failed']} failed of "
+        f"{e['simulated']} (95 % CI of the breach-or-stall rate {100 * low:.1f}–{100 * high:.1f} %)"
+    )
 
 
 def _p50(c, name, key="p50"):
@@ -125,24 +160,37 @@ REPORTED_SCENARIOS = ("paper-orbit", "paper-orbit-literal", "air-bearing", "orbi
 def provenance():
     """What made a report: the git commit (and whether the tree had changes), the package's
     source hash, and a hash of each scenario it flew, resolved (tuned overlays included)."""
+
     def git(*args):
         try:
-            return subprocess.run(["git", *args], cwd=Path(__file__).parent, capture_output=True,
-                                  text=True, timeout=10).stdout.strip() or None
+            return (
+                subprocess.run(
+                    ["git", *args],
+                    cwd=Path(__file__).parent,
+                    capture_output=True,
+                    text=True,
+                    timeout=10,
+                ).stdout.strip()
+                or None
+            )
         except OSError:
             return None
 
     scenarios = {name: load_scenario(name) for name in REPORTED_SCENARIOS}
     scenarios["paper-orbit (tuned overlays)"] = load_scenario("paper-orbit", TUNED_FILES)
-    return {"commit": git("rev-parse", "HEAD"),
-            "uncommitted_changes": bool(git("status", "--porcelain", "--", ".")),
-            "source": source_hash(),
-            "scenarios": {name: hashlib.sha256(dump_scenario(s).encode()).hexdigest()[:16]
-                          for name, s in scenarios.items()}}
+    return {
+        "commit": git("rev-parse", "HEAD"),
+        "uncommitted_changes": bool(git("status", "--porcelain", "--", ".")),
+        "source": source_hash(),
+        "scenarios": {
+            name: hashlib.sha256(dump_scenario(s).encode()).hexdigest()[:16]
+            for name, s in scenarios.items()
+        },
+    }
 
 
 def check(report_dir):
-    """Lines saying how the committed report differs from what this code would make (none: current)."""
+    """Lines saying how the committed report differs from what this code makes (none: current)."""
     path = Path(report_dir) / "report.json"
     if not path.exists():
         return [f"{path}: missing (run ppc-drake report)"]
@@ -167,18 +215,41 @@ def _headline(summary, tuned_summary, literal_m, table_m):
 
     return {
         "campaign_runs": summary["runs"],
-        "campaign": {k: {"ok": v["ok"], "breached": v["breached"], "stalled": v["stalled"],
-                         "failed": v["failed"], "simulated": v["simulated"],
-                         "breach_or_stall_rate_95ci": v["breach_or_stall_rate_95ci"],
-                         "median_steady_max_abs_error_m": median(v)} for k, v in c.items()},
-        "tuned_campaign": {k: {"ok": v["ok"], "simulated": v["simulated"],
-                               "median_steady_max_abs_error_m": median(v),
-                               "p95_steady_max_abs_error_m": v["steady_max_abs_error_m"]["p95"]
-                               if v["steady_max_abs_error_m"] else None} for k, v in t.items()},
-        "literal": {k: {"status": m["status"], "breach": m["breach"], "completed_s": m["completed_s"]}
-                    for k, m in literal_m.items()},
-        "air_bearing": {k: {"status": m["status"], "steady_max_abs_error_m": m["steady_max_abs_error_m"],
-                            "steady_from_s": m["steady_from_s"]} for k, m in table_m.items()},
+        "campaign": {
+            k: {
+                "ok": v["ok"],
+                "breached": v["breached"],
+                "stalled": v["stalled"],
+                "failed": v["failed"],
+                "simulated": v["simulated"],
+                "breach_or_stall_rate_95ci": v["breach_or_stall_rate_95ci"],
+                "median_steady_max_abs_error_m": median(v),
+            }
+            for k, v in c.items()
+        },
+        "tuned_campaign": {
+            k: {
+                "ok": v["ok"],
+                "simulated": v["simulated"],
+                "median_steady_max_abs_error_m": median(v),
+                "p95_steady_max_abs_error_m": v["steady_max_abs_error_m"]["p95"]
+                if v["steady_max_abs_error_m"]
+                else None,
+            }
+            for k, v in t.items()
+        },
+        "literal": {
+            k: {"status": m["status"], "breach": m["breach"], "completed_s": m["completed_s"]}
+            for k, m in literal_m.items()
+        },
+        "air_bearing": {
+            k: {
+                "status": m["status"],
+                "steady_max_abs_error_m": m["steady_max_abs_error_m"],
+                "steady_from_s": m["steady_from_s"],
+            }
+            for k, m in table_m.items()
+        },
     }
 
 
@@ -188,37 +259,56 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
     ppc, pid = orbit_m["ppc"], orbit_m["pid"]
     lit = literal_m["ppc"]
     only, rb = literal_m["ppc-only"], literal_m["rbfnn-only"]
-    rb_literal = outcome(rb) + (f", then max |e|/e_h = {rb['max_bound_ratio']:.0f}" if rb["breached"] else "")
+    rb_literal = outcome(rb) + (
+        f", then max |e|/e_h = {rb['max_bound_ratio']:.0f}" if rb["breached"] else ""
+    )
     return [
-        ("PPC-RBFNN always within e_h (paper 5, Fig. 9)",
-         f"paper-orbit campaign, {campaign_runs} runs ({dispersions})",
-         _ci(c, "ppc"),
-         corridor_verdict(c["ppc"], campaign_runs) + " with our tuning"
-         + outside_assumptions(campaigns=[c["ppc"]])),
-        ("... with the paper's printed gains",
-         "paper-orbit-literal",
-         outcome(lit, digits=2) + " (its time depends on the RBF design: see below)",
-         single_run_corridor_verdict(lit) + outside_assumptions([lit])),
-        ("PPC more accurate than PID (Fig. 9)",
-         "paper-orbit, seed 0, and the campaign",
-         (f"steady max |e| x/y/z: PPC {_mm(ppc['steady_max_abs_error_m'] or [])} mm, PID "
-          f"{_mm(pid['steady_max_abs_error_m'] or [])} mm; campaign medians {1000 * _p50(c, 'ppc'):.1f} vs "
-          f"{1000 * _p50(c, 'pid'):.1f} mm (over {c['ppc']['ok']} and {c['pid']['ok']} ok runs)"),
-         accuracy_verdict(ppc, pid, _p50(c, "ppc"), _p50(c, "pid")) + " with our tuning"
-         + outside_assumptions([ppc, pid], [c["ppc"], c["pid"]])),
-        ("Ablation: PPC only reaches the bound and breaks down (paper 5)",
-         "paper-orbit-literal; campaign (tuned gains)",
-         f"literal gains: {outcome(only)} (full PPC: {outcome(lit)}); "
-         f"tuned: {_ci(c, 'ppc-only')}, "
-         f"median {1000 * _p50(c, 'ppc-only'):.1f} mm vs full PPC {1000 * _p50(c, 'ppc'):.1f} mm",
-         ablation_verdict(only, lit, c["ppc-only"], c["ppc"])
-         + outside_assumptions([only, lit], [c["ppc-only"], c["ppc"]])),
-        ("Ablation: RBFNN only does not converge safely (paper 5)",
-         "paper-orbit-literal; campaign (tuned gains)",
-         f"literal gains: {rb_literal}; tuned: {_ci(c, 'rbfnn-only')}, "
-         f"median {1000 * _p50(c, 'rbfnn-only'):.1f} mm",
-         ablation_verdict(rb, lit, c["rbfnn-only"], c["ppc"])
-         + outside_assumptions([rb, lit], [c["rbfnn-only"], c["ppc"]])),
+        (
+            "PPC-RBFNN always within e_h (paper 5, Fig. 9)",
+            f"paper-orbit campaign, {campaign_runs} runs ({dispersions})",
+            _ci(c, "ppc"),
+            corridor_verdict(c["ppc"], campaign_runs)
+            + " with our tuning"
+            + outside_assumptions(campaigns=[c["ppc"]]),
+        ),
+        (
+            "... with the paper's printed gains",
+            "paper-orbit-literal",
+            outcome(lit, digits=2) + " (its time depends on the RBF design: see below)",
+            single_run_corridor_verdict(lit) + outside_assumptions([lit]),
+        ),
+        (
+            "PPC more accurate than PID (Fig. 9)",
+            "paper-orbit, seed 0, and the campaign",
+            (
+                f"steady max |e| x/y/z: PPC {_mm(ppc['steady_max_abs_error_m'] or [])} mm, PID "
+                f"{_mm(pid['steady_max_abs_error_m'] or [])} mm; "
+                f"campaign medians {1000 * _p50(c, 'ppc'):.1f} vs "
+                f"{1000 * _p50(c, 'pid'):.1f} mm "
+                f"(over {c['ppc']['ok']} and {c['pid']['ok']} ok runs)"
+            ),
+            accuracy_verdict(ppc, pid, _p50(c, "ppc"), _p50(c, "pid"))
+            + " with our tuning"
+            + outside_assumptions([ppc, pid], [c["ppc"], c["pid"]]),
+        ),
+        (
+            "Ablation: PPC only reaches the bound and breaks down (paper 5)",
+            "paper-orbit-literal; campaign (tuned gains)",
+            f"literal gains: {outcome(only)} (full PPC: {outcome(lit)}); "
+            f"tuned: {_ci(c, 'ppc-only')}, "
+            f"median {1000 * _p50(c, 'ppc-only'):.1f} mm "
+            f"vs full PPC {1000 * _p50(c, 'ppc'):.1f} mm",
+            ablation_verdict(only, lit, c["ppc-only"], c["ppc"])
+            + outside_assumptions([only, lit], [c["ppc-only"], c["ppc"]]),
+        ),
+        (
+            "Ablation: RBFNN only does not converge safely (paper 5)",
+            "paper-orbit-literal; campaign (tuned gains)",
+            f"literal gains: {rb_literal}; tuned: {_ci(c, 'rbfnn-only')}, "
+            f"median {1000 * _p50(c, 'rbfnn-only'):.1f} mm",
+            ablation_verdict(rb, lit, c["rbfnn-only"], c["ppc"])
+            + outside_assumptions([rb, lit], [c["rbfnn-only"], c["ppc"]]),
+        ),
     ]
 
 
@@ -230,25 +320,39 @@ def _air_bearing_claims(table_results, table_m):
     pid_early = _window_max(table_results["pid"], 0, 200)
     worst = {k: _worst_mm(table_m[k]) for k in ("ppc", "ppc-only", "rbfnn-only")}
     return [
-        ("Air-bearing: within e_h throughout (paper 6, Fig. 12)", "air-bearing, seed 0",
-         f"{outcome(tp)}; max |e|/e_h = {tp['max_bound_ratio']:.3f}",
-         single_run_corridor_verdict(tp) + TABLE_RESTS_ON + outside_assumptions([tp])),
-        ("Air-bearing: large error before 200 s while the network learns",
-         "air-bearing, seed 0",
-         f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
-         f"{1000 * pid_early:.0f} mm before 200 s",
-         transient_verdict(tp, table_m["pid"], early, later, pid_early) + TABLE_RESTS_ON
-         + outside_assumptions([tp, table_m["pid"]])),
-        ("Air-bearing: about 5 mm on both axes after 1000 s (Fig. 12)",
-         f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
-         f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "
-         f"(PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm)",
-         about_verdict(tp, 0.005) + TABLE_RESTS_ON + outside_assumptions([tp])),
-        ("Air-bearing: the ablations (paper 5's claim, on the table)", "air-bearing, seed 0",
-         "steady max |e|: " + ", ".join(f"{k} {1000 * v:.2f} mm" for k, v in worst.items())
-         + "; " + ", ".join(f"{k} {outcome(table_m[k])}" for k in worst),
-         same_as_full_law_verdict({k: table_m[k] for k in worst}) + TABLE_RESTS_ON
-         + outside_assumptions([table_m[k] for k in worst])),
+        (
+            "Air-bearing: within e_h throughout (paper 6, Fig. 12)",
+            "air-bearing, seed 0",
+            f"{outcome(tp)}; max |e|/e_h = {tp['max_bound_ratio']:.3f}",
+            single_run_corridor_verdict(tp) + TABLE_RESTS_ON + outside_assumptions([tp]),
+        ),
+        (
+            "Air-bearing: large error before 200 s while the network learns",
+            "air-bearing, seed 0",
+            f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
+            f"{1000 * pid_early:.0f} mm before 200 s",
+            transient_verdict(tp, table_m["pid"], early, later, pid_early)
+            + TABLE_RESTS_ON
+            + outside_assumptions([tp, table_m["pid"]]),
+        ),
+        (
+            "Air-bearing: about 5 mm on both axes after 1000 s (Fig. 12)",
+            f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
+            f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "
+            f"(PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm)",
+            about_verdict(tp, 0.005) + TABLE_RESTS_ON + outside_assumptions([tp]),
+        ),
+        (
+            "Air-bearing: the ablations (paper 5's claim, on the table)",
+            "air-bearing, seed 0",
+            "steady max |e|: "
+            + ", ".join(f"{k} {1000 * v:.2f} mm" for k, v in worst.items())
+            + "; "
+            + ", ".join(f"{k} {outcome(table_m[k])}" for k in worst),
+            same_as_full_law_verdict({k: table_m[k] for k in worst})
+            + TABLE_RESTS_ON
+            + outside_assumptions([table_m[k] for k in worst]),
+        ),
     ]
 
 
@@ -258,12 +362,16 @@ def _orbit_pwm_rows(pwm_m):
     for name in ("ppc", "pid"):
         m = pwm_m[name]
         steady = m["steady_max_abs_error_m"]
-        rows.append((f"(ours) orbit with the 0.01 N thrusters, PWM, 1 cm camera: {name}",
-                     "orbit-pwm, seed 0",
-                     f"{outcome(m)}; "
-                     + (f"steady max |e| {_mm(steady)} mm; " if steady else "")
-                     + f"{m['propellant_kg'] * 1000:.0f} g of propellant in {m['completed_s']:.0f} s",
-                     "not a claim of the paper" + outside_assumptions([m])))
+        rows.append(
+            (
+                f"(ours) orbit with the 0.01 N thrusters, PWM, 1 cm camera: {name}",
+                "orbit-pwm, seed 0",
+                f"{outcome(m)}; "
+                + (f"steady max |e| {_mm(steady)} mm; " if steady else "")
+                + f"{m['propellant_kg'] * 1000:.0f} g of propellant in {m['completed_s']:.0f} s",
+                "not a claim of the paper" + outside_assumptions([m]),
+            )
+        )
     return rows
 
 
@@ -274,21 +382,35 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
     pid_p50 = _p50(c, "pid")
     ff, table_ff = t["ppc-ff"], table_m["ppc-ff"]
     return [
-        ("ppc-ff (tuned) keeps the corridor", f"paper-orbit campaign, {campaign_runs} runs",
-         f"{ff['breached']} breached, {ff['stalled']} stalled, {ff['failed']} failed of {ff['simulated']}",
-         "met" if corridor_verdict(ff, campaign_runs) == "**reproduced**" else "**missed**"),
-        ("ppc-ff at least 10x below the paper's PID", "the two campaigns",
-         f"median {1000 * ff_p50:.2f} mm (p95 {1000 * ff_p95:.2f}) vs {1000 * pid_p50:.1f} mm: "
-         f"{pid_p50 / ff_p50:.0f}x", "met" if pid_p50 >= 10 * ff_p50 else "**missed**"),
-        ("ppc-ff at least 3x below the tuned PID", "paper-orbit campaign with tuned gains",
-         f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
-         "met" if pid_t50 >= 3 * ff_p50 else "**missed**"),
-        ("air-bearing: ppc-ff no worse than PID, inside the corridor",
-         "air-bearing, seed 0 (preset gains; PID with the paper's gains, not tuned)",
-         f"ppc-ff {_mm(table_ff['steady_max_abs_error_m'] or [])} mm ({outcome(table_ff)}), "
-         f"PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm",
-         "met" if table_ff["status"] == OK and _worst_mm(table_ff) <= _worst_mm(table_m["pid"])
-         else "**missed**"),
+        (
+            "ppc-ff (tuned) keeps the corridor",
+            f"paper-orbit campaign, {campaign_runs} runs",
+            f"{ff['breached']} breached, {ff['stalled']} stalled, "
+            f"{ff['failed']} failed of {ff['simulated']}",
+            "met" if corridor_verdict(ff, campaign_runs) == "**reproduced**" else "**missed**",
+        ),
+        (
+            "ppc-ff at least 10x below the paper's PID",
+            "the two campaigns",
+            f"median {1000 * ff_p50:.2f} mm (p95 {1000 * ff_p95:.2f}) vs {1000 * pid_p50:.1f} mm: "
+            f"{pid_p50 / ff_p50:.0f}x",
+            "met" if pid_p50 >= 10 * ff_p50 else "**missed**",
+        ),
+        (
+            "ppc-ff at least 3x below the tuned PID",
+            "paper-orbit campaign with tuned gains",
+            f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
+            "met" if pid_t50 >= 3 * ff_p50 else "**missed**",
+        ),
+        (
+            "air-bearing: ppc-ff no worse than PID, inside the corridor",
+            "air-bearing, seed 0 (preset gains; PID with the paper's gains, not tuned)",
+            f"ppc-ff {_mm(table_ff['steady_max_abs_error_m'] or [])} mm ({outcome(table_ff)}), "
+            f"PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm",
+            "met"
+            if table_ff["status"] == OK and _worst_mm(table_ff) <= _worst_mm(table_m["pid"])
+            else "**missed**",
+        ),
     ]
 
 
@@ -305,7 +427,8 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
         "## Beyond the paper: ppc-ff and a fair PID",
         "",
         "Gains from `ppc-drake tune`, the same seeded search for both (budget 20 for ppc-ff, "
-        "30 for PID; overlays in `ppc_drake/scenario/tuned/`). The law is described in `docs/ppc-ff.md`.",
+        "30 for PID; overlays in `ppc_drake/scenario/tuned/`). "
+        "The law is described in `docs/ppc-ff.md`.",
         "",
         *table_lines(("target", "tested by", "measured", "result"), beyond),
         "",
@@ -315,9 +438,10 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
         "",
         "## The guarantee's assumptions, run by run",
         "",
-        "Which of the corridor guarantee's assumptions each single run of this report broke, by how "
-        "much (the rules: project README, \"The guarantee's assumptions\"). \"held\" or the measure "
-        "against its limit; \"-\" where the assumption does not apply to the controller.",
+        "Which of the corridor guarantee's assumptions each single run of this report broke, "
+        'by how much (the rules: project README, "The guarantee\'s assumptions"). '
+        '"held" or the measure '
+        'against its limit; "-" where the assumption does not apply to the controller.',
         "",
         *table_lines(ASSUMPTION_HEADER, assumption_rows),
         "",
@@ -334,7 +458,8 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
         "",
         "## Held or continuous adaptive-law drives",
         "",
-        "The paper's adaptive laws are continuous in time. Our default computes their drives at each "
+        "The paper's adaptive laws are continuous in time. "
+        "Our default computes their drives at each "
         "0.1 s sample and holds them, as a digital controller would (`ppc.adaptive_drive: held`); "
         "`continuous` evaluates them from the live state inside the integrator (the force stays a "
         "0.1 s hold in both). The same runs under both readings:",
@@ -366,11 +491,19 @@ def build_report(out_dir, campaign_runs=100, executor=Executor(), log=print):
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     orbit, orbit_results, orbit_m = _runs("paper-orbit", CONTROLLERS, log)
-    plot_tracking_error({k: orbit_results[k] for k in ("ppc", "pid")}, out / "paper-orbit.png",
-                        orbit, "paper-orbit, seed 0")
+    plot_tracking_error(
+        {k: orbit_results[k] for k in ("ppc", "pid")},
+        out / "paper-orbit.png",
+        orbit,
+        "paper-orbit, seed 0",
+    )
     literal, literal_results, literal_m = _runs("paper-orbit-literal", CONTROLLERS, log)
-    plot_tracking_error({k: literal_results[k] for k in ("ppc", "pid")},
-                        out / "paper-orbit-literal.png", literal, "paper-orbit-literal, seed 0")
+    plot_tracking_error(
+        {k: literal_results[k] for k in ("ppc", "pid")},
+        out / "paper-orbit-literal.png",
+        literal,
+        "paper-orbit-literal, seed 0",
+    )
     table, table_results, table_m = _runs("air-bearing", CONTROLLERS, log)
     shown = {k: table_results[k] for k in ("ppc", "pid")}
     plot_tracking_error(shown, out / "air-bearing-error.png", table, "air-bearing, seed 0")
@@ -379,30 +512,55 @@ def build_report(out_dir, campaign_runs=100, executor=Executor(), log=print):
 
     log(f"  campaign paper-orbit, {campaign_runs} runs x {len(CONTROLLERS)} controllers")
     config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit"))
-    summary = _campaign(out / "campaign-paper-orbit", config, CONTROLLERS, campaign_runs, executor, log)
+    summary = _campaign(
+        out / "campaign-paper-orbit", config, CONTROLLERS, campaign_runs, executor, log
+    )
     log(f"  campaign paper-orbit with tuned gains, {campaign_runs} runs x 2 controllers")
     tuned_config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit", TUNED_FILES))
-    tuned = _campaign(out / "campaign-paper-orbit-tuned", tuned_config, ["ppc-ff", "pid"],
-                      campaign_runs, executor, log)
+    tuned = _campaign(
+        out / "campaign-paper-orbit-tuned",
+        tuned_config,
+        ["ppc-ff", "pid"],
+        campaign_runs,
+        executor,
+        log,
+    )
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", executor, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
 
-    rows = [*_paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, _dispersion_words(config)),
-            *_air_bearing_claims(table_results, table_m), *_orbit_pwm_rows(pwm_m)]
+    rows = [
+        *_paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, _dispersion_words(config)),
+        *_air_bearing_claims(table_results, table_m),
+        *_orbit_pwm_rows(pwm_m),
+    ]
     beyond = _beyond_rows(summary, tuned, table_m, campaign_runs)
-    assumption_rows = [_assumption_row(f"{name} / {controller}", m)
-                       for name, runs in (("paper-orbit", orbit_m), ("paper-orbit-literal", literal_m),
-                                          ("air-bearing", table_m), ("orbit-pwm", pwm_m))
-                       for controller, m in runs.items()]
+    assumption_rows = [
+        _assumption_row(f"{name} / {controller}", m)
+        for name, runs in (
+            ("paper-orbit", orbit_m),
+            ("paper-orbit-literal", literal_m),
+            ("air-bearing", table_m),
+            ("orbit-pwm", pwm_m),
+        )
+        for controller, m in runs.items()
+    ]
     write_text(out / "README.md", _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned))
-    write_json(out / "report.json", {
-        "provenance": provenance(), "versions": versions(),
-        "headline": _headline(summary, tuned, literal_m, table_m),
-        "rbf_design": rbf_json(rbf),
-        "assumptions": [dict(zip(ASSUMPTION_HEADER, r)) for r in assumption_rows],
-        "adaptive_drive": {d: list(r.values()) for d, r in drives.items()},
-        "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
-        "beyond_the_paper": [dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond],
-        "campaign": summary, "campaign_tuned": tuned})
+    write_json(
+        out / "report.json",
+        {
+            "provenance": provenance(),
+            "versions": versions(),
+            "headline": _headline(summary, tuned, literal_m, table_m),
+            "rbf_design": rbf_json(rbf),
+            "assumptions": [dict(zip(ASSUMPTION_HEADER, r)) for r in assumption_rows],
+            "adaptive_drive": {d: list(r.values()) for d, r in drives.items()},
+            "claims": [dict(zip(("claim", "tested_by", "measured", "verdict"), r)) for r in rows],
+            "beyond_the_paper": [
+                dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond
+            ],
+            "campaign": summary,
+            "campaign_tuned": tuned,
+        },
+    )
     return out / "README.md"

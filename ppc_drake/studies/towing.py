@@ -11,8 +11,12 @@ from pydrake.common.yaml import yaml_load_typed
 from ppc_drake.models.clearance import box_corridor_clearance_bound, truss_clearance
 from ppc_drake.models.paths import path_at
 from ppc_drake.models.prescribed_performance import prescribed_bound
-from ppc_drake.models.truss import (cantilever_frequencies_rad_s, deflection_bound_m, draw_trusses,
-                                    towed_truss)
+from ppc_drake.models.truss import (
+    cantilever_frequencies_rad_s,
+    deflection_bound_m,
+    draw_trusses,
+    towed_truss,
+)
 from ppc_drake.output.files import write_atomic, write_csv, write_json, write_text
 from ppc_drake.output.plots import plot_towing
 from ppc_drake.output.provenance import versions
@@ -35,8 +39,9 @@ def truss_scenarios(scenario):
     """The scenario once per truss of its spread (or its one truss), with the truss drawn in."""
     if scenario.truss_spread is None:
         return [scenario]
-    trusses = draw_trusses(scenario.truss_spread, scenario.truss, scenario.orbit.mass_kg,
-                           scenario.random_seed)
+    trusses = draw_trusses(
+        scenario.truss_spread, scenario.truss, scenario.orbit.mass_kg, scenario.random_seed
+    )
     return [dc.replace(scenario, truss=t, truss_spread=None) for t in trusses]
 
 
@@ -46,10 +51,12 @@ def truss_summary(truss, model):
     A, _, _ = model.state_space()
     eigenvalues = np.linalg.eigvals(A)
     coupled = np.abs(eigenvalues.imag[eigenvalues.imag > 0]).min()  # the tug's own are at 0
-    return {"truss_mass_kg": truss.mass_kg(),
-            "first_mode_hz": float(cantilever_frequencies_rad_s(truss, 1)[0] / (2 * math.pi)),
-            "coupled_first_mode_hz": float(coupled / (2 * math.pi)),
-            "damping_ratio": truss.damping_ratio}
+    return {
+        "truss_mass_kg": truss.mass_kg(),
+        "first_mode_hz": float(cantilever_frequencies_rad_s(truss, 1)[0] / (2 * math.pi)),
+        "coupled_first_mode_hz": float(coupled / (2 * math.pi)),
+        "damping_ratio": truss.damping_ratio,
+    }
 
 
 def truss_points_m(scenario):
@@ -80,11 +87,19 @@ def planned_points(scenario, roots_m):
 def planned_corridor_clearance(scenario):
     """On the control grid over the whole duration: times (s) and the clearance (m) of the
     undeformed truss on the plan to the boxes grown by e_h, the map's terms the plan fixes."""
-    t = np.arange(round(scenario.duration_s / scenario.control_period_s) + 1) * scenario.control_period_s
+    t = (
+        np.arange(round(scenario.duration_s / scenario.control_period_s) + 1)
+        * scenario.control_period_s
+    )
     roots = np.array([path_at(scenario.path, tk)[0] for tk in t])
     b = scenario.bound
-    return t, box_corridor_clearance_bound(planned_points(scenario, roots), scenario.site.boxes,
-                                           scenario.truss.radius_m, prescribed_bound(t, b.a, b.T, b.b), 0.0)
+    return t, box_corridor_clearance_bound(
+        planned_points(scenario, roots),
+        scenario.site.boxes,
+        scenario.truss.radius_m,
+        prescribed_bound(t, b.a, b.T, b.b),
+        0.0,
+    )
 
 
 def clearance_series(scenario, result):
@@ -101,11 +116,17 @@ def clearance_series(scenario, result):
     planned = planned_points(scenario, result.series["reference"][:, :3])
     clearance, nearest = truss_clearance(points, site.boxes, truss.radius_m)
     nominal, _ = truss_clearance(planned, site.boxes, truss.radius_m)
-    corridor = box_corridor_clearance_bound(planned, site.boxes, truss.radius_m,
-                                            result.series["bound"][:, 0], 0.0)
-    return {"t": result.series["t"], "clearance_m": clearance, "nearest_box": nearest,
-            "nominal_clearance_m": nominal, "corridor_clearance_m": corridor,
-            "deflection_m": np.linalg.norm(points - rigid, axis=2).max(axis=1)}
+    corridor = box_corridor_clearance_bound(
+        planned, site.boxes, truss.radius_m, result.series["bound"][:, 0], 0.0
+    )
+    return {
+        "t": result.series["t"],
+        "clearance_m": clearance,
+        "nearest_box": nearest,
+        "nominal_clearance_m": nominal,
+        "corridor_clearance_m": corridor,
+        "deflection_m": np.linalg.norm(points - rigid, axis=2).max(axis=1),
+    }
 
 
 @dc.dataclass(frozen=True)
@@ -133,25 +154,42 @@ def run_towing_task(task):
     flown_map = c["corridor_clearance_m"] - c["deflection_m"].max()
     worst = int(np.argmin(c["clearance_m"]))
     run = run_row(m)
-    row = {"truss": task.truss_index, "controller": task.controller,
-           **truss_summary(scenario.truss, without_orbit),
-           **{k: run[k] for k in ("status", "completed_s", "duration_s", "breach_t_s",
-                                  "max_bound_ratio", "steady_max_abs_error_m")},
-           "min_clearance_m": float(c["clearance_m"][worst]),
-           "min_clearance_t_s": float(c["t"][worst]),
-           "nearest_box": scenario.site.boxes[int(c["nearest_box"][worst])].name,
-           "min_nominal_clearance_m": float(c["nominal_clearance_m"].min()),
-           "max_deflection_m": float(c["deflection_m"].max()),
-           "deflection_bound_m": apriori,
-           # The map with the a-priori deflection bound over the whole plan: what can be
-           # promised before flying (the same for every controller).
-           "min_clearance_map_m": float((plan_corridor - apriori).min()),
-           # The map with the flown deflection, at every instant the tug was in its corridor.
-           "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
-           "propellant_kg": result.extras.get("propellant_kg"),
-           **{k: run[k] for k in ("sim_time_s", "wall_time_s", "message", "assumptions_broken")}}
-    np.savez_compressed(task.series_path, position_m=result.series["state"][:, :3],
-                        reference_m=result.series["reference"][:, :3], bound_m=bound, **c)
+    row = {
+        "truss": task.truss_index,
+        "controller": task.controller,
+        **truss_summary(scenario.truss, without_orbit),
+        **{
+            k: run[k]
+            for k in (
+                "status",
+                "completed_s",
+                "duration_s",
+                "breach_t_s",
+                "max_bound_ratio",
+                "steady_max_abs_error_m",
+            )
+        },
+        "min_clearance_m": float(c["clearance_m"][worst]),
+        "min_clearance_t_s": float(c["t"][worst]),
+        "nearest_box": scenario.site.boxes[int(c["nearest_box"][worst])].name,
+        "min_nominal_clearance_m": float(c["nominal_clearance_m"].min()),
+        "max_deflection_m": float(c["deflection_m"].max()),
+        "deflection_bound_m": apriori,
+        # The map with the a-priori deflection bound over the whole plan: what can be
+        # promised before flying (the same for every controller).
+        "min_clearance_map_m": float((plan_corridor - apriori).min()),
+        # The map with the flown deflection, at every instant the tug was in its corridor.
+        "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
+        "propellant_kg": result.extras.get("propellant_kg"),
+        **{k: run[k] for k in ("sim_time_s", "wall_time_s", "message", "assumptions_broken")},
+    }
+    np.savez_compressed(
+        task.series_path,
+        position_m=result.series["state"][:, :3],
+        reference_m=result.series["reference"][:, :3],
+        bound_m=bound,
+        **c,
+    )
     return row
 
 
@@ -161,7 +199,9 @@ def towing_tasks(scenario, controllers, out_dir):
     for i, drawn in enumerate(truss_scenarios(scenario)):
         text = dump_scenario(drawn)
         for controller in controllers:
-            tasks.append(TowingTask(text, i, controller, str(Path(out_dir) / f"truss{i}-{controller}.npz")))
+            tasks.append(
+                TowingTask(text, i, controller, str(Path(out_dir) / f"truss{i}-{controller}.npz"))
+            )
     return tasks
 
 
@@ -173,25 +213,38 @@ def run_study(scenario, controllers, out_dir, executor=Executor(), log=None):
     def record(task, row):
         rows[(task.truss_index, task.controller)] = row
         if log:
-            log(f"  [{len(rows)}/{len(tasks)}] truss {task.truss_index} {task.controller}: {row['status']}, "
-                f"min clearance {row['min_clearance_m']:.3f} m")
+            log(
+                f"  [{len(rows)}/{len(tasks)}] truss {task.truss_index} {task.controller}: "
+                f"{row['status']}, "
+                f"min clearance {row['min_clearance_m']:.3f} m"
+            )
+
     map_tasks(tasks, record, run_towing_task, executor)
     return [rows[(t.truss_index, t.controller)] for t in tasks]
 
 
 def format_study(rows):
     """The study as a text table, one line per truss and controller."""
-    lines = [f"{'truss':>5} {'mass kg':>7} {'f1 Hz':>6} {'f1 free':>7} {'zeta':>6} {'controller':>10} {'status':>8} "
-             f"{'max|e|/e_h':>10} {'steady |e| m':>12} {'clear. m':>8} {'map m':>7} {'defl. m':>8} "
-             f"{'bound m':>8} {'prop. kg':>8}"]
+    lines = [
+        f"{'truss':>5} {'mass kg':>7} {'f1 Hz':>6} {'f1 free':>7} {'zeta':>6} "
+        f"{'controller':>10} {'status':>8} "
+        f"{'max|e|/e_h':>10} {'steady |e| m':>12} {'clear. m':>8} {'map m':>7} {'defl. m':>8} "
+        f"{'bound m':>8} {'prop. kg':>8}"
+    ]
     for r in rows:
-        steady = f"{r['steady_max_abs_error_m']:.4f}" if r["steady_max_abs_error_m"] is not None else "n/a"
+        steady = (
+            f"{r['steady_max_abs_error_m']:.4f}"
+            if r["steady_max_abs_error_m"] is not None
+            else "n/a"
+        )
         lines.append(
             f"{r['truss']:>5} {r['truss_mass_kg']:7.0f} {r['first_mode_hz']:6.3f} "
             f"{r['coupled_first_mode_hz']:7.3f} {r['damping_ratio']:6.4f} "
             f"{r['controller']:>10} {r['status']:>8} {r['max_bound_ratio']:10.3f} {steady:>12} "
-            f"{r['min_clearance_m']:8.3f} {r['min_clearance_map_m']:7.2f} {r['max_deflection_m']:8.4f} "
-            f"{r['deflection_bound_m']:8.3f} {r['propellant_kg'] or 0:8.3f}")
+            f"{r['min_clearance_m']:8.3f} {r['min_clearance_map_m']:7.2f} "
+            f"{r['max_deflection_m']:8.4f} "
+            f"{r['deflection_bound_m']:8.3f} {r['propellant_kg'] or 0:8.3f}"
+        )
     return "\n".join(lines)
 
 
@@ -203,7 +256,9 @@ def summarize_study(rows):
         mine = [r for r in rows if r["controller"] == controller]
         whole = [r for r in mine if r["completed_s"] >= r["duration_s"]]  # breached or not
         ok = [r for r in mine if r["status"] == OK]
-        steady = [r["steady_max_abs_error_m"] for r in mine if r["steady_max_abs_error_m"] is not None]
+        steady = [
+            r["steady_max_abs_error_m"] for r in mine if r["steady_max_abs_error_m"] is not None
+        ]
         counts = status_counts(r["status"] for r in mine)
         summary[controller] = {
             "trusses": len(mine),
@@ -222,6 +277,8 @@ def write_study(out_dir, scenario, rows, summary):
     out = Path(out_dir)
     write_text(out / "scenario.yaml", dump_scenario(scenario))
     write_csv(out / "towing.csv", rows)
-    write_json(out / "summary.json", {"scenario": scenario.name, "versions": versions(),
-                                      "controllers": summary})
+    write_json(
+        out / "summary.json",
+        {"scenario": scenario.name, "versions": versions(), "controllers": summary},
+    )
     write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, out / "series", p))

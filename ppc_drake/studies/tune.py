@@ -14,8 +14,15 @@ import numpy as np
 
 from ppc_drake.output.files import write_csv, write_text
 from ppc_drake.output.plots import plot_search_history
-from ppc_drake.scenario import (Scenario, ScenarioError, assignment, dump_scenario, field_value,
-                                load_yaml_file, validate)
+from ppc_drake.scenario import (
+    Scenario,
+    ScenarioError,
+    assignment,
+    dump_scenario,
+    field_value,
+    load_yaml_file,
+    validate,
+)
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.studies.campaign import Distribution, RunTask, draw_dispersions, run_task
 from ppc_drake.studies.executors import Executor, map_tasks
@@ -45,10 +52,17 @@ class TuneConfig:
 # Ranges used when the tune file gives none: an order of magnitude or more around the gains
 # that work on paper-orbit (ours), so that the search can find better ones or show there are none.
 DEFAULT_RANGES = {
-    "ppc": {"ppc.K11": GainRange(1.0, 10.0), "ppc.K21": GainRange(0.2, 20.0),
-            "ppc.eps1": GainRange(1e-3, 0.1), "ppc.eps2": GainRange(1e-3, 0.1)},
-    "pid": {"pid.kp": GainRange(0.05, 5.0), "pid.ki": GainRange(1e-4, 0.3),
-            "pid.kd": GainRange(0.3, 10.0)},
+    "ppc": {
+        "ppc.K11": GainRange(1.0, 10.0),
+        "ppc.K21": GainRange(0.2, 20.0),
+        "ppc.eps1": GainRange(1e-3, 0.1),
+        "ppc.eps2": GainRange(1e-3, 0.1),
+    },
+    "pid": {
+        "pid.kp": GainRange(0.05, 5.0),
+        "pid.ki": GainRange(1e-4, 0.3),
+        "pid.kd": GainRange(0.3, 10.0),
+    },
 }
 DEFAULT_RANGES["ppc-ff"] = DEFAULT_RANGES["ppc"]
 TUNABLE_CONTROLLERS = tuple(DEFAULT_RANGES)
@@ -85,14 +99,18 @@ def candidates(config, budget):
         for key in sorted(config.ranges):
             r = config.ranges[key]
             u = rng.uniform()
-            drawn[key] = (math.exp(math.log(r.low) + u * (math.log(r.high) - math.log(r.low)))
-                          if r.log else r.low + u * (r.high - r.low))
+            drawn[key] = (
+                math.exp(math.log(r.low) + u * (math.log(r.high) - math.log(r.low)))
+                if r.log
+                else r.low + u * (r.high - r.low)
+            )
         out.append((index, drawn))
     return out
 
 
-def run_search(*, scenario_name, controller, config, budget, out_dir, executor=Executor(),
-               log=print):
+def run_search(
+    *, scenario_name, controller, config, budget, out_dir, executor=Executor(), log=print
+):
     """Evaluate every candidate on every seed; write history.csv, best.yaml and tune.png."""
     out = Path(out_dir)
     (out / "series").mkdir(parents=True, exist_ok=True)
@@ -102,11 +120,21 @@ def run_search(*, scenario_name, controller, config, budget, out_dir, executor=E
     for index, values in gains:
         for j, seed in enumerate(config.seeds):
             drawn = draw_dispersions(config, seed)
-            assignments = (*(assignment(k, v) for k, v in values.items()), f"random_seed={seed}",
-                           *(assignment(k, v) for k, v in drawn.items()))
-            tasks.append(RunTask(scenario_name, scenario_yaml, assignments,
-                                 index * len(config.seeds) + j, controller,
-                                 str(out / "series" / f"{index}-{j}.npy")))
+            assignments = (
+                *(assignment(k, v) for k, v in values.items()),
+                f"random_seed={seed}",
+                *(assignment(k, v) for k, v in drawn.items()),
+            )
+            tasks.append(
+                RunTask(
+                    scenario_name,
+                    scenario_yaml,
+                    assignments,
+                    index * len(config.seeds) + j,
+                    controller,
+                    str(out / "series" / f"{index}-{j}.npy"),
+                )
+            )
     rows = {}
 
     def record(task, row):
@@ -119,12 +147,21 @@ def run_search(*, scenario_name, controller, config, budget, out_dir, executor=E
     for index, values in gains:
         per_seed = [rows[index * len(config.seeds) + j] for j in range(len(config.seeds))]
         feasible = all(r.get("status") == OK for r in per_seed)
-        errors = [float(r["steady_max_abs_error_m"]) for r in per_seed
-                  if r.get("steady_max_abs_error_m") not in ("", None)]
+        errors = [
+            float(r["steady_max_abs_error_m"])
+            for r in per_seed
+            if r.get("steady_max_abs_error_m") not in ("", None)
+        ]
         objective = max(errors) if feasible and errors else math.inf
-        history.append({"candidate": index, **values, "feasible": int(feasible),
-                        "objective_m": objective,
-                        "statuses": " ".join(r.get("status", "?") for r in per_seed)})
+        history.append(
+            {
+                "candidate": index,
+                **values,
+                "feasible": int(feasible),
+                "objective_m": objective,
+                "statuses": " ".join(r.get("status", "?") for r in per_seed),
+            }
+        )
     write_csv(out / "history.csv", history)
     plot_search_history(out / "tune.png", history, controller)
     feasible = [h for h in history if h["feasible"]]
@@ -140,8 +177,10 @@ def _write_overlay(path, best, ranges):
     for key in sorted(ranges):
         group, field = key.rsplit(".", 1)
         groups.setdefault(group, {})[field] = best[key]
-    lines = [f"# ppc-drake tune: candidate {best['candidate']}, worst steady max|e| over the seeds "
-             f"{best['objective_m']:.6g} m"]
+    lines = [
+        f"# ppc-drake tune: candidate {best['candidate']}, worst steady max|e| over the seeds "
+        f"{best['objective_m']:.6g} m"
+    ]
     for group, fields in groups.items():
         lines.append(f"{group}:")
         lines += [f"  {field}: {value!r}" for field, value in fields.items()]

@@ -1,7 +1,7 @@
 """The words of the report's verdicts, from run statuses and campaign summaries.
 
 Pure functions of metrics.json entries and summary.json entries, so that each verdict word can
-be tested on synthetic results (tests/test_verdicts.py).
+be tested on synthetic results (tests/studies/test_verdicts.py).
 """
 
 import math
@@ -15,7 +15,9 @@ def outcome(metrics, digits=1):
         return "no breach"
     if metrics["status"] == BREACHED:
         axis = metrics["breach"].get("axis")
-        return f"breach at {metrics['breach']['t_s']:.{digits}f} s" + (f" on {axis}" if axis else "")
+        return f"breach at {metrics['breach']['t_s']:.{digits}f} s" + (
+            f" on {axis}" if axis else ""
+        )
     return f"{metrics['status']} at {metrics['completed_s']:.{digits}f} s"
 
 
@@ -23,8 +25,14 @@ def not_flown(*named_metrics):
     """An "inconclusive" verdict naming the runs that did not fly their steady window (stalled,
     failed, or stopped at a breach before it), or None when all did. Accuracy claims read it:
     a run with no steady error is neither more nor less accurate."""
-    missing = [f"{name} {outcome(m)}" for name, m in named_metrics if m["steady_max_abs_error_m"] is None]
-    return f"**inconclusive**: {', '.join(missing)}, before the end of its steady window" if missing else None
+    missing = [
+        f"{name} {outcome(m)}" for name, m in named_metrics if m["steady_max_abs_error_m"] is None
+    ]
+    return (
+        f"**inconclusive**: {', '.join(missing)}, before the end of its steady window"
+        if missing
+        else None
+    )
 
 
 def corridor_verdict(summary_entry, expected_runs):
@@ -33,11 +41,16 @@ def corridor_verdict(summary_entry, expected_runs):
     breach (the law did not keep the error inside by finite control)."""
     c = summary_entry
     if c["runs"] < expected_runs or c["simulated"] == 0:
-        return f"**inconclusive**: {c['runs']} of {expected_runs} runs present, {c['simulated']} simulated"
+        return (
+            f"**inconclusive**: {c['runs']} of {expected_runs} runs present, "
+            f"{c['simulated']} simulated"
+        )
     if c["breached"] + c["stalled"] + c["failed"] == 0:
         return "**reproduced**"
-    return (f"**refuted**: {c['breached']} breached, {c['stalled']} stalled, {c['failed']} failed "
-            f"of {c['simulated']}")
+    return (
+        f"**refuted**: {c['breached']} breached, {c['stalled']} stalled, {c['failed']} failed "
+        f"of {c['simulated']}"
+    )
 
 
 def single_run_corridor_verdict(metrics):
@@ -50,6 +63,7 @@ def single_run_corridor_verdict(metrics):
 def ablation_verdict(ablation_literal, full_literal, ablation_tuned, full_tuned):
     """The claim is that the ablation fails where the full law does not. A run "fails" if it
     breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign)."""
+
     def fails(metrics):
         return metrics["status"] in NOT_KEPT
 
@@ -61,29 +75,36 @@ def ablation_verdict(ablation_literal, full_literal, ablation_tuned, full_tuned)
     if failures(ablation_tuned) > 0:
         return "**not supported**: the full PPC fails too"
     if fails(ablation_literal) and fails(full_literal):
-        return ("**not supported**: with the paper's gains the full PPC fails too; "
-                "with ours the ablation never fails")
+        return (
+            "**not supported**: with the paper's gains the full PPC fails too; "
+            "with ours the ablation never fails"
+        )
     if fails(ablation_literal):
         return "**reproduced** with the paper's gains only"
     return "**refuted**"
 
 
 def accuracy_verdict(ppc, pid, ppc_median_m, pid_median_m):
-    """"PPC more accurate than PID": on every axis of the two runs and in the campaign medians.
+    """ "PPC more accurate than PID": on every axis of the two runs and in the campaign medians.
     Inconclusive when a run has no steady window or a median is missing (NaN)."""
     missing = not_flown(("PPC", ppc), ("PID", pid))
     if missing:
         return missing
     if not (math.isfinite(ppc_median_m) and math.isfinite(pid_median_m)):
         return "**inconclusive**: a campaign has no steady median"
-    better = (all(a < b for a, b in zip(ppc["steady_max_abs_error_m"], pid["steady_max_abs_error_m"]))
-              and ppc_median_m < pid_median_m)
-    return ("**reproduced**" if better else "**refuted**") + f" ({pid_median_m / ppc_median_m:.1f}x)"
+    better = (
+        all(a < b for a, b in zip(ppc["steady_max_abs_error_m"], pid["steady_max_abs_error_m"]))
+        and ppc_median_m < pid_median_m
+    )
+    return (
+        "**reproduced**" if better else "**refuted**"
+    ) + f" ({pid_median_m / ppc_median_m:.1f}x)"
 
 
 def transient_verdict(ppc, pid, early_m, later_m, pid_early_m):
-    """"Large error before 200 s while the network learns": a large early error (more than 3x the
-    later one) is the transient; if PID has one at least half as large, learning is not its cause."""
+    """ "Large error before 200 s while the network learns": a large early error (more than 3x the
+    later one) is the transient; if PID has one at least half as large, learning is not its
+    cause."""
     missing = not_flown(("PPC", ppc), ("PID", pid))
     if missing:
         return missing
@@ -102,7 +123,7 @@ ABOUT_TOLERANCE = 0.4
 
 
 def about_verdict(metrics, target_m, tolerance=ABOUT_TOLERANCE):
-    """"About target on every axis": each steady max |e| within target (1 -+ tolerance)."""
+    """ "About target on every axis": each steady max |e| within target (1 -+ tolerance)."""
     missing = not_flown(("PPC", metrics))
     if missing:
         return missing
@@ -123,14 +144,18 @@ def same_as_full_law_verdict(named_metrics, full="ppc", tolerance=0.05):
     if missing:
         return missing
     worst = {k: max(m["steady_max_abs_error_m"]) for k, m in named_metrics.items()}
-    if all(m["status"] == OK for m in named_metrics.values()) and \
-            max(worst.values()) <= (1 + tolerance) * worst[full]:
+    if (
+        all(m["status"] == OK for m in named_metrics.values())
+        and max(worst.values()) <= (1 + tolerance) * worst[full]
+    ):
         return "**not supported**: the ablations do as well as the full law"
-    return "**reproduced**: an ablation fails or is worse by more than " + f"{100 * tolerance:.0f} %"
+    return (
+        "**reproduced**: an ablation fails or is worse by more than " + f"{100 * tolerance:.0f} %"
+    )
 
 
 def outside_assumptions(runs=(), campaigns=()):
-    """"; tested outside the law's assumptions: hold (1 run), ..." for the runs (metrics.json
+    """ "; tested outside the law's assumptions: hold (1 run), ..." for the runs (metrics.json
     entries) and campaign summary entries behind a verdict, or "" when all held them."""
     counts = {}
     for m in runs:
@@ -142,4 +167,5 @@ def outside_assumptions(runs=(), campaigns=()):
     if not counts:
         return ""
     return "; tested outside the law's assumptions: " + ", ".join(
-        f"{name} ({k} run{'s' if k > 1 else ''})" for name, k in sorted(counts.items()))
+        f"{name} ({k} run{'s' if k > 1 else ''})" for name, k in sorted(counts.items())
+    )

@@ -22,5 +22,7 @@ def held_adaptive_law(ppc_config, n_axes):
     theta = MakeVectorVariable(2 * n_axes, "theta_hat")
     drive = MakeVectorVariable(2 * n_axes, "drive")
     sigma, cubic = adaptive_law_leakage(ppc_config, n_axes)
-    dynamics = [drive[i] - sigma[i] * theta[i] - cubic[i] * theta[i] ** 3 for i in range(2 * n_axes)]
+    dynamics = [
+        drive[i] - sigma[i] * theta[i] - cubic[i] * theta[i] ** 3 for i in range(2 * n_axes)
+    ]
     return SymbolicVectorSystem(state=theta, input=drive, dynamics=dynamics, output=theta)

@@ -5,9 +5,16 @@ import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import (
-    Adder, DiscreteTimeDelay, Gain, MatrixGain, RandomSource, ZeroOrderHold)
+    Adder,
+    DiscreteTimeDelay,
+    Gain,
+    MatrixGain,
+    RandomSource,
+    ZeroOrderHold,
+)
 
 from ppc_drake.models.sensing import latency_split
+
 
 class CameraSensor(Diagram):
     """measured_position = position + N(0, noise_std_m^2) per axis, one frame per period (m).
@@ -37,9 +44,11 @@ class CameraSensor(Diagram):
         whole, rest = latency_split(camera_config.latency_s, period_s)
         builder = DiagramBuilder()
         position = builder.AddNamedSystem(
-            "position", MatrixGain(np.hstack([np.eye(n_axes), np.zeros((n_axes, n_axes))])))
+            "position", MatrixGain(np.hstack([np.eye(n_axes), np.zeros((n_axes, n_axes))]))
+        )
         noise = builder.AddNamedSystem(
-            "pixel_noise", RandomSource(RandomDistribution.kGaussian, n_axes, period_s))
+            "pixel_noise", RandomSource(RandomDistribution.kGaussian, n_axes, period_s)
+        )
         noise_scale = builder.AddNamedSystem("noise_std", Gain(noise_std_m, n_axes))
         noisy = builder.AddNamedSystem("noisy_position", Adder(2, n_axes))
         builder.Connect(noise.get_output_port(), noise_scale.get_input_port())
@@ -53,7 +62,8 @@ class CameraSensor(Diagram):
         delivered = frames
         if rest > 0.0:
             delivered = builder.AddNamedSystem(
-                "delivery", ZeroOrderHold(period_s, n_axes, offset_sec=rest))
+                "delivery", ZeroOrderHold(period_s, n_axes, offset_sec=rest)
+            )
             builder.Connect(frames.get_output_port(), delivered.get_input_port())
         builder.ExportInput(position.get_input_port(), "state")
         builder.ExportOutput(delivered.get_output_port(), "measured_position")
@@ -69,4 +79,3 @@ class CameraSensor(Diagram):
                 size = context.get_discrete_state_vector().size()
                 # A DiscreteTimeDelay holds its whole buffer: every slot gets the position.
                 context.SetDiscreteState(np.tile(position_m, size // len(position_m)))
-

@@ -1,4 +1,7 @@
-"""The adaptive laws with continuous drives (ppc.adaptive_drive = continuous, docs/model.md §4.2)."""
+"""The adaptive laws with continuous drives.
+
+ppc.adaptive_drive = continuous, docs/model.md §4.2.
+"""
 
 import numpy as np
 from pydrake.systems.framework import LeafSystem
@@ -46,9 +49,17 @@ class ContinuousAdaptiveLaw(LeafSystem):
         # because the corridor monitor stops a PPC run at the crossing.
         x1 = ref[:n] + np.clip(x[:n] - ref[:n], -(1 - 1e-9) * e_h, (1 - 1e-9) * e_h)
         sample = self._law.evaluate(
-            x1=x1, x2=x[n:], y_r=ref[:n], y_r_dot=ref[n:2 * n], e_h=e_h,
+            x1=x1,
+            x2=x[n:],
+            y_r=ref[:n],
+            y_r_dot=ref[n : 2 * n],
+            e_h=e_h,
             e_h_dot=prescribed_bound_rate(t, bound.a, bound.T, bound.b),
-            theta1_hat=theta[:n], theta2_hat=theta[n:], y_r_ddot=ref[2 * n:])
+            theta1_hat=theta[:n],
+            theta2_hat=theta[n:],
+            y_r_ddot=ref[2 * n :],
+        )
         drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
         derivatives.get_mutable_vector().SetFromVector(
-            drive - self._sigma * theta - self._cubic * theta**3)
+            drive - self._sigma * theta - self._cubic * theta**3
+        )

@@ -5,8 +5,13 @@ import math
 
 import numpy as np
 from pydrake.common.containers import namedview
-from pydrake.systems.framework import (BasicVector, EventStatus, LeafSystem,
-                                       UnrestrictedUpdateEvent, WitnessFunctionDirection)
+from pydrake.systems.framework import (
+    BasicVector,
+    EventStatus,
+    LeafSystem,
+    UnrestrictedUpdateEvent,
+    WitnessFunctionDirection,
+)
 
 # The `breach` discrete state: breached (0/1), its time (s), the axis index, |e| and e_h (m).
 BreachRecord = namedview("BreachRecord", ["breached", "t_s", "axis", "error_m", "bound_m"])
@@ -40,8 +45,11 @@ class CorridorMonitor(LeafSystem):
         self.DeclareVectorOutputPort("bound", BasicVector(1), self._calc_bound)
         self.DeclareStateOutputPort("breach", self._breach_index)
         self._witness = self.MakeWitnessFunction(
-            "corridor_margin", WitnessFunctionDirection.kPositiveThenNonPositive, self._margin,
-            UnrestrictedUpdateEvent(lambda context, event, state: self._on_breach(context, state)))
+            "corridor_margin",
+            WitnessFunctionDirection.kPositiveThenNonPositive,
+            self._margin,
+            UnrestrictedUpdateEvent(lambda context, event, state: self._on_breach(context, state)),
+        )
 
     def DoGetWitnessFunctions(self, context):
         return [self._witness]

@@ -20,5 +20,9 @@ class ClohessyWiltshirePlant(ForcedPlant):
 
     def __init__(self, orbit_config):
         A, B = clohessy_wiltshire_matrices(orbit_config.mean_motion_rad_s(), orbit_config.mass_kg)
-        super().__init__(name="cw_plant", motion_name="clohessy_wiltshire",
-                         motion=LinearSystem(A, B, np.eye(6), np.zeros((6, 3))), n_axes=3)
+        super().__init__(
+            name="cw_plant",
+            motion_name="clohessy_wiltshire",
+            motion=LinearSystem(A, B, np.eye(6), np.zeros((6, 3))),
+            n_axes=3,
+        )

@@ -44,5 +44,5 @@ class ForcedPlant(Diagram):
         x = np.zeros(plant_context.num_continuous_states())
         n = len(position_m)
         size = x.size // 2
-        x[:n], x[size:size + n] = position_m, velocity_m_s
+        x[:n], x[size : size + n] = position_m, velocity_m_s
         plant_context.SetContinuousState(x)

@@ -43,11 +43,13 @@ class DiscretePid(LeafSystem):
         x = self._state_port.Eval(context)
         ref = self._reference_port.Eval(context)
         e = x[:n] - ref[:n]
-        e_dot = x[n:] - ref[n:2 * n]
+        e_dot = x[n:] - ref[n : 2 * n]
         integral_before = context.get_discrete_state(self._integral_index).get_value()
         latest_error = context.get_discrete_state(self._latest_error_index).get_value()
         latest_time = context.get_discrete_state(self._latest_time_index).get_value()[0]
-        if t > latest_time:  # a new sample: the previous one joins the integral (none at first: e = 0)
+        if (
+            t > latest_time
+        ):  # a new sample: the previous one joins the integral (none at first: e = 0)
             integral_before = integral_before + latest_error * self._period
         integral = integral_before + e * self._period
         force = -g.nominal_mass_kg * (g.kp * e + g.ki * integral + g.kd * e_dot)

@@ -47,14 +47,21 @@ class PpcRbfnnSampler(LeafSystem):
         ref = self._reference_port.Eval(context)
         theta = self._theta_port.Eval(context)
         sample = self._law.evaluate(
-            x1=x[:n], x2=x[n:], y_r=ref[:n], y_r_dot=ref[n:2 * n],
+            x1=x[:n],
+            x2=x[n:],
+            y_r=ref[:n],
+            y_r_dot=ref[n : 2 * n],
             e_h=prescribed_bound(t, bound.a, bound.T, bound.b),
             e_h_dot=prescribed_bound_rate(t, bound.a, bound.T, bound.b),
-            theta1_hat=theta[:n], theta2_hat=theta[n:], y_r_ddot=ref[2 * n:])
+            theta1_hat=theta[:n],
+            theta2_hat=theta[n:],
+            y_r_ddot=ref[2 * n :],
+        )
         drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
         if not np.isfinite(sample.force_n.sum() + drive.sum()):
             return EventStatus.ReachedTermination(
-                self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor")
+                self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor"
+            )
         discrete_state.set_value(self._force_index, sample.force_n)
         discrete_state.set_value(self._drive_index, drive)
         return EventStatus.Succeeded()

@@ -26,7 +26,8 @@ class ServoFanActuator(Diagram):
         builder = DiagramBuilder()
         saturation = builder.AddNamedSystem("thrust_limit", Saturation(-limit, limit))
         lag = builder.AddNamedSystem(
-            "fan_lag", FirstOrderLowPassFilter(servo_fans.time_constant_s, n_axes))
+            "fan_lag", FirstOrderLowPassFilter(servo_fans.time_constant_s, n_axes)
+        )
         builder.Connect(saturation.get_output_port(), lag.get_input_port())
         builder.ExportInput(saturation.get_input_port(), "force_command")
         builder.ExportOutput(lag.get_output_port(), "force")

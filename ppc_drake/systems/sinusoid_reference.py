@@ -22,12 +22,17 @@ class SinusoidReferenceSource(Diagram):
         c = reference_config
         n = len(c.amplitude_m)
         builder = DiagramBuilder()
-        sine = builder.AddNamedSystem("sine", Sine(
-            np.asarray(c.amplitude_m, dtype=float),
-            2.0 * np.pi / np.asarray(c.period_s, dtype=float),
-            np.deg2rad(np.asarray(c.phase_deg, dtype=float))))
+        sine = builder.AddNamedSystem(
+            "sine",
+            Sine(
+                np.asarray(c.amplitude_m, dtype=float),
+                2.0 * np.pi / np.asarray(c.period_s, dtype=float),
+                np.deg2rad(np.asarray(c.phase_deg, dtype=float)),
+            ),
+        )
         offset = builder.AddNamedSystem(
-            "offset", ConstantVectorSource(np.asarray(c.offset_m, dtype=float)))
+            "offset", ConstantVectorSource(np.asarray(c.offset_m, dtype=float))
+        )
         position = builder.AddNamedSystem("position", Adder(2, n))
         stack = builder.AddNamedSystem("stack", Multiplexer([n, n, n]))
         builder.Connect(sine.get_output_port(0), position.get_input_port(0))

@@ -4,8 +4,13 @@ import numpy as np
 from pydrake.systems.framework import LeafSystem, UnrestrictedUpdateEvent, WitnessFunctionDirection
 
 from ppc_drake.models.actuators import (
-    STANDARD_GRAVITY_M_S2, pwm_on_times, side_minimum_on_time_s, side_thrust_n, thrust_matrix,
-    thruster_axes)
+    STANDARD_GRAVITY_M_S2,
+    pwm_on_times,
+    side_minimum_on_time_s,
+    side_thrust_n,
+    thrust_matrix,
+    thruster_axes,
+)
 
 # A pulse this close to the whole period is closed by the next period's event, not by the
 # witness: isolating a zero that coincides with a timed event would only add steps.
@@ -50,9 +55,9 @@ class ThrusterPwm(LeafSystem):
     Off switching, exact: pydrake cannot override DoCalcNextUpdateTime, so a timed event at a
     state-dependent instant is not available, and a fine periodic tick would be both inexact and
     costly. Instead the off instants are step boundaries:
-    - simulation/simulator.advance_exactly() drives the Simulator: it calls AdvanceTo(next off instant), which
-      ends its last step exactly there, and closes the due pulses before the next step. Exact to
-      the bit, about one step per off instant.
+    - simulation/simulator.advance_exactly() drives the Simulator: it calls
+      AdvanceTo(next off instant), which ends its last step exactly there, and closes the due
+      pulses before the next step. Exact to the bit, about one step per off instant.
     - Without it, a witness function w = (earliest off instant) - t, with an unrestricted update
       that closes the pulses, still switches them: Drake isolates the zero within
       max(min step, 0.01 x accuracy) (1e-6 s at accuracy 1e-4), at the cost of its bisection,
@@ -90,8 +95,11 @@ class ThrusterPwm(LeafSystem):
         # that every period reads the command of the sample before: one period of delay, always.
         self.DeclarePeriodicUnrestrictedUpdateEvent(self._period, 0.0, self._fire)
         self._off_witness = self.MakeWitnessFunction(
-            "thruster_off", WitnessFunctionDirection.kPositiveThenNonPositive,
-            self._time_to_off, UnrestrictedUpdateEvent(self._switch_off))
+            "thruster_off",
+            WitnessFunctionDirection.kPositiveThenNonPositive,
+            self._time_to_off,
+            UnrestrictedUpdateEvent(self._switch_off),
+        )
         state = {self.xd_ticket()}
         state_and_time = {self.xd_ticket(), self.time_ticket()}
         self.DeclareVectorOutputPort("force", n_axes, self._calc_force, state)
@@ -118,13 +126,24 @@ class ThrusterPwm(LeafSystem):
         t = context.get_time()
         start, length = self._pulses(context)
         on_time, length, carry = _close(
-            start, length, length > 0.0, t,
+            start,
+            length,
+            length > 0.0,
+            t,
             context.get_discrete_state(self._on_time_index).get_value(),
-            context.get_discrete_state(self._carry_index).get_value(), self._thrust)
+            context.get_discrete_state(self._carry_index).get_value(),
+            self._thrust,
+        )
         axis_on_time, axis_side, carry = pwm_on_times(
-            self._command_port.Eval(context), carry, self._side_thrust, self._side_min_on_time,
-            self._period)
-        length = np.where(axis_side[self._axes] == self._thruster_side, axis_on_time[self._axes], 0.0)
+            self._command_port.Eval(context),
+            carry,
+            self._side_thrust,
+            self._side_min_on_time,
+            self._period,
+        )
+        length = np.where(
+            axis_side[self._axes] == self._thruster_side, axis_on_time[self._axes], 0.0
+        )
         self._write(state, on_time, t, length, carry)
 
     def next_off_time_s(self, context):
@@ -143,8 +162,13 @@ class ThrusterPwm(LeafSystem):
         start, length = self._pulses(context)
         t_next = start + self._period
         carry = context.get_discrete_state(self._carry_index).get_value()
-        axis_on_time, _, _ = pwm_on_times(self._command_port.Eval(context), carry,
-                                          self._side_thrust, self._side_min_on_time, self._period)
+        axis_on_time, _, _ = pwm_on_times(
+            self._command_port.Eval(context),
+            carry,
+            self._side_thrust,
+            self._side_min_on_time,
+            self._period,
+        )
         pending = (axis_on_time > 0.0) & (axis_on_time < _FULL_PULSE * self._period)
         return t_next + np.min(axis_on_time[pending]) if np.any(pending) else np.inf
 
@@ -170,9 +194,14 @@ class ThrusterPwm(LeafSystem):
         if not np.any(due):
             return None
         return _close(
-            start, length, due, t,
+            start,
+            length,
+            due,
+            t,
             context.get_discrete_state(self._on_time_index).get_value(),
-            context.get_discrete_state(self._carry_index).get_value(), self._thrust)
+            context.get_discrete_state(self._carry_index).get_value(),
+            self._thrust,
+        )
 
     def _switch_off(self, context, event, state):
         closed = self._closed(context, context.get_time())
@@ -210,4 +239,6 @@ class ThrusterPwm(LeafSystem):
         output.SetFromVector(self._thrust_n * self._on_time(context))
 
     def _calc_propellant(self, context, output):
-        output.SetFromVector([np.sum(self._thrust_n * self._on_time(context)) / self._exhaust_velocity])
+        output.SetFromVector(
+            [np.sum(self._thrust_n * self._on_time(context)) / self._exhaust_velocity]
+        )

@@ -22,7 +22,7 @@ class TrackingError(Diagram):
         stack = builder.AddNamedSystem("stack", Multiplexer([2 * n_axes, 3 * n_axes]))
         selector = np.zeros((n_axes, 5 * n_axes))
         selector[:, :n_axes] = np.eye(n_axes)
-        selector[:, 2 * n_axes:3 * n_axes] = -np.eye(n_axes)
+        selector[:, 2 * n_axes : 3 * n_axes] = -np.eye(n_axes)
         difference = builder.AddNamedSystem("x1_minus_y_r", MatrixGain(selector))
         builder.Connect(stack.get_output_port(), difference.get_input_port())
         builder.ExportInput(stack.get_input_port(0), "state")

@@ -14,9 +14,15 @@ def path_polynomial(path):
     starts, moves, _, durations = minimum_jerk_segments(path)
     segments = []
     for p0, d, T in zip(starts, moves, durations):
-        segments.append(np.array(
-            [[Polynomial([p, 0.0, 0.0, 10 * m / T**3, -15 * m / T**4, 6 * m / T**5])]
-             for p, m in zip(p0, d)], dtype=object))
+        segments.append(
+            np.array(
+                [
+                    [Polynomial([p, 0.0, 0.0, 10 * m / T**3, -15 * m / T**4, 6 * m / T**5])]
+                    for p, m in zip(p0, d)
+                ],
+                dtype=object,
+            )
+        )
     return PiecewisePolynomial(segments, list(map(float, path.times_s)))
 
 
@@ -33,9 +39,14 @@ class TransferPathSource(Diagram):
     def __init__(self, path_config):
         super().__init__()
         builder = DiagramBuilder()
-        source = builder.AddNamedSystem("transfer_path", TrajectorySource(
-            path_polynomial(path_config), output_derivative_order=2,
-            zero_derivatives_beyond_limits=True))
+        source = builder.AddNamedSystem(
+            "transfer_path",
+            TrajectorySource(
+                path_polynomial(path_config),
+                output_derivative_order=2,
+                zero_derivatives_beyond_limits=True,
+            ),
+        )
         builder.ExportOutput(source.get_output_port(), "reference")
         builder.BuildInto(self)
         self.set_name("reference")

@@ -29,6 +29,11 @@ class TowedTrussPlant(ForcedPlant):
         motion = AffineSystem(A, B, f0, np.eye(size), np.zeros((size, 3)), np.zeros(size))
         tug = np.zeros((6, size))  # picks p and p' out of the state [g, g'], g = [p, q_1, q_2]
         tug[:3, :3] = np.eye(3)
-        tug[3:, size // 2:size // 2 + 3] = np.eye(3)
-        super().__init__(name="towed_truss_plant", motion_name="tug_and_truss", motion=motion,
-                         n_axes=3, selections={"state": tug, "truss_state": None})
+        tug[3:, size // 2 : size // 2 + 3] = np.eye(3)
+        super().__init__(
+            name="towed_truss_plant",
+            motion_name="tug_and_truss",
+            motion=motion,
+            n_axes=3,
+            selections={"state": tug, "truss_state": None},
+        )

@@ -47,11 +47,17 @@ class VelocityEstimator(Diagram):
         model as the known acceleration force / model_mass_kg; otherwise thrust is process noise."""
         super().__init__()
         c = camera_config
-        noise_std_m, acceleration_std_m_s2, period_s = c.noise_std_m, c.acceleration_std_m_s2, c.period_s
+        noise_std_m, acceleration_std_m_s2, period_s = (
+            c.noise_std_m,
+            c.acceleration_std_m_s2,
+            c.period_s,
+        )
         prediction_periods, model_mass_kg = c.prediction_periods, c.model_mass_kg
         if noise_std_m <= 0 or acceleration_std_m_s2 < 0 or period_s <= 0 or prediction_periods < 0:
-            raise ValueError("estimator: need noise_std_m > 0, acceleration_std_m_s2 >= 0, "
-                             "period_s > 0, prediction_periods >= 0")
+            raise ValueError(
+                "estimator: need noise_std_m > 0, acceleration_std_m_s2 >= 0, "
+                "period_s > 0, prediction_periods >= 0"
+            )
         A1, C1, Q1 = double_integrator_model(acceleration_std_m_s2, period_s)
         A = _per_axis_to_stacked(A1, n_axes)
         C = _per_axis_to_stacked(C1, n_axes)
@@ -62,15 +68,22 @@ class VelocityEstimator(Diagram):
         inputs, feedthrough = L, np.zeros((2 * n_axes, n_axes))
         if model_mass_kg is not None:
             # x+ = A x + Bu u: the command held over the period, as an acceleration u / m.
-            Bu = _per_axis_to_stacked(np.array([[period_s**2 / 2.0], [period_s]]), n_axes) / model_mass_kg
+            Bu = (
+                _per_axis_to_stacked(np.array([[period_s**2 / 2.0], [period_s]]), n_axes)
+                / model_mass_kg
+            )
             inputs = np.hstack([L, Bu])
             # The prediction ahead assumes the latest command is held: sum_j A^j Bu.
-            ahead_u = sum(np.linalg.matrix_power(A, j) for j in range(prediction_periods)) @ Bu \
-                if prediction_periods else np.zeros_like(Bu)
+            ahead_u = (
+                sum(np.linalg.matrix_power(A, j) for j in range(prediction_periods)) @ Bu
+                if prediction_periods
+                else np.zeros_like(Bu)
+            )
             feedthrough = np.hstack([feedthrough, ahead_u])
         builder = DiagramBuilder()
-        kalman = builder.AddNamedSystem("kalman_filter", LinearSystem(
-            A - L @ C, inputs, ahead, feedthrough, period_s))
+        kalman = builder.AddNamedSystem(
+            "kalman_filter", LinearSystem(A - L @ C, inputs, ahead, feedthrough, period_s)
+        )
         if model_mass_kg is None:
             builder.ExportInput(kalman.get_input_port(), "measured_position")
         else:
@@ -81,4 +94,3 @@ class VelocityEstimator(Diagram):
         builder.ExportOutput(kalman.get_output_port(), "estimated_state")
         builder.BuildInto(self)
         self.set_name("velocity_estimator")
-

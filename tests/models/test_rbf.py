@@ -1,4 +1,4 @@
-"""Halton centres and the Gaussian RBF basis energy S'S (SPEC 3)."""
+"""Halton centres and the Gaussian RBF basis energy S'S (paper 3, docs/model.md §4.3)."""
 
 from fractions import Fraction
 
@@ -10,12 +10,39 @@ from ppc_drake.models.rbf import GaussianRbf, halton_centres
 
 # The radical-inverse (van der Corput) sequences, index 1, 2, 3, ... written out by hand.
 KNOWN_HALTON = {
-    0: [Fraction(1, 2), Fraction(1, 4), Fraction(3, 4), Fraction(1, 8), Fraction(5, 8),
-        Fraction(3, 8), Fraction(7, 8), Fraction(1, 16), Fraction(9, 16)],
-    1: [Fraction(1, 3), Fraction(2, 3), Fraction(1, 9), Fraction(4, 9), Fraction(7, 9),
-        Fraction(2, 9), Fraction(5, 9), Fraction(8, 9), Fraction(1, 27)],
-    2: [Fraction(1, 5), Fraction(2, 5), Fraction(3, 5), Fraction(4, 5), Fraction(1, 25),
-        Fraction(6, 25), Fraction(11, 25), Fraction(16, 25), Fraction(21, 25)],
+    0: [
+        Fraction(1, 2),
+        Fraction(1, 4),
+        Fraction(3, 4),
+        Fraction(1, 8),
+        Fraction(5, 8),
+        Fraction(3, 8),
+        Fraction(7, 8),
+        Fraction(1, 16),
+        Fraction(9, 16),
+    ],
+    1: [
+        Fraction(1, 3),
+        Fraction(2, 3),
+        Fraction(1, 9),
+        Fraction(4, 9),
+        Fraction(7, 9),
+        Fraction(2, 9),
+        Fraction(5, 9),
+        Fraction(8, 9),
+        Fraction(1, 27),
+    ],
+    2: [
+        Fraction(1, 5),
+        Fraction(2, 5),
+        Fraction(3, 5),
+        Fraction(4, 5),
+        Fraction(1, 25),
+        Fraction(6, 25),
+        Fraction(11, 25),
+        Fraction(16, 25),
+        Fraction(21, 25),
+    ],
 }
 
 
@@ -86,8 +113,9 @@ def test_energy_matches_direct_loop_sum(num_nodes, low, high, width):
     net = GaussianRbf(num_nodes, low, high, width)
     E = net.energy(X)
     assert E.shape == (3,)
-    assert_allclose(E, direct_energy(X, halton_centres(num_nodes, len(low)), low, high, width),
-                    rtol=1e-12)
+    assert_allclose(
+        E, direct_energy(X, halton_centres(num_nodes, len(low)), low, high, width), rtol=1e-12
+    )
 
 
 def test_energy_hand_value_single_node():
@@ -123,4 +151,4 @@ def test_energy_vectorised_over_rows():
     E = net.energy(X)
     assert E.shape == (4,)
     for k in range(4):
-        assert_allclose(E[k], net.energy(X[k:k + 1])[0], rtol=1e-12)
+        assert_allclose(E[k], net.energy(X[k : k + 1])[0], rtol=1e-12)

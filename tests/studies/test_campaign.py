@@ -9,8 +9,8 @@ import time
 
 import pytest
 
-from ppc_drake.studies.campaign import wilson_interval
 from ppc_drake.cli import main
+from ppc_drake.studies.campaign import wilson_interval
 
 CAMPAIGN_FILE = """\
 scenario:
@@ -26,8 +26,10 @@ TIMING = {"wall_time_s"}
 def _rows(path):
     with open(path) as f:
         rows = list(csv.DictReader(f))
-    return sorted(({k: v for k, v in r.items() if k not in TIMING} for r in rows),
-                  key=lambda r: (int(r["run"]), r["controller"]))
+    return sorted(
+        ({k: v for k, v in r.items() if k not in TIMING} for r in rows),
+        key=lambda r: (int(r["run"]), r["controller"]),
+    )
 
 
 @pytest.fixture
@@ -45,8 +47,20 @@ def test_wilson_interval_hand_values():
 
 def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     out = tmp_path / "c"
-    argv = ["campaign", "--runs", "4", "--controllers", "ppc", "pid", "--config",
-            str(campaign_file), "--out", str(out), "--workers", "2"]
+    argv = [
+        "campaign",
+        "--runs",
+        "4",
+        "--controllers",
+        "ppc",
+        "pid",
+        "--config",
+        str(campaign_file),
+        "--out",
+        str(out),
+        "--workers",
+        "2",
+    ]
     assert main(argv) == 0
     rows = _rows(out / "results.csv")
     assert len(rows) == 8 and {r["status"] for r in rows} == {"ok"}
@@ -56,9 +70,22 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     # A run reruns alone from its resolved scenario with the same result.
     row = next(r for r in rows if r["run"] == "2" and r["controller"] == "ppc")
     alone = tmp_path / "alone"
-    assert main(["simulate", "--config", str(out / "runs" / "2.yaml"), "--controller", "ppc",
-                 "--out", str(alone)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                "--config",
+                str(out / "runs" / "2.yaml"),
+                "--controller",
+                "ppc",
+                "--out",
+                str(alone),
+            ]
+        )
+        == 0
+    )
     import json
+
     metrics = json.loads((alone / "metrics.json").read_text())["runs"]["ppc"]
     assert float(row["steady_max_abs_error_m"]) == max(metrics["steady_max_abs_error_m"])
     # Rerunning the same command skips finished runs: nothing is repeated.
@@ -66,22 +93,41 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     assert main(argv) == 0
     assert (out / "results.csv").read_text() == before
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["controllers"]["ppc"]["breached"] == 0 and summary["controllers"]["ppc"]["ok"] == 4
+    assert (
+        summary["controllers"]["ppc"]["breached"] == 0 and summary["controllers"]["ppc"]["ok"] == 4
+    )
     assert summary["controllers"]["ppc"]["breach_rate_95ci"][1] == pytest.approx(
-        wilson_interval(0, 4)[1])
+        wilson_interval(0, 4)[1]
+    )
     assert (out / "envelopes.png").exists()
 
 
 def _campaign_cli(out, campaign_file):
     """A 12-run, 2-controller, single-worker campaign as a separate process's command line."""
-    return [sys.executable, "-m", "ppc_drake.cli", "campaign", "--runs", "12", "--controllers",
-            "ppc", "pid", "--config", str(campaign_file), "--out", str(out), "--workers", "1"]
+    return [
+        sys.executable,
+        "-m",
+        "ppc_drake.cli",
+        "campaign",
+        "--runs",
+        "12",
+        "--controllers",
+        "ppc",
+        "pid",
+        "--config",
+        str(campaign_file),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+    ]
 
 
 def _signal_after_rows(argv, csv_path, rows, signum):
     """Start argv in its own process group; send signum to the group once csv_path holds rows."""
-    proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+    proc = subprocess.Popen(
+        argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     deadline = time.time() + 120
     while time.time() < deadline:
         if csv_path.exists() and len(csv_path.read_text().splitlines()) >= rows + 1:
@@ -105,8 +151,25 @@ def test_killed_campaign_loses_and_repeats_nothing(tmp_path, campaign_file):
     keys = [(r["run"], r["controller"]) for r in rows]
     assert len(keys) == len(set(keys)) == 24
     clean = tmp_path / "clean"
-    assert main(["campaign", "--runs", "12", "--controllers", "ppc", "pid", "--config",
-                 str(campaign_file), "--out", str(clean), "--workers", "2"]) == 0
+    assert (
+        main(
+            [
+                "campaign",
+                "--runs",
+                "12",
+                "--controllers",
+                "ppc",
+                "pid",
+                "--config",
+                str(campaign_file),
+                "--out",
+                str(clean),
+                "--workers",
+                "2",
+            ]
+        )
+        == 0
+    )
     assert rows == _rows(clean / "results.csv")
 
 
@@ -115,20 +178,41 @@ def test_process_and_dask_executors_give_identical_rows(tmp_path, campaign_file)
     rows = {}
     for executor in ("process", "dask"):
         out = tmp_path / executor
-        assert main(["campaign", "--runs", "3", "--controllers", "ppc", "rbfnn-only", "--config",
-                     str(campaign_file), "--out", str(out), "--workers", "2", "--executor",
-                     executor]) == 0
+        assert (
+            main(
+                [
+                    "campaign",
+                    "--runs",
+                    "3",
+                    "--controllers",
+                    "ppc",
+                    "rbfnn-only",
+                    "--config",
+                    str(campaign_file),
+                    "--out",
+                    str(out),
+                    "--workers",
+                    "2",
+                    "--executor",
+                    executor,
+                ]
+            )
+            == 0
+        )
         rows[executor] = _rows(out / "results.csv")
     assert len(rows["process"]) == 6
     assert rows["process"] == rows["dask"]
 
 
-@pytest.mark.parametrize("argv, field", [
-    (["--runs", "0"], "--runs"),
-    (["--controllers", "lqr"], "--controllers"),
-    (["--workers", "0"], "--workers"),
-    (["--set", "orbit.mass_kg=-1"], "orbit.mass_kg"),
-])
+@pytest.mark.parametrize(
+    "argv, field",
+    [
+        (["--runs", "0"], "--runs"),
+        (["--controllers", "lqr"], "--controllers"),
+        (["--workers", "0"], "--workers"),
+        (["--set", "orbit.mass_kg=-1"], "orbit.mass_kg"),
+    ],
+)
 def test_campaign_bad_input(tmp_path, capsys, argv, field):
     out = tmp_path / "bad"
     runs = [] if "--runs" in argv else ["--runs", "2"]
@@ -148,11 +232,29 @@ def test_campaign_bad_dispersion_key(tmp_path, capsys):
 
 def test_an_out_of_range_draw_is_an_invalid_run_not_an_abort(tmp_path, capsys):
     wide = tmp_path / "wide.yaml"
-    wide.write_text("scenario: {duration_s: 10.0}\n"
-                    "dispersions:\n  orbit.mass_kg: !Uniform {min: -300.0, max: 300.0}\n")
+    wide.write_text(
+        "scenario: {duration_s: 10.0}\n"
+        "dispersions:\n  orbit.mass_kg: !Uniform {min: -300.0, max: 300.0}\n"
+    )
     out = tmp_path / "wide"
-    assert main(["campaign", "--runs", "8", "--controllers", "pid", "--config", str(wide),
-                 "--out", str(out), "--workers", "2"]) == 0
+    assert (
+        main(
+            [
+                "campaign",
+                "--runs",
+                "8",
+                "--controllers",
+                "pid",
+                "--config",
+                str(wide),
+                "--out",
+                str(out),
+                "--workers",
+                "2",
+            ]
+        )
+        == 0
+    )
     rows = _rows(out / "results.csv")
     invalid = [r for r in rows if r["status"] == "invalid"]
     assert 0 < len(invalid) < 8 and all("orbit.mass_kg" in r["message"] for r in invalid)
@@ -176,14 +278,18 @@ def test_interrupted_campaign_says_so_and_resumes(tmp_path, campaign_file):
 OTHER_DISPERSIONS = CAMPAIGN_FILE.replace("mean: 0.1, stddev: 0.02", "mean: 0.55, stddev: 0.02")
 
 
-@pytest.mark.parametrize("change, differs", [
-    (["--config", "other"], "dispersions"),  # the same scenario, a disturbance of 0.5-0.6 N
-    ([], "dispersions, scenario"),  # no campaign file: no dispersions, and 1000 s runs
-    (["--controllers", "ppc", "pid"], "controllers"),
-    (["--set", "ppc.K11=4"], "scenario"),
-])
-def test_a_campaign_folder_reused_with_anything_different_is_refused(tmp_path, campaign_file,
-                                                                     capsys, change, differs):
+@pytest.mark.parametrize(
+    "change, differs",
+    [
+        (["--config", "other"], "dispersions"),  # the same scenario, a disturbance of 0.5-0.6 N
+        ([], "dispersions, scenario"),  # no campaign file: no dispersions, and 1000 s runs
+        (["--controllers", "ppc", "pid"], "controllers"),
+        (["--set", "ppc.K11=4"], "scenario"),
+    ],
+)
+def test_a_campaign_folder_reused_with_anything_different_is_refused(
+    tmp_path, campaign_file, capsys, change, differs
+):
     """One identity per folder: any section of campaign.yaml that differs is named in one line,
     exit 2, and nothing is appended or rewritten."""
     other = tmp_path / "other.yaml"
@@ -206,8 +312,18 @@ def test_a_campaign_folder_reused_with_anything_different_is_refused(tmp_path, c
 
 def test_a_campaign_folder_grows_with_more_runs_of_the_same_campaign(tmp_path, campaign_file):
     out = tmp_path / "c"
-    argv = ["campaign", "--controllers", "pid", "--config", str(campaign_file), "--out", str(out),
-            "--workers", "1", "--runs"]
+    argv = [
+        "campaign",
+        "--controllers",
+        "pid",
+        "--config",
+        str(campaign_file),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--runs",
+    ]
     assert main([*argv, "1"]) == 0
     assert main([*argv, "2"]) == 0
     assert [r["run"] for r in _rows(out / "results.csv")] == ["0", "1"]
@@ -223,8 +339,19 @@ def test_a_finished_campaign_without_its_series_keeps_its_figure(tmp_path, campa
     """The per-run series are not committed: resuming a finished folder without them must not
     redraw the envelopes from none of the runs."""
     out = tmp_path / "c"
-    argv = ["campaign", "--runs", "2", "--controllers", "pid", "--config", str(campaign_file),
-            "--out", str(out), "--workers", "1"]
+    argv = [
+        "campaign",
+        "--runs",
+        "2",
+        "--controllers",
+        "pid",
+        "--config",
+        str(campaign_file),
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+    ]
     assert main(argv) == 0
     figure = (out / "envelopes.png").read_bytes()
     for path in (out / "series").iterdir():

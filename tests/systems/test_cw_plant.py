@@ -1,4 +1,4 @@
-"""The Clohessy-Wiltshire plant against the textbook closed-form solution (SPEC 2).
+"""The Clohessy-Wiltshire plant against the textbook closed-form solution (docs/model.md §2.1).
 
 The truth here is written independently of ppc_drake.systems.cw_plant: the closed-form CW state
 transition matrix in the usual radial / along-track / cross-track frame (Curtis, "Orbital
@@ -16,8 +16,8 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.systems.analysis import ResetIntegratorFromFlags, Simulator
 
-from ppc_drake.scenario.schema import OrbitPlant
 from ppc_drake.models.clohessy_wiltshire import clohessy_wiltshire_matrices
+from ppc_drake.scenario.schema import OrbitPlant
 from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
 
 # Integrator settings for every simulation below: RK5 with error control at 1e-10, so the
@@ -26,26 +26,24 @@ ACCURACY = 1e-10
 MAX_STEP_S = 10.0
 
 # p_paper = M p_std with p_std = [x_R, y_A, z_C]:  X = y_A,  Y = -z_C,  Z = -x_R.
-M = np.array([[0.0, 1.0, 0.0],
-              [0.0, 0.0, -1.0],
-              [-1.0, 0.0, 0.0]])
+M = np.array([[0.0, 1.0, 0.0], [0.0, 0.0, -1.0], [-1.0, 0.0, 0.0]])
 
 
 def cw_stm_standard(n, t):
     """Closed-form CW state transition matrix, standard frame [x_R, y_A, z_C, vx_R, vy_A, vz_C]."""
     s, c, nt = math.sin(n * t), math.cos(n * t), n * t
-    phi_rr = np.array([[4.0 - 3.0 * c, 0.0, 0.0],
-                       [6.0 * (s - nt), 1.0, 0.0],
-                       [0.0, 0.0, c]])
-    phi_rv = np.array([[s / n, 2.0 * (1.0 - c) / n, 0.0],
-                       [2.0 * (c - 1.0) / n, (4.0 * s - 3.0 * nt) / n, 0.0],
-                       [0.0, 0.0, s / n]])
-    phi_vr = np.array([[3.0 * n * s, 0.0, 0.0],
-                       [6.0 * n * (c - 1.0), 0.0, 0.0],
-                       [0.0, 0.0, -n * s]])
-    phi_vv = np.array([[c, 2.0 * s, 0.0],
-                       [-2.0 * s, 4.0 * c - 3.0, 0.0],
-                       [0.0, 0.0, c]])
+    phi_rr = np.array([[4.0 - 3.0 * c, 0.0, 0.0], [6.0 * (s - nt), 1.0, 0.0], [0.0, 0.0, c]])
+    phi_rv = np.array(
+        [
+            [s / n, 2.0 * (1.0 - c) / n, 0.0],
+            [2.0 * (c - 1.0) / n, (4.0 * s - 3.0 * nt) / n, 0.0],
+            [0.0, 0.0, s / n],
+        ]
+    )
+    phi_vr = np.array(
+        [[3.0 * n * s, 0.0, 0.0], [6.0 * n * (c - 1.0), 0.0, 0.0], [0.0, 0.0, -n * s]]
+    )
+    phi_vv = np.array([[c, 2.0 * s, 0.0], [-2.0 * s, 4.0 * c - 3.0, 0.0], [0.0, 0.0, c]])
     return np.block([[phi_rr, phi_rv], [phi_vr, phi_vv]])
 
 
@@ -64,8 +62,9 @@ def forced_response_paper(n, t, accel, nodes=64):
     return 0.5 * t * sum(wi * cw_stm_paper(n, t - ti) @ forcing for ti, wi in zip(tau, w))
 
 
-def simulate_plant(config, t_final, thrust=(0.0, 0.0, 0.0), disturbance=(0.0, 0.0, 0.0),
-                   sample_times=None):
+def simulate_plant(
+    config, t_final, thrust=(0.0, 0.0, 0.0), disturbance=(0.0, 0.0, 0.0), sample_times=None
+):
     """Run the plant Diagram alone with fixed inputs; return the states at sample_times."""
     plant = ClohessyWiltshirePlant(config)
     simulator = Simulator(plant)
@@ -91,7 +90,7 @@ def cw_generator_standard(n):
     A_std[3, 0] = 3.0 * n**2
     A_std[3, 4] = 2.0 * n
     A_std[4, 3] = -2.0 * n
-    A_std[5, 2] = -n**2
+    A_std[5, 2] = -(n**2)
     return A_std
 
 
@@ -123,11 +122,11 @@ def test_matrices_match_textbook_equations_in_paper_frame():
 
 INITIAL_STATES = [
     # (position m, velocity m/s), paper frame [X along, Y -cross, Z to Earth]
-    ([0.0, 0.0, 10.0], [0.0, 0.0, 0.0]),          # radial offset: along-track drift
-    ([5.0, 0.0, 0.0], [0.0, 0.0, 0.0]),           # along-track offset: stays put
-    ([0.0, 3.0, 0.0], [0.0, 0.01, 0.0]),          # cross-track oscillator
-    ([1.0, -2.0, 3.0], [0.01, -0.02, 0.005]),     # everything coupled
-    ([0.0, 0.0, 0.0], [0.02, 0.0, -0.01]),        # velocity only
+    ([0.0, 0.0, 10.0], [0.0, 0.0, 0.0]),  # radial offset: along-track drift
+    ([5.0, 0.0, 0.0], [0.0, 0.0, 0.0]),  # along-track offset: stays put
+    ([0.0, 3.0, 0.0], [0.0, 0.01, 0.0]),  # cross-track oscillator
+    ([1.0, -2.0, 3.0], [0.01, -0.02, 0.005]),  # everything coupled
+    ([0.0, 0.0, 0.0], [0.02, 0.0, -0.01]),  # velocity only
 ]
 
 
@@ -148,10 +147,20 @@ def test_free_motion_matches_closed_form_over_one_orbit(position, velocity):
         # velocity itself can return to exactly 0 after one orbit).
         pos_scale = np.abs(expected[:3]).max()
         vel_scale = np.abs(expected[3:]).max() + n * pos_scale
-        assert_allclose(x[:3], expected[:3], rtol=1e-6, atol=1e-6 * pos_scale,
-                        err_msg=f"position at t = {t:.1f} s")
-        assert_allclose(x[3:], expected[3:], rtol=1e-6, atol=1e-6 * vel_scale,
-                        err_msg=f"velocity at t = {t:.1f} s")
+        assert_allclose(
+            x[:3],
+            expected[:3],
+            rtol=1e-6,
+            atol=1e-6 * pos_scale,
+            err_msg=f"position at t = {t:.1f} s",
+        )
+        assert_allclose(
+            x[3:],
+            expected[3:],
+            rtol=1e-6,
+            atol=1e-6 * vel_scale,
+            err_msg=f"velocity at t = {t:.1f} s",
+        )
 
 
 def test_radial_offset_drifts_minus_12_pi_along_track_per_orbit():
@@ -178,8 +187,7 @@ def test_cross_track_constant_thrust_is_shifted_harmonic_oscillator():
     states = simulate_plant(config, period, thrust=(0.0, f, 0.0), sample_times=times)
     peak = 2.0 * f / (m * n**2)
     for t, x in zip(times, states):
-        assert_allclose(x[1], f / (m * n**2) * (1.0 - math.cos(n * t)), rtol=1e-6,
-                        atol=1e-6 * peak)
+        assert_allclose(x[1], f / (m * n**2) * (1.0 - math.cos(n * t)), rtol=1e-6, atol=1e-6 * peak)
         assert_allclose(x[4], f / (m * n) * math.sin(n * t), rtol=1e-6, atol=1e-6 * f / (m * n))
         assert_allclose(x[[0, 2, 3, 5]], 0.0, atol=1e-12)
 
@@ -199,14 +207,16 @@ def test_constant_thrust_short_time_first_order():
     force = np.array([0.01, -0.02, 0.03])
     ax, ay, az = force / m
     x = simulate_plant(config, t, thrust=force)[0]
-    expected = np.array([
-        ax * t**2 / 2 + n * az * t**3 / 3,
-        ay * t**2 / 2,
-        az * t**2 / 2 - n * ax * t**3 / 3,
-        ax * t + n * az * t**2,
-        ay * t,
-        az * t - n * ax * t**2,
-    ])
+    expected = np.array(
+        [
+            ax * t**2 / 2 + n * az * t**3 / 3,
+            ay * t**2 / 2,
+            az * t**2 / 2 - n * ax * t**3 / 3,
+            ax * t + n * az * t**2,
+            ay * t,
+            az * t - n * ax * t**2,
+        ]
+    )
     assert_allclose(x, expected, rtol=1e-3)
     # The zeroth-order free-particle law alone: y = f t^2 / (2 m) on the decoupled Y axis.
     assert_allclose(x[1], force[1] * t**2 / (2.0 * m), rtol=1e-3)
@@ -254,9 +264,9 @@ def test_set_initial_state_writes_position_and_velocity():
 
 
 def test_default_mean_motion_is_paper_value():
-    """SPEC 2 / paper 5: n = sqrt(GM / r^3) = 1.13e-3 rad/s for the 400 km orbit. The paper
-    rounds to three digits, hence 0.5 %. The exact value from the SPEC's numbers is checked to
-    round-off (1e-12 relative)."""
+    """Paper 5, docs/model.md §2.1: n = sqrt(GM / r^3) = 1.13e-3 rad/s for the 400 km orbit.
+    The paper rounds to three digits, hence 0.5 %. The exact value from the preset's numbers
+    is checked to round-off (1e-12 relative)."""
     n = OrbitPlant().mean_motion_rad_s()
     assert_allclose(n, 1.13e-3, rtol=5e-3)
     assert_allclose(n, math.sqrt(3.9860044e14 / 6771393.0**3), rtol=1e-12)

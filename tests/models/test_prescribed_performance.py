@@ -1,4 +1,4 @@
-"""The corridor e_h(t) and the error transformation (z1, lam, Psi) of SPEC 3.
+"""The corridor e_h(t) and the error transformation (z1, lam, Psi) of paper 3 (docs/model.md §3).
 
 Truths: values worked out by hand (in the comments), finite differences of the functions
 themselves (which do not use the package's lam / Psi formulas), and symmetry.
@@ -10,7 +10,11 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.models.prescribed_performance import error_transform, prescribed_bound, prescribed_bound_rate
+from ppc_drake.models.prescribed_performance import (
+    error_transform,
+    prescribed_bound,
+    prescribed_bound_rate,
+)
 
 BOUNDS = [(30.0, 100.0, 0.5), (0.5, 300.0, 0.05), (1.0, 2.0, 0.5)]  # (a, T, b): both scenarios
 
@@ -105,7 +109,7 @@ def test_lam_and_psi_are_partial_derivatives_of_z1(e, e_h):
     """lam = dz1/de and psi / e_h' = dz1/de_h, by central differences of z1 alone, step
     h = 1e-6 (e_h - |e|): truncation ~ h^2 z1''' / 6 relative ~ 1e-12 / (e_h - |e|)^2 scale,
     round-off ~ 1e-16 z1 / h ~ 1e-10; rtol 1e-6 is safe and still catches a wrong formula
-    (e.g. SPEC's misprint e_h^2 / D differs by tens of %)."""
+    (e.g. the paper's misprint e_h^2 / D differs by tens of %)."""
     e_h_dot = -0.25
     h = 1e-6 * (e_h - abs(e))
     z = lambda ee, hh: error_transform(ee, hh, e_h_dot)[0]  # noqa: E731
@@ -127,12 +131,14 @@ def test_z1_rate_identity_along_trajectory(t):
     h = 1e-5
 
     def z1_of(s):
-        return error_transform(e_of(s), prescribed_bound(s, a, T, b),
-                               prescribed_bound_rate(s, a, T, b))[0]
+        return error_transform(
+            e_of(s), prescribed_bound(s, a, T, b), prescribed_bound_rate(s, a, T, b)
+        )[0]
 
     dz1_fd = (z1_of(t + h) - z1_of(t - h)) / (2.0 * h)
-    _, lam, psi = error_transform(e_of(t), prescribed_bound(t, a, T, b),
-                                  prescribed_bound_rate(t, a, T, b))
+    _, lam, psi = error_transform(
+        e_of(t), prescribed_bound(t, a, T, b), prescribed_bound_rate(t, a, T, b)
+    )
     e_dot = 0.3 * math.cos(t)
     assert_allclose(psi + lam * e_dot, dz1_fd, rtol=1e-7, atol=1e-7)
     # Psi is well above the tolerance at every t chosen, so dropping it would fail the test.

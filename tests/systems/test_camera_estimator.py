@@ -16,12 +16,22 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.estimators import DiscreteTimeSteadyStateKalmanFilter
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
-    ConstantVectorSource, Gain, LinearSystem, LogVectorOutput, RandomSource, ZeroOrderHold)
+    ConstantVectorSource,
+    Gain,
+    LinearSystem,
+    LogVectorOutput,
+    RandomSource,
+    ZeroOrderHold,
+)
 
-from ppc_drake.models.sensing import latency_split
+from ppc_drake.models.sensing import (
+    double_integrator_model,
+    latency_split,
+    steady_state_gain,
+    steady_state_predicted_covariance,
+)
 from ppc_drake.scenario.schema import Camera
 from ppc_drake.systems.camera_sensor import CameraSensor
-from ppc_drake.models.sensing import double_integrator_model, steady_state_gain, steady_state_predicted_covariance
 from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 PERIOD = 0.1
@@ -42,7 +52,9 @@ def test_camera_noise_has_the_configured_std(noise_std, seed):
     n_axes, frames = 3, 6000
     builder = DiagramBuilder()
     target = builder.AddSystem(ConstantVectorSource(np.zeros(2 * n_axes)))
-    camera = builder.AddSystem(CameraSensor(Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=0.0), n_axes))
+    camera = builder.AddSystem(
+        CameraSensor(Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=0.0), n_axes)
+    )
     builder.Connect(target.get_output_port(), camera.GetInputPort("state"))
     log = LogVectorOutput(camera.GetOutputPort("measured_position"), builder, PERIOD)
     diagram = builder.Build()
@@ -52,8 +64,9 @@ def test_camera_noise_has_the_configured_std(noise_std, seed):
     y = log.FindLog(simulator.get_context()).data()[:, 1:].ravel()  # drop t = 0 (no frame yet)
     n = y.size
     std = y.std(ddof=1)
-    print(f"noise std {noise_std:g} m: sample std {std:.5g} m ({std / noise_std - 1:+.2%}), "
-          f"N = {n}")
+    print(
+        f"noise std {noise_std:g} m: sample std {std:.5g} m ({std / noise_std - 1:+.2%}), N = {n}"
+    )
     assert abs(std / noise_std - 1) <= 4 / np.sqrt(2 * n)
     assert abs(y.mean()) <= 4 * noise_std / np.sqrt(n)
     series = log.FindLog(simulator.get_context()).data()[:, 1:]
@@ -72,18 +85,22 @@ def test_camera_latency_delays_the_frames(latency):
     zero = builder.AddSystem(Gain(0.0, n_axes))
     builder.Connect(target.get_output_port(), zero.get_input_port())
     builder.Connect(zero.get_output_port(), plant.get_input_port())
-    camera = builder.AddSystem(CameraSensor(Camera(noise_std_m=0.0, period_s=PERIOD, latency_s=latency), n_axes))
+    camera = builder.AddSystem(
+        CameraSensor(Camera(noise_std_m=0.0, period_s=PERIOD, latency_s=latency), n_axes)
+    )
     builder.Connect(plant.get_output_port(), camera.GetInputPort("state"))
     diagram = builder.Build()
     simulator = Simulator(diagram)
     plant.GetMyMutableContextFromRoot(simulator.get_mutable_context()).SetContinuousState(
-        np.concatenate([p0, v]))
+        np.concatenate([p0, v])
+    )
     simulator.Initialize()
     # Times chosen away from the frame and delivery instants.
     for t in np.arange(0.013, 1.2, 0.0371):
         simulator.AdvanceTo(t)
         measured = camera.GetOutputPort("measured_position").Eval(
-            camera.GetMyContextFromRoot(simulator.get_context()))
+            camera.GetMyContextFromRoot(simulator.get_context())
+        )
         k = np.floor((t - latency) / PERIOD + 1e-9)
         expected = p0 + v * k * PERIOD if k >= 0 else np.zeros(n_axes)
         assert_allclose(measured, expected, atol=1e-12, err_msg=f"t = {t:.4f} s")
@@ -124,13 +141,14 @@ def error_autocovariances(noise_std, accel_std, prediction_periods, lags):
     M[0:2, 0:2] = F
     if d:
         M[0:2, 2:4] = np.eye(2)  # e_{k+1} takes w_k
-        M[2:size - 2, 4:size] = np.eye(size - 4)  # the later w's shift down
-    H = np.hstack([np.linalg.matrix_power(A, d)] + [np.linalg.matrix_power(A, d - 1 - i)
-                                                    for i in range(d)])
+        M[2 : size - 2, 4:size] = np.eye(size - 4)  # the later w's shift down
+    H = np.hstack(
+        [np.linalg.matrix_power(A, d)] + [np.linalg.matrix_power(A, d - 1 - i) for i in range(d)]
+    )
     cov = np.zeros((size, size))
     cov[0:2, 0:2] = P
     for i in range(d):
-        cov[2 + 2 * i:4 + 2 * i, 2 + 2 * i:4 + 2 * i] = Q
+        cov[2 + 2 * i : 4 + 2 * i, 2 + 2 * i : 4 + 2 * i] = Q
     result, Mh = [], np.eye(size)
     for _ in range(lags):
         result.append(H @ Mh @ cov @ H.T)
@@ -150,14 +168,18 @@ def sample_covariance_standard_error(autocovariances, n_samples):
     return np.sqrt(var / n_samples)
 
 
-@pytest.mark.parametrize("noise_std, accel_std, latency_periods, prediction_periods, seed", [
-    (1e-3, 2e-3, 0, 0, 0),  # table camera, 1 mm
-    (1e-3, 2e-3, 0, 0, 1),
-    (1e-2, 2e-4, 0, 0, 3),  # TOF camera, 1 cm
-    (1e-3, 2e-3, 1, 1, 2),  # one period of latency, compensated
-])
-def test_kalman_error_matches_predicted_covariance(noise_std, accel_std, latency_periods,
-                                                   prediction_periods, seed):
+@pytest.mark.parametrize(
+    "noise_std, accel_std, latency_periods, prediction_periods, seed",
+    [
+        (1e-3, 2e-3, 0, 0, 0),  # table camera, 1 mm
+        (1e-3, 2e-3, 0, 0, 1),
+        (1e-2, 2e-4, 0, 0, 3),  # TOF camera, 1 cm
+        (1e-3, 2e-3, 1, 1, 2),  # one period of latency, compensated
+    ],
+)
+def test_kalman_error_matches_predicted_covariance(
+    noise_std, accel_std, latency_periods, prediction_periods, seed
+):
     """Double integrator driven by white acceleration a_k ~ N(0, accel_std^2) held over each
     period (exactly the filter's model), camera noise noise_std, 3 axes, 6000 periods.
 
@@ -171,21 +193,32 @@ def test_kalman_error_matches_predicted_covariance(noise_std, accel_std, latency
     T^2 and a wrong gain would move P: both are many standard errors."""
     n_axes, periods, burn_in = 3, 6000, 200
     builder = DiagramBuilder()
-    acceleration = builder.AddSystem(
-        RandomSource(RandomDistribution.kGaussian, n_axes, PERIOD))
+    acceleration = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, n_axes, PERIOD))
     scale = builder.AddSystem(Gain(accel_std, n_axes))
     plant = builder.AddSystem(double_integrator(n_axes))
     builder.Connect(acceleration.get_output_port(), scale.get_input_port())
     builder.Connect(scale.get_output_port(), plant.get_input_port())
     camera = builder.AddSystem(
-        CameraSensor(Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=latency_periods * PERIOD),
-                     n_axes))
+        CameraSensor(
+            Camera(noise_std_m=noise_std, period_s=PERIOD, latency_s=latency_periods * PERIOD),
+            n_axes,
+        )
+    )
     estimator = builder.AddSystem(
-        VelocityEstimator(Camera(noise_std_m=noise_std, acceleration_std_m_s2=accel_std, period_s=PERIOD,
-                                 prediction_periods=prediction_periods), n_axes))
+        VelocityEstimator(
+            Camera(
+                noise_std_m=noise_std,
+                acceleration_std_m_s2=accel_std,
+                period_s=PERIOD,
+                prediction_periods=prediction_periods,
+            ),
+            n_axes,
+        )
+    )
     builder.Connect(plant.get_output_port(), camera.GetInputPort("state"))
-    builder.Connect(camera.GetOutputPort("measured_position"),
-                    estimator.GetInputPort("measured_position"))
+    builder.Connect(
+        camera.GetOutputPort("measured_position"), estimator.GetInputPort("measured_position")
+    )
     truth = builder.AddSystem(ZeroOrderHold(PERIOD, 2 * n_axes))
     builder.Connect(plant.get_output_port(), truth.get_input_port())
     estimate_log = LogVectorOutput(estimator.GetOutputPort("estimated_state"), builder, PERIOD)
@@ -205,7 +238,9 @@ def test_kalman_error_matches_predicted_covariance(noise_std, accel_std, latency
     autocov = error_autocovariances(noise_std, accel_std, prediction_periods, lags=3000)
     assert_allclose(autocov[0], P, rtol=1e-12)
     se = sample_covariance_standard_error(autocov, len(samples))
-    print(f"latency {latency_periods}, prediction {prediction_periods}: "
-          f"(sample - predicted)/se = {np.round((S - P) / se, 2).tolist()}, "
-          f"sample/predicted = {np.round(S / P, 4).tolist()}")
+    print(
+        f"latency {latency_periods}, prediction {prediction_periods}: "
+        f"(sample - predicted)/se = {np.round((S - P) / se, 2).tolist()}, "
+        f"sample/predicted = {np.round(S / P, 4).tolist()}"
+    )
     assert np.all(np.abs(S - P) <= 4 * se)

@@ -17,8 +17,12 @@ BOUND = Bound(a=3.0, T=50.0, b=0.5)
 STATE = np.array([0.4, -0.9, 1.3, 0.05, -0.2, 0.1])  # x1 (3), x2 (3)
 REFERENCE = np.array([0.1, -0.5, 0.8, 0.02, 0.03, -0.04, 0.0, 0.0, 0.0])  # y_r, y_r', y_r''
 THETA = np.array([0.3, 0.2, 0.1, 0.05, 0.15, 0.25])
-BOXED = PpcRbfnn(rbf1_low=[-2.0, -2.0, -0.1], rbf1_high=[2.0, 2.0, 0.1],
-                 rbf2_low=[-2.0, -0.5, -2.0, -0.1, 1.0, 0.0], rbf2_high=[2.0, 0.5, 2.0, 0.1, 5.0, 1.0])
+BOXED = PpcRbfnn(
+    rbf1_low=[-2.0, -2.0, -0.1],
+    rbf1_high=[2.0, 2.0, 0.1],
+    rbf2_low=[-2.0, -0.5, -2.0, -0.1, 1.0, 0.0],
+    rbf2_high=[2.0, 0.5, 2.0, 0.1, 5.0, 1.0],
+)
 
 
 def _derivatives(config, t):
@@ -34,12 +38,19 @@ def _derivatives(config, t):
 
 
 def _expected(config, t):
-    """drive(live inputs at t) - sigma theta - (b/r) theta^3, from the numpy law (tested on its own)."""
+    """drive(live inputs at t) - sigma theta - (b/r) theta^3, from the numpy law (tested on
+    its own)."""
     law = PpcRbfnnLaw(config)
-    s = law.evaluate(x1=STATE[:N], x2=STATE[N:], y_r=REFERENCE[:N], y_r_dot=REFERENCE[N:2 * N],
-                     e_h=prescribed_bound(t, BOUND.a, BOUND.T, BOUND.b),
-                     e_h_dot=prescribed_bound_rate(t, BOUND.a, BOUND.T, BOUND.b),
-                     theta1_hat=THETA[:N], theta2_hat=THETA[N:])
+    s = law.evaluate(
+        x1=STATE[:N],
+        x2=STATE[N:],
+        y_r=REFERENCE[:N],
+        y_r_dot=REFERENCE[N : 2 * N],
+        e_h=prescribed_bound(t, BOUND.a, BOUND.T, BOUND.b),
+        e_h_dot=prescribed_bound_rate(t, BOUND.a, BOUND.T, BOUND.b),
+        theta1_hat=THETA[:N],
+        theta2_hat=THETA[N:],
+    )
     drive = np.concatenate([s.theta1_drive, s.theta2_drive])
     sigma = np.repeat([config.sigma1, config.sigma2], N)
     cubic = np.repeat([config.b1 / config.r1, config.b2 / config.r2], N)

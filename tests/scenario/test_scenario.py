@@ -14,8 +14,14 @@ PRESETS = preset_names()
 
 
 @pytest.mark.parametrize("name", PRESETS)
-@pytest.mark.parametrize("assignments", [(), ("steady_from_s=null", "duration_s=300"),
-                                         ("steady_from_s=12.5", "orbit.disturbance_std_n=0.0")])
+@pytest.mark.parametrize(
+    "assignments",
+    [
+        (),
+        ("steady_from_s=null", "duration_s=300"),
+        ("steady_from_s=12.5", "orbit.disturbance_std_n=0.0"),
+    ],
+)
 def test_a_dumped_scenario_laid_over_any_preset_is_the_same_scenario(tmp_path, name, assignments):
     """Every field is written (None as null): nothing of the preset underneath survives."""
     if name == "air-bearing":
@@ -47,8 +53,22 @@ def test_every_preset_runs_300_s_and_its_scenario_yaml_reruns_bit_for_bit(tmp_pa
     """--duration 300 works on every preset (the steady window follows the duration), and the
     written scenario.yaml, laid over the default preset, gives identical series."""
     first, again = tmp_path / "first", tmp_path / "again"
-    assert main(["simulate", name, "--duration", "300", "--set", "steady_from_s=null",
-                 *FAST.get(name, []), "--out", str(first)]) == 0
+    assert (
+        main(
+            [
+                "simulate",
+                name,
+                "--duration",
+                "300",
+                "--set",
+                "steady_from_s=null",
+                *FAST.get(name, []),
+                "--out",
+                str(first),
+            ]
+        )
+        == 0
+    )
     assert main(["simulate", "--config", str(first / "scenario.yaml"), "--out", str(again)]) == 0
     a, b = _series(first), _series(again)
     assert a and a.keys() == b.keys()
@@ -68,17 +88,25 @@ def test_a_steady_window_the_user_set_past_the_run_is_still_refused():
         load_scenario("air-bearing", assignments=["duration_s=300", "steady_from_s=1000"])
 
 
-@pytest.mark.parametrize("name, start", [("air-bearing", 1000.0), ("orbit-pwm", 2000.0),
-                                         ("towing", 900.0), ("paper-orbit", 500.0)])
+@pytest.mark.parametrize(
+    "name, start",
+    [("air-bearing", 1000.0), ("orbit-pwm", 2000.0), ("towing", 900.0), ("paper-orbit", 500.0)],
+)
 def test_the_presets_steady_windows_at_their_own_durations(name, start):
     """The windows the claims are judged on: after 1000 s on the table (paper 6), the second
     half in orbit, the hold at the assembly point when towing."""
     assert load_scenario(name).steady_from() == start
 
 
-@pytest.mark.parametrize("key, hint", [("ppc.k11", "K11"), ("ppc.rbf_widht", "rbf_width"),
-                                       ("orbitt.mass_kg", "orbit"),
-                                       ("simulator_config.acuracy", "accuracy")])
+@pytest.mark.parametrize(
+    "key, hint",
+    [
+        ("ppc.k11", "K11"),
+        ("ppc.rbf_widht", "rbf_width"),
+        ("orbitt.mass_kg", "orbit"),
+        ("simulator_config.acuracy", "accuracy"),
+    ],
+)
 def test_an_unknown_field_suggests_the_nearest(key, hint):
     with pytest.raises(ScenarioError, match=f"did you mean '{hint}'"):
         load_scenario("paper-orbit", assignments=[f"{key}=1"])

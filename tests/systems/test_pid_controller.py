@@ -1,4 +1,4 @@
-"""The discrete PID baseline (SPEC 4) and the stability claim of SPEC 5.
+"""The discrete PID baseline (paper 5, docs/model.md §5) and its stability claim.
 
 Truth for DiscretePid: its documented recurrence written out by hand here,
     e_k = x1(kT) - y_r(kT),  ed_k = x2(kT) - y_r'(kT),  I_k = sum_{i<=k} e_i T,
@@ -24,8 +24,9 @@ REFERENCE_2 = np.array([0.0, -0.02, 0.001, 0.001, 5.0, 5.0])
 def expected_force(gains, errors, error_rates, period):
     """The recurrence above, for a sequence of samples (rows)."""
     integral = np.cumsum(np.asarray(errors) * period, axis=0)
-    return -gains.nominal_mass_kg * (gains.kp * np.asarray(errors) + gains.ki * integral
-                                     + gains.kd * np.asarray(error_rates))
+    return -gains.nominal_mass_kg * (
+        gains.kp * np.asarray(errors) + gains.ki * integral + gains.kd * np.asarray(error_rates)
+    )
 
 
 def make_pid(n_axes, period, state, reference, gains=None):
@@ -39,8 +40,9 @@ def make_pid(n_axes, period, state, reference, gains=None):
     return gains, pid, simulator, context
 
 
-@pytest.mark.parametrize("n_axes, state, reference", [(3, STATE_3, REFERENCE_3),
-                                                     (2, STATE_2, REFERENCE_2)])
+@pytest.mark.parametrize(
+    "n_axes, state, reference", [(3, STATE_3, REFERENCE_3), (2, STATE_2, REFERENCE_2)]
+)
 @pytest.mark.parametrize("period", [0.1, 0.5])
 def test_force_follows_recurrence_with_constant_inputs(n_axes, state, reference, period):
     """Constant inputs, so e_k and ed_k are constant and I_k = (k + 1) e T. The output at
@@ -49,7 +51,7 @@ def test_force_follows_recurrence_with_constant_inputs(n_axes, state, reference,
     gains, pid, simulator, context = make_pid(n_axes, period, state, reference)
     n = n_axes
     e = state[:n] - reference[:n]
-    ed = state[n:] - reference[n:2 * n]
+    ed = state[n:] - reference[n : 2 * n]
     num = 6
     expected = expected_force(gains, [e] * num, [ed] * num, period)
     for k in range(num):
@@ -68,10 +70,10 @@ def test_force_is_held_between_samples_and_changes_at_multiples_of_period():
     gains, pid, simulator, context = make_pid(3, T, STATE_3, REFERENCE_3)
     n = 3
     e_a = STATE_3[:n] - REFERENCE_3[:n]
-    ed_a = STATE_3[n:] - REFERENCE_3[n:2 * n]
+    ed_a = STATE_3[n:] - REFERENCE_3[n : 2 * n]
     state_b = STATE_3 + np.array([0.5, -0.5, 1.0, 0.02, -0.01, 0.03])
     e_b = state_b[:n] - REFERENCE_3[:n]
-    ed_b = state_b[n:] - REFERENCE_3[n:2 * n]
+    ed_b = state_b[n:] - REFERENCE_3[n : 2 * n]
     # Samples at t = 0, 0.1, 0.2 see state A; t = 0.3, 0.4, 0.5 see state B.
     expected = expected_force(gains, [e_a] * 3 + [e_b] * 3, [ed_a] * 3 + [ed_b] * 3, T)
     force_port = pid.GetOutputPort("force")
@@ -94,8 +96,8 @@ def test_force_is_held_between_samples_and_changes_at_multiples_of_period():
 
 
 def test_gains_are_per_unit_mass():
-    """Doubling nominal_mass_kg doubles the force (force = m x PID output, SPEC 5): compared
-    with the recurrence at m = 600. rtol 1e-12."""
+    """Doubling nominal_mass_kg doubles the force (force = m x PID output, docs/model.md §5):
+    compared with the recurrence at m = 600. rtol 1e-12."""
     gains = Pid(nominal_mass_kg=600.0)
     _, pid, simulator, context = make_pid(3, 0.1, STATE_3, REFERENCE_3, gains)
     simulator.AdvanceTo(0.05)
@@ -105,9 +107,11 @@ def test_gains_are_per_unit_mass():
     assert_allclose(pid.GetOutputPort("force").Eval(context), expected, rtol=1e-12)
 
 
-# ---- SPEC 5: Routh-Hurwitz on the continuous loop m x'' = u, u = -(kp e + ki int e + kd e'):
+# ---- docs/model.md §5: Routh-Hurwitz on the continuous loop m x'' = u,
+# u = -(kp e + ki int e + kd e'):
 # characteristic polynomial a3 s^3 + a2 s^2 + a1 s + a0 with all a_i > 0 is Hurwitz iff
 # a2 a1 > a3 a0.
+
 
 def routh_stable(a3, a2, a1, a0):
     return min(a3, a2, a1, a0) > 0 and a2 * a1 > a3 * a0

@@ -6,10 +6,10 @@ import json
 
 import pytest
 
-from ppc_drake.studies.campaign import format_summary
 from ppc_drake.cli import EXIT_INCOMPLETE, main
-from ppc_drake.studies.verdicts import corridor_verdict
 from ppc_drake.simulation.run_status import ALL_STATUSES, status_counts
+from ppc_drake.studies.campaign import format_summary
+from ppc_drake.studies.verdicts import corridor_verdict
 
 # One integrator step allowed per control period: normal runs take one or two, so the guard
 # ends this one in its first periods (RunGuard).
@@ -33,8 +33,25 @@ def test_a_forced_stall_is_stalled_in_metrics_table_and_exit_code(tmp_path, caps
 
 def test_stalled_campaign_rows_are_counted_and_no_verdict_says_reproduced(tmp_path, capsys):
     out = tmp_path / "c"
-    assert main(["campaign", "--runs", "2", "--controllers", "ppc", "--set", "duration_s=20",
-                 *STALL, "--out", str(out), "--workers", "1"]) == 0
+    assert (
+        main(
+            [
+                "campaign",
+                "--runs",
+                "2",
+                "--controllers",
+                "ppc",
+                "--set",
+                "duration_s=20",
+                *STALL,
+                "--out",
+                str(out),
+                "--workers",
+                "1",
+            ]
+        )
+        == 0
+    )
     with open(out / "results.csv") as f:
         rows = list(csv.DictReader(f))
     assert [r["status"] for r in rows] == ["stalled", "stalled"]
@@ -54,9 +71,22 @@ def test_stalled_campaign_rows_are_counted_and_no_verdict_says_reproduced(tmp_pa
 
 def test_summary_table_shows_every_status_and_an_incomplete_campaign():
     entry = {**status_counts(["ok", "breached", "stalled", "invalid"]), "runs": 4, "simulated": 3}
-    entry.update({"complete": False, "breach_rate": 1 / 3, "breach_rate_95ci": [0.06, 0.79],
-                  "breach_or_stall_rate": 2 / 3, "breach_or_stall_rate_95ci": [0.21, 0.94],
-                  "steady_max_abs_error_m": {"p5": 0.01, "p50": 0.02, "p95": 0.03, "max": 0.03, "runs": 2}})
+    entry.update(
+        {
+            "complete": False,
+            "breach_rate": 1 / 3,
+            "breach_rate_95ci": [0.06, 0.79],
+            "breach_or_stall_rate": 2 / 3,
+            "breach_or_stall_rate_95ci": [0.21, 0.94],
+            "steady_max_abs_error_m": {
+                "p5": 0.01,
+                "p50": 0.02,
+                "p95": 0.03,
+                "max": 0.03,
+                "runs": 2,
+            },
+        }
+    )
     text = format_summary({"scenario": "paper-orbit", "runs": 6, "controllers": {"ppc": entry}})
     line = next(line for line in text.splitlines() if line.startswith("ppc "))
     assert line.split()[1:6] == ["1", "1", "1", "0", "1"]
@@ -65,6 +95,10 @@ def test_summary_table_shows_every_status_and_an_incomplete_campaign():
 
 
 def test_status_counts_refuses_an_unknown_word():
-    assert status_counts(["ok", "stalled", "ok"]) == {**dict.fromkeys(ALL_STATUSES, 0), "ok": 2, "stalled": 1}
+    assert status_counts(["ok", "stalled", "ok"]) == {
+        **dict.fromkeys(ALL_STATUSES, 0),
+        "ok": 2,
+        "stalled": 1,
+    }
     with pytest.raises(ValueError, match="stopped"):
         status_counts(["stopped"])

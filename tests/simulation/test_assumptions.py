@@ -8,19 +8,27 @@ import math
 import numpy as np
 import pytest
 
-from ppc_drake.simulation.assumptions import describe, hold_rates
 from ppc_drake.cli import main
-from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.scenario import load_scenario
+from ppc_drake.simulation.assumptions import describe, hold_rates
+from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.verdicts import outside_assumptions
 
 # paper-orbit started on its path at the path's speed, with K11 = 2 (the preset's 5 rides the
 # hold's edge, see README): ideal force, true state, no transient. 100 s.
-ON_PATH = ["duration_s=100", "orbit.initial_position_m=[0, 10, 0]",
-           "orbit.initial_velocity_m_s=[0.6283185307179586, 0, 0.6283185307179586]", "ppc.K11=2"]
-TINY_BOXES = ["ppc.rbf1_low=[-1, -1, -0.1]", "ppc.rbf1_high=[1, 1, 0.1]",
-              "ppc.rbf2_low=[-1, -0.1, -1, -0.1, 1, 0]", "ppc.rbf2_high=[1, 0.1, 1, 0.1, 2, 0.3]"]
+ON_PATH = [
+    "duration_s=100",
+    "orbit.initial_position_m=[0, 10, 0]",
+    "orbit.initial_velocity_m_s=[0.6283185307179586, 0, 0.6283185307179586]",
+    "ppc.K11=2",
+]
+TINY_BOXES = [
+    "ppc.rbf1_low=[-1, -1, -0.1]",
+    "ppc.rbf1_high=[1, 1, 0.1]",
+    "ppc.rbf2_low=[-1, -0.1, -1, -0.1, 1, 0]",
+    "ppc.rbf2_high=[1, 0.1, 1, 0.1, 2, 0.3]",
+]
 
 
 def _metrics(extra=(), controller="ppc", name="paper-orbit", base=ON_PATH):
@@ -31,18 +39,26 @@ def _metrics(extra=(), controller="ppc", name="paper-orbit", base=ON_PATH):
 def test_a_run_inside_every_assumption_breaks_none():
     m = _metrics()
     assert m["status"] == "ok" and m["assumptions_broken"] == []
-    assert set(m["assumptions"]) == {"mass", "rbf_boxes", "sensing", "hold"}  # ideal force: no saturation
+    assert set(m["assumptions"]) == {
+        "mass",
+        "rbf_boxes",
+        "sensing",
+        "hold",
+    }  # ideal force: no saturation
     assert m["assumptions"]["hold"]["measure"] < 1.0
 
 
-@pytest.mark.parametrize("extra, broken, also", [
-    (["orbit.mass_kg=600"], ["mass"], []),  # twice the law's mass bound
-    (TINY_BOXES, ["rbf_boxes.rbf1", "rbf_boxes.rbf2"], []),
-    # A 1 mm camera and the Kalman estimate: the estimate's noise also takes x2 out of its box.
-    (["camera={}"], ["sensing"], ["rbf_boxes.rbf2"]),
-    # Three times the hold: the loop rings, and x2 leaves its box too.
-    (["control_period_s=0.3"], ["hold"], ["rbf_boxes.rbf2"]),
-])
+@pytest.mark.parametrize(
+    "extra, broken, also",
+    [
+        (["orbit.mass_kg=600"], ["mass"], []),  # twice the law's mass bound
+        (TINY_BOXES, ["rbf_boxes.rbf1", "rbf_boxes.rbf2"], []),
+        # A 1 mm camera and the Kalman estimate: the estimate's noise also takes x2 out of its box.
+        (["camera={}"], ["sensing"], ["rbf_boxes.rbf2"]),
+        # Three times the hold: the loop rings, and x2 leaves its box too.
+        (["control_period_s=0.3"], ["hold"], ["rbf_boxes.rbf2"]),
+    ],
+)
 def test_a_run_that_breaks_one_assumption_reports_it(extra, broken, also):
     """Each change breaks its assumption; the others stay held but for the stated knock-ons."""
     m = _metrics(extra)
@@ -70,16 +86,30 @@ def test_hold_rate_against_the_hand_derivative():
     alpha1 = -K11 2^(-3/4) sig(z1) / lam and u = -K21 2^(-3/4) sig(z2) / phi_low_2. At
     |e| << e_h (z1 = e, lam = 1): lam1 = |d alpha1/de| = K11 2^(-3/4) / (2 sqrt|e|), and
     lam2 = |du/dx2| / m = K21 2^(-3/4) / (2 sqrt|z2| phi_low_2 m)."""
-    scenario = load_scenario("paper-orbit", assignments=[
-        "ppc.K11=1.5", "ppc.K21=0.4", "ppc.eps1=1e-9", "ppc.eps2=1e-9", "ppc.theta_hat0=[0, 0]",
-        "bound.a=0", "bound.b=100"])
+    scenario = load_scenario(
+        "paper-orbit",
+        assignments=[
+            "ppc.K11=1.5",
+            "ppc.K21=0.4",
+            "ppc.eps1=1e-9",
+            "ppc.eps2=1e-9",
+            "ppc.theta_hat0=[0, 0]",
+            "bound.a=0",
+            "bound.b=100",
+        ],
+    )
     scenario.ppc = dc.replace(scenario.ppc, K12=0.0, K22=0.0)  # validation asks > 0 of a flown law
     ppc = scenario.resolved_ppc()
     e, speed = np.array([0.01, -0.04, 0.09]), np.array([0.2, -0.1, 0.05])
     alpha1 = -1.5 * 2**-0.75 * np.copysign(np.sqrt(np.abs(e)), e)  # lam = 1 + O(e^2/e_h^2)
     x2 = alpha1 + speed  # z2 = speed
-    series = {"t": np.array([0.0]), "state": np.concatenate([e, x2])[None, :],
-              "reference": np.zeros((1, 9)), "bound": np.array([[100.0]]), "theta_hat": np.zeros((1, 6))}
+    series = {
+        "t": np.array([0.0]),
+        "state": np.concatenate([e, x2])[None, :],
+        "reference": np.zeros((1, 9)),
+        "bound": np.array([[100.0]]),
+        "theta_hat": np.zeros((1, 6)),
+    }
     _, ratio = hold_rates(series, scenario, "ppc", ppc)
     lam1 = 1.5 * 2**-0.75 / (2 * np.sqrt(np.abs(e)))
     lam2 = 0.4 * 2**-0.75 / (2 * np.sqrt(np.abs(speed)) * ppc.phi_low_2 * 300.0)
@@ -108,12 +138,14 @@ def test_verdicts_say_when_a_claim_was_tested_outside_the_assumptions():
     runs = [{"assumptions_broken": ["hold", "sensing"]}, {"assumptions_broken": ["hold"]}]
     campaign = {"assumptions_broken": {"hold": 100}}
     assert outside_assumptions(runs, [campaign]) == (
-        "; tested outside the law's assumptions: hold (102 runs), sensing (1 run)")
+        "; tested outside the law's assumptions: hold (102 runs), sensing (1 run)"
+    )
     assert outside_assumptions([{"assumptions_broken": []}], [{"assumptions_broken": {}}]) == ""
 
 
 def test_describe_names_the_measure_and_the_first_instance():
     a = {"hold": {"held": False, "measure": 1.94, "limit": 1.0, "first_t_s": 10.0, "unit": "lam T"}}
-    assert describe("hold", a) == ("the hold is slow against the loop it closes: max lam T = 1.94 >= 1, "
-                                   "first at t=10.0 s")
+    assert describe("hold", a) == (
+        "the hold is slow against the loop it closes: max lam T = 1.94 >= 1, first at t=10.0 s"
+    )
     assert math.isclose(a["hold"]["measure"], 1.94)

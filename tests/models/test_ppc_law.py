@@ -1,9 +1,10 @@
-"""The PPC-RBFNN law of SPEC 3, term by term, against arithmetic written out here from the SPEC.
+"""The PPC-RBFNN law of paper 3, term by term, against arithmetic written out here from
+docs/model.md §4.
 
-Truth: `hand()` below re-derives every quantity of SPEC 3 in plain Python floats with `math`; it
-shares no code with the package. The RBF energies S1'S1 and S2'S2 are replaced by stubs whose
-values are a simple known function of the network input (`_S1`, `_S2`), so the law can be checked
-exactly, and the stubs record the inputs X1, X2 the law feeds them. One test uses the real
+Truth: `hand()` below re-derives every quantity of docs/model.md §4 in plain Python floats with
+`math`; it shares no code with the package. The RBF energies S1'S1 and S2'S2 are replaced by stubs
+whose values are a simple known function of the network input (`_S1`, `_S2`), so the law can be
+checked exactly, and the stubs record the inputs X1, X2 the law feeds them. One test uses the real
 networks with 1 and 2 nodes, whose energy is also worked out by hand.
 
 Every gain has a distinct value (CONFIG), phi_low_1 != 1, e_h' != 0 (so Psi matters) and
@@ -27,13 +28,27 @@ from ppc_drake.models.ppc_law import PpcRbfnnLaw
 from ppc_drake.scenario.schema import PpcRbfnn
 
 RTOL = 1e-12
-TWO_POW_M34 = 2.0 ** -0.75  # 0.5946035575013605
+TWO_POW_M34 = 2.0**-0.75  # 0.5946035575013605
 
 # Distinct gains: no two are equal, none is 1 (phi_low_1 = 1 would hide a dropped phi_low_1).
-CONFIG = PpcRbfnn(K11=1.3, K12=0.37, K21=0.71, K22=0.23, eps1=0.45, eps2=0.83,
-                  r1=0.017, r2=0.029, l1=3, l2=7, phi_low_1=1.7, phi_low_2=0.41,
-                  rbf1_low=[-13.5, -10.0, -0.7], rbf1_high=[13.5, 10.0, 0.7],
-                  rbf2_low=[-13.5, -5.5, -10.0, -0.7, 1.0, 0.0], rbf2_high=[13.5, 5.5, 10.0, 0.7, 1.5, 0.2])
+CONFIG = PpcRbfnn(
+    K11=1.3,
+    K12=0.37,
+    K21=0.71,
+    K22=0.23,
+    eps1=0.45,
+    eps2=0.83,
+    r1=0.017,
+    r2=0.029,
+    l1=3,
+    l2=7,
+    phi_low_1=1.7,
+    phi_low_2=0.41,
+    rbf1_low=[-13.5, -10.0, -0.7],
+    rbf1_high=[13.5, 10.0, 0.7],
+    rbf2_low=[-13.5, -5.5, -10.0, -0.7, 1.0, 0.0],
+    rbf2_high=[13.5, 5.5, 10.0, 0.7, 1.5, 0.2],
+)
 
 # Stub energies: S(X) = c + (w . X)^2, positive and not symmetric in the inputs, so an input
 # fed in the wrong slot changes the value.
@@ -55,9 +70,9 @@ def sig(z):
 
 
 def hand(c, x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, S1=_S1, S2=_S2, variant="ppc"):
-    """SPEC 3 for one axis, in floats. S1, S2: functions of the network inputs X1, X2.
+    """docs/model.md §4 for one axis, in floats. S1, S2: functions of the network inputs X1, X2.
 
-    variant: the paper's ablations (SPEC 6) as the README defines them: "ppc-only" takes
+    variant: the paper's ablations (docs/model.md §4.4) as the README defines them: "ppc-only" takes
     theta_hat = 0 and adapts nothing; "rbfnn-only" drops the transformation (z1 = e, lam = 1,
     Psi = 0)."""
     e = x1 - y_r
@@ -70,21 +85,37 @@ def hand(c, x1, x2, y_r, y_r_dot, e_h, e_h_dot, th1, th2, S1=_S1, S2=_S2, varian
     if variant == "ppc-only":
         th1 = th2 = 0.0
     s1 = S1([x1, y_r, y_r_dot])
-    a1t_terms = (c.K11 * TWO_POW_M34 * sig(z1), (c.K12 / 4.0) * z1**3,
-                 z1 * lam**2 * th1 * s1 / (2.0 * c.l1), psi)
+    a1t_terms = (
+        c.K11 * TWO_POW_M34 * sig(z1),
+        (c.K12 / 4.0) * z1**3,
+        z1 * lam**2 * th1 * s1 / (2.0 * c.l1),
+        psi,
+    )
     a1t = sum(a1t_terms)
     alpha1 = -z1 * a1t**2 / (c.phi_low_1 * lam * math.sqrt(z1**2 * a1t**2 + c.eps1**2))
     z2 = x2 - alpha1
     s2 = S2([x1, x2, y_r, y_r_dot, lam, th1])
-    a2t_terms = (c.K21 * TWO_POW_M34 * sig(z2), (c.K22 / 4.0) * z2**3,
-                 z2 * th2 * s2 / (2.0 * c.l2))
+    a2t_terms = (c.K21 * TWO_POW_M34 * sig(z2), (c.K22 / 4.0) * z2**3, z2 * th2 * s2 / (2.0 * c.l2))
     a2t = sum(a2t_terms)
     u = -z2 * a2t**2 / (c.phi_low_2 * math.sqrt(z2**2 * a2t**2 + c.eps2**2))
     adapt = 0.0 if variant == "ppc-only" else 1.0
-    return dict(e=e, z1=z1, lam=lam, psi=psi, s1=s1, a1t=a1t, a1t_terms=a1t_terms,
-                alpha1=alpha1, z2=z2, s2=s2, a2t=a2t, a2t_terms=a2t_terms, u=u,
-                drive1=adapt * c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1,
-                drive2=adapt * c.r2 / (2.0 * c.l2) * z2**2 * s2)
+    return dict(
+        e=e,
+        z1=z1,
+        lam=lam,
+        psi=psi,
+        s1=s1,
+        a1t=a1t,
+        a1t_terms=a1t_terms,
+        alpha1=alpha1,
+        z2=z2,
+        s2=s2,
+        a2t=a2t,
+        a2t_terms=a2t_terms,
+        u=u,
+        drive1=adapt * c.r1 / (2.0 * c.l1) * (z1 * lam) ** 2 * s1,
+        drive2=adapt * c.r2 / (2.0 * c.l2) * z2**2 * s2,
+    )
 
 
 class _Stub:
@@ -110,29 +141,68 @@ def stubbed_law(config=CONFIG, variant="ppc"):
 # The errors e = x1 - y_r are of both signs and up to 0.85 e_h (where Psi is large); x2 is
 # chosen so that z2 = x2 - alpha1 takes both signs for both signs of e (checked below).
 CASES = {
-    "shrinking": dict(x1=[1.1, -3.0, 4.2], x2=[0.9, -0.2, 0.3], y_r=[0.3, -2.1, 2.9],
-                      y_r_dot=[0.12, -0.31, 0.05], e_h=2.0, e_h_dot=-0.6,
-                      th1=[0.2, 0.35, 0.07], th2=[0.1, 0.45, 0.6]),
-    "near_bound": dict(x1=[-0.55, 7.2, -1.0], x2=[-1.2, 4.0, 0.15], y_r=[0.6, 6.0, -1.4],
-                       y_r_dot=[-0.4, 0.25, 0.6], e_h=1.35, e_h_dot=-0.9,
-                       th1=[0.15, 0.05, 0.3], th2=[0.25, 0.8, 0.12]),
-    "widening": dict(x1=[-2.2, 0.4, 10.1], x2=[0.5, -0.05, -3.0], y_r=[-1.5, 1.1, 8.6],
-                     y_r_dot=[0.7, -0.15, 0.33], e_h=3.1, e_h_dot=0.45,
-                     th1=[0.4, 0.11, 0.22], th2=[0.05, 0.3, 0.9]),
+    "shrinking": dict(
+        x1=[1.1, -3.0, 4.2],
+        x2=[0.9, -0.2, 0.3],
+        y_r=[0.3, -2.1, 2.9],
+        y_r_dot=[0.12, -0.31, 0.05],
+        e_h=2.0,
+        e_h_dot=-0.6,
+        th1=[0.2, 0.35, 0.07],
+        th2=[0.1, 0.45, 0.6],
+    ),
+    "near_bound": dict(
+        x1=[-0.55, 7.2, -1.0],
+        x2=[-1.2, 4.0, 0.15],
+        y_r=[0.6, 6.0, -1.4],
+        y_r_dot=[-0.4, 0.25, 0.6],
+        e_h=1.35,
+        e_h_dot=-0.9,
+        th1=[0.15, 0.05, 0.3],
+        th2=[0.25, 0.8, 0.12],
+    ),
+    "widening": dict(
+        x1=[-2.2, 0.4, 10.1],
+        x2=[0.5, -0.05, -3.0],
+        y_r=[-1.5, 1.1, 8.6],
+        y_r_dot=[0.7, -0.15, 0.33],
+        e_h=3.1,
+        e_h_dot=0.45,
+        th1=[0.4, 0.11, 0.22],
+        th2=[0.05, 0.3, 0.9],
+    ),
 }
 
 
 def _axes(case):
     n = len(case["x1"])
-    return [dict(x1=case["x1"][i], x2=case["x2"][i], y_r=case["y_r"][i],
-                 y_r_dot=case["y_r_dot"][i], e_h=case["e_h"], e_h_dot=case["e_h_dot"],
-                 th1=case["th1"][i], th2=case["th2"][i]) for i in range(n)]
+    return [
+        dict(
+            x1=case["x1"][i],
+            x2=case["x2"][i],
+            y_r=case["y_r"][i],
+            y_r_dot=case["y_r_dot"][i],
+            e_h=case["e_h"],
+            e_h_dot=case["e_h_dot"],
+            th1=case["th1"][i],
+            th2=case["th2"][i],
+        )
+        for i in range(n)
+    ]
 
 
 def _evaluate(law, case):
     a = {k: np.asarray(v, dtype=float) if isinstance(v, list) else v for k, v in case.items()}
-    return law.evaluate(x1=a["x1"], x2=a["x2"], y_r=a["y_r"], y_r_dot=a["y_r_dot"], e_h=a["e_h"],
-                        e_h_dot=a["e_h_dot"], theta1_hat=a["th1"], theta2_hat=a["th2"])
+    return law.evaluate(
+        x1=a["x1"],
+        x2=a["x2"],
+        y_r=a["y_r"],
+        y_r_dot=a["y_r_dot"],
+        e_h=a["e_h"],
+        e_h_dot=a["e_h_dot"],
+        theta1_hat=a["th1"],
+        theta2_hat=a["th2"],
+    )
 
 
 def _hands(case, config=CONFIG, **kw):
@@ -234,8 +304,20 @@ def test_network_inputs(name):
     (X1,), (X2,) = law.net1.energy.calls, law.net2.energy.calls
     hands = _hands(case)
     assert_allclose(X1, np.array([case["x1"], case["y_r"], case["y_r_dot"]]).T, rtol=0)
-    assert_allclose(X2, np.array([case["x1"], case["x2"], case["y_r"], case["y_r_dot"],
-                                  [h["lam"] for h in hands], case["th1"]]).T, rtol=RTOL)
+    assert_allclose(
+        X2,
+        np.array(
+            [
+                case["x1"],
+                case["x2"],
+                case["y_r"],
+                case["y_r_dot"],
+                [h["lam"] for h in hands],
+                case["th1"],
+            ]
+        ).T,
+        rtol=RTOL,
+    )
 
 
 # --- Each term of alpha1_t and alpha2_t alone: all other gains / estimates / e_h' zero. ---
@@ -249,9 +331,11 @@ A1_TERMS = {  # term index in hand()["a1t_terms"] -> (config changes, input chan
     2: (_ZERO_A1, dict(e_h_dot=0.0)),
     3: (_ZERO_A1, dict(th1=[0.0] * 3)),
 }
-A2_TERMS = {0: (dict(K22=0.0), dict(th2=[0.0] * 3)),
-            1: (dict(K21=0.0), dict(th2=[0.0] * 3)),
-            2: (_ZERO_A2, {})}
+A2_TERMS = {
+    0: (dict(K22=0.0), dict(th2=[0.0] * 3)),
+    1: (dict(K21=0.0), dict(th2=[0.0] * 3)),
+    2: (_ZERO_A2, {}),
+}
 
 
 @pytest.mark.parametrize("term", sorted(A1_TERMS))
@@ -284,6 +368,7 @@ def test_each_alpha2_t_term_alone(term):
 
 
 # --- Limits ---
+
 
 def test_zero_error_gives_zero_alpha1():
     """e = 0: z1 = 0, lam = 1, Psi = 0 whatever e_h', so alpha1_t = 0 and alpha1 = 0 exactly:
@@ -337,9 +422,14 @@ def test_real_networks_with_one_and_two_nodes():
     (1/4, 2/3, 2/5, 2/7, 2/11, 2/13). S'S = sum_i s_i^2 = sum_i exp(-|X~ - v_i|^2 / eta^2) with
     X~ = (X - low) / (high - low)."""
     # lam reaches ~40 near the bound: its normalisation range is widened so no energy underflows.
-    config = dc.replace(CONFIG, l1=1, l2=2, rbf_width=1.5,
-                        rbf2_low=[-12.0, -1.0, -10.0, -0.7, 1.0, 0.0],
-                        rbf2_high=[12.0, 1.0, 10.0, 0.7, 30.0, 0.5])
+    config = dc.replace(
+        CONFIG,
+        l1=1,
+        l2=2,
+        rbf_width=1.5,
+        rbf2_low=[-12.0, -1.0, -10.0, -0.7, 1.0, 0.0],
+        rbf2_high=[12.0, 1.0, 10.0, 0.7, 30.0, 0.5],
+    )
     law = PpcRbfnnLaw(config)
     bases = (2, 3, 5, 7, 11, 13)
     v1 = [[1.0 / b for b in bases[:3]]]
@@ -350,8 +440,11 @@ def test_real_networks_with_one_and_two_nodes():
     def energy(centres, low, high):
         def S(X):
             Xn = [(x - lo) / (hi - lo) for x, lo, hi in zip(X, low, high)]
-            return sum(math.exp(-sum((a - b) ** 2 for a, b in zip(Xn, v)) / config.rbf_width**2)
-                       for v in centres)
+            return sum(
+                math.exp(-sum((a - b) ** 2 for a, b in zip(Xn, v)) / config.rbf_width**2)
+                for v in centres
+            )
+
         return S
 
     S1 = energy(v1, config.rbf1_low, config.rbf1_high)

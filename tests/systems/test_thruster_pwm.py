@@ -13,12 +13,26 @@ from pydrake.common.yaml import yaml_load_typed
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
-    Adder, ConstantVectorSource, Integrator, LogVectorOutput, Sine)
+    Adder,
+    ConstantVectorSource,
+    Integrator,
+    LogVectorOutput,
+    Sine,
+)
 
+from ppc_drake.models.actuators import (
+    ServoFans,
+    Thruster,
+    ThrusterSet,
+    propellant_mass_kg,
+    pwm_on_times,
+    side_minimum_impulse_n_s,
+    side_minimum_on_time_s,
+    side_thrust_n,
+)
+from ppc_drake.simulation.simulator import advance_exactly
 from ppc_drake.systems.servo_fans import ServoFanActuator
 from ppc_drake.systems.thruster_pwm import ThrusterPwm
-from ppc_drake.simulation.simulator import advance_exactly
-from ppc_drake.models.actuators import ServoFans, Thruster, ThrusterSet, pwm_on_times, propellant_mass_kg, side_minimum_impulse_n_s, side_minimum_on_time_s, side_thrust_n
 
 PERIOD = 0.1
 F_MAX = 0.01  # N per direction: two 5 mN thrusters
@@ -109,8 +123,10 @@ def advancer(driver, simulator, pwm):
     return simulator.AdvanceTo
 
 
-@pytest.mark.parametrize("name, driver", [(name, "advance_exactly") for name in sorted(COMMANDS)]
-                         + [("sine_below", "witness_only")])
+@pytest.mark.parametrize(
+    "name, driver",
+    [(name, "advance_exactly") for name in sorted(COMMANDS)] + [("sine_below", "witness_only")],
+)
 def test_delivered_impulse_follows_command_within_one_bit(name, driver):
     """Over 300 periods the delivered impulse, read three ways (the PWM's cumulative outputs,
     the plant-side integral of `force`, and the commanded sum), agrees: the first two to
@@ -129,15 +145,20 @@ def test_delivered_impulse_follows_command_within_one_bit(name, driver):
     assert_allclose(integral, delivered, rtol=0, atol=1e-12)
     error = np.abs(delivered - commanded)
     assert np.all(error <= BIT * (1 + 1e-9)), f"max |error| = {error.max(axis=0)} N s"
-    print(f"{name}, {driver}: max |delivered - commanded| = {error.max(axis=0)} N s, "
-          f"|integral - outputs| <= {np.abs(integral - delivered).max():.2g} N s")
+    print(
+        f"{name}, {driver}: max |delivered - commanded| = {error.max(axis=0)} N s, "
+        f"|integral - outputs| <= {np.abs(integral - delivered).max():.2g} N s"
+    )
     # Saturation per direction: no period delivers more than F_max T; a saturated constant
     # command delivers exactly F_max T every period.
     per_period = np.diff(np.vstack([np.zeros(3), delivered]), axis=0)
     assert np.all(np.abs(per_period) <= F_MAX * PERIOD * (1 + 1e-12))
     if name == "constant_above":
-        assert_allclose(per_period, np.sign(COMMANDS[name]["offset"]) * F_MAX * PERIOD
-                        * np.ones_like(per_period), rtol=1e-9)
+        assert_allclose(
+            per_period,
+            np.sign(COMMANDS[name]["offset"]) * F_MAX * PERIOD * np.ones_like(per_period),
+            rtol=1e-9,
+        )
     # Every pulse lasts at least the minimum on-time (or the thrusters stay off).
     pulses = np.diff(on_time_log.data(), axis=1)
     assert np.all((pulses < 1e-12) | (pulses >= T_MIN * (1 - 1e-9)))
@@ -160,8 +181,10 @@ def test_force_sampled_finely_integrates_to_delivered_impulse(name):
     advance_exactly(simulator, [pwm], n * PERIOD)
     delivered = per_axis(pwm.GetOutputPort("impulse_n_s").Eval(pwm.GetMyContextFromRoot(root)))
     switches = np.sum(np.abs(np.diff(samples, axis=0)) > 0, axis=0) + 1
-    print(f"{name}: |sampled integral - delivered| = "
-          f"{np.abs(samples.sum(axis=0) * dt - delivered)} N s, bound {switches * F_MAX * dt}")
+    print(
+        f"{name}: |sampled integral - delivered| = "
+        f"{np.abs(samples.sum(axis=0) * dt - delivered)} N s, bound {switches * F_MAX * dt}"
+    )
     assert np.all(np.abs(samples.sum(axis=0) * dt - delivered) <= switches * F_MAX * dt)
     assert np.all(np.abs(delivered - commanded_impulse(name, n)[-1]) <= BIT * (1 + 1e-9))
 
@@ -199,8 +222,10 @@ def test_off_instants_are_exact_and_steps_are_few(driver):
     # error is the latest lateness. Rounding of sums of ~4 s: 1e-14 s.
     cumulative = logs[1].FindLog(root).data()[0]
     lateness = cumulative - 0.04 * np.arange(len(cumulative))
-    print(f"{driver}: {steps_per_period:.2f} steps per period, cumulative on-time - 0.04 k in "
-          f"[{lateness.min():.3g}, {lateness.max():.3g}] s")
+    print(
+        f"{driver}: {steps_per_period:.2f} steps per period, cumulative on-time - 0.04 k in "
+        f"[{lateness.min():.3g}, {lateness.max():.3g}] s"
+    )
     if driver == "advance_exactly":
         assert steps_per_period <= 5.0
         assert np.all(np.abs(lateness) <= 1e-14)
@@ -227,10 +252,13 @@ def test_thruster_set_from_yaml_two_axes_one_sided():
     """A set loaded with yaml_load_typed: two axes, only +X (one 10 mN thruster) and -Y. A
     command of +0.006 N on x fires 0.06 s; -0.003 N on y fires 0.03 s; the other directions
     have no thruster, so commands toward them deliver nothing. Off-axis is rejected."""
-    ts = yaml_load_typed(schema=ThrusterSet, data="""
+    ts = yaml_load_typed(
+        schema=ThrusterSet,
+        data="""
         thrusters: [{direction: [1, 0], thrust_n: 0.01}, {direction: [0, -1], thrust_n: 0.005}]
         min_impulse_bit_n_s: 5e-5
-    """)
+    """,
+    )
     for command, expected in (([0.006, -0.003], [0.006, -0.003]), ([-0.006, 0.003], [0.0, 0.0])):
         builder = DiagramBuilder()
         source = builder.AddSystem(ConstantVectorSource(command))
@@ -243,7 +271,8 @@ def test_thruster_set_from_yaml_two_axes_one_sided():
         simulator.Initialize()
         advance_exactly(simulator, [pwm], 10 * PERIOD)
         delivered = integral.get_output_port().Eval(
-            integral.GetMyContextFromRoot(simulator.get_context()))
+            integral.GetMyContextFromRoot(simulator.get_context())
+        )
         assert_allclose(delivered, np.array(expected) * 10 * PERIOD, atol=1e-15)
     with pytest.raises(ValueError, match="unit vector along"):
         ThrusterPwm(ThrusterSet(thrusters=[Thruster(direction=[0.6, 0.8, 0.0])]))
@@ -265,5 +294,6 @@ def test_servo_fans_lag_and_saturate():
     for t in (fans.time_constant_s, 5 * fans.time_constant_s):
         simulator.AdvanceTo(t)
         thrust = actuator.GetOutputPort("force").Eval(
-            actuator.GetMyContextFromRoot(simulator.get_context()))
+            actuator.GetMyContextFromRoot(simulator.get_context())
+        )
         assert_allclose(thrust, saturated * (1 - np.exp(-t / fans.time_constant_s)), atol=1e-8)

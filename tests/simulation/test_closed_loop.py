@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.scenario import AXIS_NAMES, load_scenario
 from ppc_drake.simulation.closed_loop import build_closed_loop
+from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.simulator import make_simulator, simulate
 
 SEEDS = (0, 1, 2)  # seeds 0-9 are checked by `ppc-drake simulate --seed N` (see README)
@@ -15,14 +15,16 @@ SEEDS = (0, 1, 2)  # seeds 0-9 are checked by `ppc-drake simulate --seed N` (see
 
 @pytest.mark.parametrize("seed", SEEDS)
 def test_paper_orbit_ppc_stays_in_corridor_and_beats_pid(run, seed):
-    """Fig. 9 claim: PPC inside e_h throughout, and a smaller steady max|e| than PID on every axis."""
+    """Fig. 9 claim: PPC inside e_h throughout, and a smaller steady max|e| than PID on every
+    axis."""
     scenario, ppc = run("paper-orbit", "ppc", (f"random_seed={seed}",))
     _, pid = run("paper-orbit", "pid", (f"random_seed={seed}",))
     m_ppc, m_pid = run_metrics(ppc, scenario), run_metrics(pid, scenario)
     assert ppc.breach is None and not ppc.stopped_early
     assert m_ppc["max_bound_ratio"] < 1.0
-    for axis, (e_ppc, e_pid) in enumerate(zip(m_ppc["steady_max_abs_error_m"],
-                                                m_pid["steady_max_abs_error_m"])):
+    for axis, (e_ppc, e_pid) in enumerate(
+        zip(m_ppc["steady_max_abs_error_m"], m_pid["steady_max_abs_error_m"])
+    ):
         assert e_ppc < e_pid, f"axis {AXIS_NAMES[axis]}: PPC {e_ppc:.4f} m >= PID {e_pid:.4f} m"
 
 
@@ -37,7 +39,8 @@ def test_logged_error_and_bound_are_the_corridor_of_the_logged_state(run):
 
 
 def test_literal_preset_breach_is_reported_at_the_crossing(run):
-    """The paper's own gains reach the bound (SPEC 5); the run stops there with the breach found."""
+    """The paper's own gains reach the bound (docs/model.md §10); the run stops there with the
+    breach found."""
     scenario, result = run("paper-orbit-literal", "ppc")
     assert result.breach is not None and result.stopped_early
     breach = result.breach
@@ -45,8 +48,11 @@ def test_literal_preset_breach_is_reported_at_the_crossing(run):
     # Against a reference run of the same loop at runge_kutta5, accuracy 1e-10: the same axis,
     # and a time within 2 s (1 % of it). The approach to the bound is sensitive to integration
     # error because the transformed error's gain grows like 1/(e_h^2 - e^2)^2.
-    _, reference = run("paper-orbit-literal", "ppc", ("simulator_config.integration_scheme=runge_kutta5",
-                                                      "simulator_config.accuracy=1e-10"))
+    _, reference = run(
+        "paper-orbit-literal",
+        "ppc",
+        ("simulator_config.integration_scheme=runge_kutta5", "simulator_config.accuracy=1e-10"),
+    )
     assert reference.status == "breached"
     assert breach["axis"] == reference.breach["axis"]
     assert abs(breach["t_s"] - reference.breach["t_s"]) < 2.0
@@ -57,8 +63,9 @@ def test_literal_preset_breach_is_reported_at_the_crossing(run):
     # Every logged value is finite: the run stopped before the law became undefined.
     for name, values in result.series.items():
         assert np.all(np.isfinite(values)), name
-    # No stall near the bound (SPEC 5 saw 1e-7 s steps): the integrator's step count stays of the
-    # order of one or two steps per control period, a count that does not depend on the machine.
+    # No stall near the bound (a continuous-time loop took 1e-7 s steps there): the integrator's
+    # step count stays of the order of one or two steps per control period, a count that does
+    # not depend on the machine.
     assert result.integrator_steps < 3 * breach["t_s"] / scenario.control_period_s
 
 
@@ -98,25 +105,38 @@ def test_force_is_held_between_samples_while_estimates_move():
         assert np.all(np.abs(thetas[2] - thetas[0]) > 0), "theta_hat frozen between samples"
         simulator.AdvanceTo((k + 1.1) * period)
         next_force = force_port.Eval(control.GetMyContextFromRoot(context))
-        assert not np.array_equal(next_force, forces[2]), f"force not updated at t={(k + 1) * period}"
+        assert not np.array_equal(next_force, forces[2]), (
+            f"force not updated at t={(k + 1) * period}"
+        )
 
 
 def test_force_at_t0_is_the_law_at_the_initial_state(run):
     """The initialization event makes the held force right at t = 0 (not zero until 0.1 s)."""
+    from ppc_drake.models.paths import sinusoid_at
     from ppc_drake.models.ppc_law import PpcRbfnnLaw
     from ppc_drake.models.prescribed_performance import prescribed_bound_rate
-    from ppc_drake.models.paths import sinusoid_at
 
     scenario, result = run("paper-orbit", "ppc", ("random_seed=0",))
     b, p = scenario.bound, scenario.orbit
     y_r, y_r_dot, _ = sinusoid_at(scenario.reference, 0.0)
     theta0 = np.array(scenario.ppc.theta_hat0)
-    expected = PpcRbfnnLaw(scenario.resolved_ppc()).evaluate(
-        x1=np.array(p.initial_position_m), x2=np.array(p.initial_velocity_m_s), y_r=y_r,
-        y_r_dot=y_r_dot, e_h=prescribed_bound(0.0, b.a, b.T, b.b),
-        e_h_dot=prescribed_bound_rate(0.0, b.a, b.T, b.b), theta1_hat=np.full(3, theta0[0]),
-        theta2_hat=np.full(3, theta0[1])).force_n
-    assert np.abs(expected).max() > 1.0  # a real command (y starts 10 m off), so this means something
+    expected = (
+        PpcRbfnnLaw(scenario.resolved_ppc())
+        .evaluate(
+            x1=np.array(p.initial_position_m),
+            x2=np.array(p.initial_velocity_m_s),
+            y_r=y_r,
+            y_r_dot=y_r_dot,
+            e_h=prescribed_bound(0.0, b.a, b.T, b.b),
+            e_h_dot=prescribed_bound_rate(0.0, b.a, b.T, b.b),
+            theta1_hat=np.full(3, theta0[0]),
+            theta2_hat=np.full(3, theta0[1]),
+        )
+        .force_n
+    )
+    assert (
+        np.abs(expected).max() > 1.0
+    )  # a real command (y starts 10 m off), so this means something
     assert_allclose(result.series["force"][0], expected, rtol=1e-12)
     # theta_hat(0) reached the adaptive laws' state.
     assert_allclose(result.series["theta_hat"][0], np.repeat(theta0, 3), rtol=0, atol=0)
@@ -128,7 +148,9 @@ def test_same_seed_same_run_other_seed_other_noise(run):
     first, again = simulate(scenario, "pid"), simulate(scenario, "pid")
     for name in first.series:
         assert np.array_equal(first.series[name], again.series[name]), name
-    other = simulate(load_scenario("paper-orbit", assignments=["duration_s=20", "random_seed=7"]), "pid")
+    other = simulate(
+        load_scenario("paper-orbit", assignments=["duration_s=20", "random_seed=7"]), "pid"
+    )
     assert not np.array_equal(first.series["state"], other.series["state"])
     # Without disturbance the seed no longer matters: the difference above is the noise only.
     quiet = ["duration_s=20", "orbit.disturbance_std_n=0"]
@@ -138,7 +160,8 @@ def test_same_seed_same_run_other_seed_other_noise(run):
 
 
 def test_disturbance_has_the_configured_spread():
-    """The disturbance is N(0, 0.1 N) per axis, resampled every 0.1 s (checked on 3 x 2000 draws)."""
+    """The disturbance is N(0, 0.1 N) per axis, resampled every 0.1 s (checked on 3 x 2000
+    draws)."""
 
     scenario = load_scenario("paper-orbit", assignments=["duration_s=200"])
     loop = build_closed_loop(scenario, "pid")
@@ -198,7 +221,9 @@ def test_logged_force_at_t_k_is_the_force_held_before_t_k(controller):
     simulator.Initialize()
     for k in range(1, 601):
         simulator.AdvanceTo((k - 0.5) * period)
-        held.append(control.GetOutputPort("force").Eval(control.GetMyContextFromRoot(context)).copy())
+        held.append(
+            control.GetOutputPort("force").Eval(control.GetMyContextFromRoot(context)).copy()
+        )
     simulator.AdvanceTo(scenario.duration_s)
     logged = loop.loggers["force"].FindLog(context).data().T
     assert logged.shape == (601, 3)

@@ -11,8 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from ppc_drake.simulation.metrics import breach_line, run_metrics
 from ppc_drake.scenario import load_scenario
+from ppc_drake.simulation.metrics import breach_line, run_metrics
 from ppc_drake.simulation.simulator import RunResult
 
 RTOL = 1e-12
@@ -40,8 +40,9 @@ FORCE = [
 ]
 
 
-def make_result(t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_early=False,
-                status=None):
+def make_result(
+    t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_early=False, status=None
+):
     n = len(t)
     series = {
         "t": np.array(t, dtype=float),
@@ -53,18 +54,26 @@ def make_result(t, error=ERROR, bound=BOUND, force=FORCE, breach=None, stopped_e
         "theta_hat": np.full((n, 6), 0.1),
     }
     status = status or ("breached" if breach else "stalled" if stopped_early else "ok")
-    return RunResult(controller="ppc", series=series, breach=breach, stopped_early=stopped_early,
-                     status_message="Simulator successfully reached the boundary time (0.5).",
-                     status=status,
-                     wall_time_s=0.25, sim_time_s=float(t[-1]), integrator_steps=17,
-                     derivative_evaluations=123)
+    return RunResult(
+        controller="ppc",
+        series=series,
+        breach=breach,
+        stopped_early=stopped_early,
+        status_message="Simulator successfully reached the boundary time (0.5).",
+        status=status,
+        wall_time_s=0.25,
+        sim_time_s=float(t[-1]),
+        integrator_steps=17,
+        derivative_evaluations=123,
+    )
 
 
 @pytest.fixture(scope="module")
 def scenario():
     # Only duration_s, steady_from_s and random_seed enter run_metrics.
-    return load_scenario("paper-orbit", assignments=("duration_s=0.5", "steady_from_s=0.3",
-                                                     "random_seed=7"))
+    return load_scenario(
+        "paper-orbit", assignments=("duration_s=0.5", "steady_from_s=0.3", "random_seed=7")
+    )
 
 
 def test_steady_window_max_and_rms_per_axis(scenario):
@@ -187,8 +196,9 @@ def test_run_bookkeeping_is_passed_through_and_json_serialisable(scenario):
 def test_breach_line():
     assert breach_line(None) == "none"
     breach = {"t_s": 0.4712, "axis": "y", "error_m": 0.931274, "bound_m": 0.9}
-    assert breach_line(breach) == ("corridor breached at t=0.471 s, axis=y, |e|=0.9313 m, "
-                                   "e_h=0.9 m")
+    assert breach_line(breach) == (
+        "corridor breached at t=0.471 s, axis=y, |e|=0.9313 m, e_h=0.9 m"
+    )
 
 
 def test_saturation_counts_clipped_commands_and_reports_the_first():
@@ -201,6 +211,11 @@ def test_saturation_counts_clipped_commands_and_reports_the_first():
     limits = np.array([[1.0, 2.0]])
     t = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
     assert saturation(force, limits, t) == {
-        "held": False, "measure": 0.5, "limit": 0.0, "first_t_s": 0.1, "unit": "fraction of samples"}
+        "held": False,
+        "measure": 0.5,
+        "limit": 0.0,
+        "first_t_s": 0.1,
+        "unit": "fraction of samples",
+    }
     assert saturation(force, None, t) is None
     assert saturation(np.array([[0.5], [1.5], [-0.9]]), limits, t[:3])["held"] is True

@@ -8,13 +8,21 @@ from pathlib import Path
 from ppc_drake.studies.readme import BLOCK, render
 from ppc_drake.studies.report import check, provenance
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_the_committed_readme_is_what_the_committed_result_files_give():
     text = (ROOT / "README.md").read_text()
     names = [m.group("name") for m in BLOCK.finditer(text)]
-    assert {"headline", "claims", "beyond", "rbf-design", "adaptive-drive", "bench", "towing"} <= set(names)
+    assert {
+        "headline",
+        "claims",
+        "beyond",
+        "rbf-design",
+        "adaptive-drive",
+        "bench",
+        "towing",
+    } <= set(names)
     assert render(text, ROOT / "report") == text, "README is stale: run `ppc-drake report --readme`"
 
 
@@ -23,7 +31,7 @@ def test_a_number_typed_into_a_generated_block_is_caught():
     block = next(m for m in BLOCK.finditer(text) if m.group("name") == "headline")
     digit = re.search(r"\d", block.group("body"))
     position = block.start("body") + digit.start()
-    typed = text[:position] + str((int(text[position]) + 1) % 10) + text[position + 1:]
+    typed = text[:position] + str((int(text[position]) + 1) % 10) + text[position + 1 :]
     assert render(typed, ROOT / "report") == text  # rendering restores the file's number...
     assert render(typed, ROOT / "report") != typed  # ...so the test above would have failed
 
@@ -32,11 +40,16 @@ def test_report_check_names_what_differs(tmp_path):
     made = provenance()
     (tmp_path / "report.json").write_text(json.dumps({"provenance": made}))
     assert check(tmp_path) == []
-    stale = {**made, "source": "0000000000000000",
-             "scenarios": {**made["scenarios"], "air-bearing": "0"}}
+    stale = {
+        **made,
+        "source": "0000000000000000",
+        "scenarios": {**made["scenarios"], "air-bearing": "0"},
+    }
     (tmp_path / "report.json").write_text(json.dumps({"provenance": stale}))
     problems = check(tmp_path)
     assert any("made by other code" in p for p in problems)
     assert any("scenario air-bearing" in p for p in problems)
     (tmp_path / "report.json").write_text(json.dumps({"claims": []}))
-    assert check(tmp_path) == [f"{tmp_path / 'report.json'}: records no provenance (made by an older ppc-drake)"]
+    assert check(tmp_path) == [
+        f"{tmp_path / 'report.json'}: records no provenance (made by an older ppc-drake)"
+    ]

@@ -1,0 +1,206 @@
+"""The report's verdict words, fed synthetic results: breaches, stalls, failures, NaN, partial
+windows and the edges of every tolerance. A verdict word changed by hand fails here."""
+
+import math
+
+import pytest
+
+from ppc_drake.simulation.run_status import status_counts
+from ppc_drake.studies.verdicts import (
+    ABOUT_TOLERANCE,
+    ablation_verdict,
+    about_verdict,
+    accuracy_verdict,
+    corridor_verdict,
+    not_flown,
+    outcome,
+    same_as_full_law_verdict,
+    single_run_corridor_verdict,
+    transient_verdict,
+)
+
+
+def _entry(**counts):
+    """A summary entry with the given status counts (the rest 0)."""
+    c = status_counts([])
+    c.update(counts)
+    simulated = sum(v for k, v in c.items() if k != "invalid")
+    return {**c, "runs": simulated + c["invalid"], "simulated": simulated}
+
+
+def _run(status, steady=(0.05, 0.05, 0.05), t=1000.0):
+    return {
+        "status": status,
+        "completed_s": t,
+        "steady_max_abs_error_m": list(steady) if steady else None,
+        "breach": {"t_s": t, "axis": "x", "error_m": 1.0, "bound_m": 1.0}
+        if status == "breached"
+        else None,
+    }
+
+
+@pytest.mark.parametrize(
+    "counts, expected",
+    [
+        ({"ok": 100}, "**reproduced**"),
+        ({"ok": 99, "breached": 1}, "**refuted**: 1 breached, 0 stalled, 0 failed of 100"),
+        ({"ok": 99, "stalled": 1}, "**refuted**: 0 breached, 1 stalled, 0 failed of 100"),
+        ({"ok": 99, "failed": 1}, "**refuted**: 0 breached, 0 stalled, 1 failed of 100"),
+        ({"invalid": 100}, "**inconclusive**: 100 of 100 runs present, 0 simulated"),
+        ({"ok": 60}, "**inconclusive**: 60 of 100 runs present, 60 simulated"),
+    ],
+)
+def test_corridor_verdict_words(counts, expected):
+    assert corridor_verdict(_entry(**counts), expected_runs=100) == expected
+
+
+@pytest.mark.parametrize(
+    "status, expected",
+    [
+        ("ok", "**reproduced**"),
+        ("breached", "**refuted** (breached)"),
+        ("stalled", "**refuted** (stalled)"),
+        ("failed", "**refuted** (failed)"),
+    ],
+)
+def test_single_run_corridor_verdict_reads_the_status(status, expected):
+    assert single_run_corridor_verdict(_run(status)) == expected
+
+
+def test_an_accuracy_claim_is_inconclusive_when_a_run_did_not_fly_its_window():
+    assert not_flown(("PPC", _run("ok")), ("PID", _run("ok"))) is None
+    words = not_flown(("PPC", _run("stalled", steady=None, t=267.3)), ("PID", _run("ok")))
+    assert words == "**inconclusive**: PPC stalled at 267.3 s, before the end of its steady window"
+
+
+@pytest.mark.parametrize(
+    "ablation, full, ablation_tuned, full_tuned, expected",
+    [
+        # The paper's claim holds where the ablation fails and the full law does not; a stall of
+        # the ablation is a failure ("broke down numerically"), and so is one of the full law.
+        ("ok", "ok", {"stalled": 3, "ok": 97}, {"ok": 100}, "**reproduced**"),
+        (
+            "ok",
+            "ok",
+            {"breached": 3, "ok": 97},
+            {"stalled": 1, "ok": 99},
+            "**not supported**: the full PPC fails too",
+        ),
+        (
+            "stalled",
+            "breached",
+            {"ok": 100},
+            {"ok": 100},
+            "**not supported**: with the paper's gains the full PPC fails too; "
+            "with ours the ablation never fails",
+        ),
+        ("stalled", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
+        ("ok", "ok", {"ok": 100}, {"ok": 100}, "**refuted**"),
+    ],
+)
+def test_ablation_verdict_counts_stalls_as_failures(
+    ablation, full, ablation_tuned, full_tuned, expected
+):
+    assert (
+        ablation_verdict(_run(ablation), _run(full), _entry(**ablation_tuned), _entry(**full_tuned))
+        == expected
+    )
+
+
+def test_outcome_words():
+    assert outcome(_run("ok")) == "no breach"
+    assert outcome(_run("breached", t=231.15)) == "breach at 231.2 s on x"
+    assert outcome(_run("breached", t=231.151), digits=2) == "breach at 231.15 s on x"
+    assert outcome(_run("stalled", t=267.34)) == "stalled at 267.3 s"
+
+
+@pytest.mark.parametrize(
+    "ppc, pid, medians, expected",
+    [
+        ((0.05, 0.05, 0.05), (0.11, 0.11, 0.11), (0.0515, 0.1004), "**reproduced** (1.9x)"),
+        # One axis no better: refuted, whatever the medians say.
+        ((0.05, 0.12, 0.05), (0.11, 0.11, 0.11), (0.0515, 0.1004), "**refuted** (1.9x)"),
+        ((0.05, 0.05, 0.05), (0.11, 0.11, 0.11), (0.11, 0.10), "**refuted** (0.9x)"),
+        (
+            (0.05, 0.05, 0.05),
+            (0.11, 0.11, 0.11),
+            (math.nan, 0.10),
+            "**inconclusive**: a campaign has no steady median",
+        ),
+    ],
+)
+def test_accuracy_verdict(ppc, pid, medians, expected):
+    assert accuracy_verdict(_run("ok", ppc), _run("ok", pid), *medians) == expected
+
+
+def test_accuracy_verdict_without_a_steady_window_is_inconclusive():
+    words = accuracy_verdict(_run("stalled", None, t=300.0), _run("ok"), 0.05, 0.1)
+    assert words.startswith("**inconclusive**: PPC stalled at 300.0 s")
+
+
+@pytest.mark.parametrize(
+    "early, later, pid_early, expected",
+    [
+        (
+            0.043,
+            0.0041,
+            0.042,
+            "transient reproduced; its cause, learning: **not supported** (PID has it too)",
+        ),
+        (0.043, 0.0041, 0.010, "**reproduced**"),
+        (
+            0.0124,
+            0.0041,
+            0.005,
+            "**reproduced**",
+        ),  # just above 3x the later error; PID's below half
+        (0.0123, 0.0041, 0.0, "**refuted** (no large early error)"),  # exactly 3x: not large
+        (math.nan, 0.0041, 0.01, "**inconclusive**: a window has no samples"),
+    ],
+)
+def test_transient_verdict(early, later, pid_early, expected):
+    assert transient_verdict(_run("ok"), _run("ok"), early, later, pid_early) == expected
+
+
+@pytest.mark.parametrize(
+    "steady, expected",
+    [
+        ((0.0040, 0.0041), "**reproduced** (within 3–7 mm)"),
+        ((0.0030, 0.0070), "**reproduced** (within 3–7 mm)"),  # both edges inside
+        ((0.0029, 0.0041), "**refuted**: partly outside 3–7 mm"),
+        ((0.0015, 0.0017), "**refuted**: below 3–7 mm"),  # PID's numbers: not "about 5"
+        ((0.0080, 0.0090), "**refuted**: above 3–7 mm"),
+    ],
+)
+def test_about_five_mm_is_two_sided(steady, expected):
+    assert ABOUT_TOLERANCE == 0.4
+    assert about_verdict(_run("ok", steady), 0.005) == expected
+
+
+def test_about_verdict_on_a_run_stopped_before_its_window():
+    assert about_verdict(_run("breached", None, t=150.0), 0.005).startswith("**inconclusive**")
+
+
+@pytest.mark.parametrize(
+    "worst, statuses, expected",
+    [
+        (
+            {"ppc": 0.00413, "ppc-only": 0.00413, "rbfnn-only": 0.00413},
+            "ok",
+            "**not supported**: the ablations do as well as the full law",
+        ),
+        (
+            {"ppc": 0.004, "ppc-only": 0.0042, "rbfnn-only": 0.004},
+            "ok",
+            "**not supported**: the ablations do as well as the full law",
+        ),
+        (
+            {"ppc": 0.004, "ppc-only": 0.00421, "rbfnn-only": 0.004},
+            "ok",
+            "**reproduced**: an ablation fails or is worse by more than 5 %",
+        ),
+    ],
+)
+def test_ablations_on_one_scenario(worst, statuses, expected):
+    runs = {k: _run(statuses, (v, v)) for k, v in worst.items()}
+    assert same_as_full_law_verdict(runs) == expected
