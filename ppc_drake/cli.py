@@ -9,8 +9,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ppc_drake.models.ppc_law import VARIANTS
 from ppc_drake.output.files import write_atomic, write_json, write_text
+from ppc_drake.output.graphviz import write_graphviz
+from ppc_drake.output.meshcat_recording import animation_html
+from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
+from ppc_drake.output.provenance import versions
 from ppc_drake.scenario import (
     ScenarioError,
     apply_assignments,
@@ -18,13 +21,25 @@ from ppc_drake.scenario import (
     load_scenario,
     preset_names,
 )
+from ppc_drake.simulation.assumptions import describe
+from ppc_drake.simulation.closed_loop import CONTROLLERS, DIAGRAM_CONTROLLERS, build_closed_loop
+from ppc_drake.simulation.metrics import breach_line, run_metrics
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
-from ppc_drake.studies.executors import EXECUTORS, Executor
-from ppc_drake.studies.towing import TOWING_CONTROLLERS
-from ppc_drake.studies.tune import TUNABLE_CONTROLLERS
-
-# The controllers by name, as simulation/closed_loop.py defines them.
-CONTROLLERS = (*VARIANTS, "pid")
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.bench import format_report, run_bench, write_report
+from ppc_drake.studies.campaign import Campaign, format_summary, load_campaign_config, run_campaign
+from ppc_drake.studies.executors import EXECUTORS, Executor, WorkerDied
+from ppc_drake.studies.readme import render
+from ppc_drake.studies.report import build_report, check
+from ppc_drake.studies.towing import (
+    TOWING_CONTROLLERS,
+    format_study,
+    run_study,
+    summarize_study,
+    truss_scenarios,
+    write_study,
+)
+from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config, run_search
 
 EXIT_BAD_INPUT = 2
 EXIT_INCOMPLETE = 3  # simulate: a run stalled or failed (its results are written and marked)
@@ -135,14 +150,6 @@ def cmd_simulate(args):
     scenario = _scenario_from_args(args)
     out = Path(args.out or f"results/{scenario.name}")
     _check_writable(out)
-    from ppc_drake.output.plots import (
-        plot_planar_path,
-        plot_tracking_error,
-    )  # heavy: after validation
-    from ppc_drake.output.provenance import versions
-    from ppc_drake.simulation.metrics import run_metrics
-    from ppc_drake.simulation.simulator import simulate
-
     if scenario.truss is not None and scenario.site is not None:
         return _simulate_towing(args, scenario, out)
     controllers = _controllers(args.controller, ["ppc", "pid"])
@@ -173,16 +180,16 @@ def cmd_simulate(args):
     )
     title = f"{scenario.name}, seed {scenario.random_seed}"
     write_atomic(
-        out / "tracking_error.png", lambda p: plot_tracking_error(results, p, scenario, title)
+        out / "tracking_error.png",
+        lambda p: plot_tracking_error(results, p, scenario=scenario, title=title),
     )
     if scenario.table is not None:
-        write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title))
+        write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title=title))
     print(
         f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
         f"t >= {scenario.steady_from():g} s"
     )
     print(_table(runs, scenario.axis_names()))
-    from ppc_drake.simulation.assumptions import describe
 
     for name, m in runs.items():
         print(_status_line(name, m))
@@ -210,7 +217,6 @@ def cmd_simulate(args):
 
 def _status_line(name, m):
     """What happened to one run, in words: completed, breached (where), stalled or failed (why)."""
-    from ppc_drake.simulation.metrics import breach_line
 
     flown = f"flew {m['completed_s']:g} of {m['duration_s']:g} s"
     if m["status"] == OK:
@@ -227,13 +233,6 @@ def _status_line(name, m):
 
 def _simulate_towing(args, scenario, out):
     """simulate for a scenario with a truss spread: every truss with every controller."""
-    from ppc_drake.studies.towing import (
-        TOWING_CONTROLLERS,
-        format_study,
-        run_study,
-        summarize_study,
-        write_study,
-    )
 
     controllers = _controllers(args.controller, list(TOWING_CONTROLLERS))
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
@@ -247,7 +246,7 @@ def _simulate_towing(args, scenario, out):
     series.mkdir(exist_ok=True)
     rows = run_study(scenario, controllers, series, log=lambda line: print(line, file=sys.stderr))
     summary = summarize_study(rows)
-    write_study(out, scenario, rows, summary)
+    write_study(out, scenario=scenario, rows=rows, summary=summary)
     print(format_study(rows))
     for controller, s in summary.items():
         worst = (
@@ -273,7 +272,6 @@ def cmd_animate(args):
         raise BadInput(
             f"{scenario.name}: animate needs a scenario with a truss, a site and a path (towing)"
         )
-    from ppc_drake.studies.towing import truss_scenarios
 
     trusses = truss_scenarios(scenario)
     if not 0 <= args.truss < len(trusses):
@@ -284,8 +282,6 @@ def cmd_animate(args):
     if out.is_dir():
         raise BadInput(f"--out {out}: is a folder; give the HTML file's name")
     _check_writable(out.parent)
-    from ppc_drake.output.meshcat_recording import animation_html
-    from ppc_drake.simulation.simulator import simulate
 
     scenario = trusses[args.truss]
     result = simulate(scenario, args.controller, progress=_progress(args.controller))
@@ -315,8 +311,6 @@ def cmd_diagram(args):
     """Write the Graphviz renderings of the scenario's closed loops."""
     scenario = _scenario_from_args(args)
     _check_writable(args.out)
-    from ppc_drake.output.graphviz import write_graphviz
-    from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
 
     diagrams = {
         f"{scenario.name}-{controller}": build_closed_loop(scenario, controller).diagram
@@ -339,7 +333,6 @@ def cmd_bench(args):
     if out.is_dir() or args.out.endswith(("/", os.sep)):
         out = out / "bench.json"  # a folder: the report goes into it
     _check_writable(out.parent)
-    from ppc_drake.studies.bench import format_report, run_bench, write_report
 
     print(
         "ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr
@@ -354,12 +347,6 @@ def cmd_bench(args):
 
 def cmd_campaign(args):
     """Run many dispersed runs of a scenario, streamed to results.csv; resume where it stopped."""
-    from ppc_drake.studies.campaign import (
-        Campaign,
-        format_summary,
-        load_campaign_config,
-        run_campaign,
-    )
 
     if args.runs < 1 or args.runs > 100000:
         raise BadInput(f"--runs: must be in 1..100000, got {args.runs}")
@@ -388,7 +375,13 @@ def cmd_campaign(args):
         # --set applies last, over the file's scenario block, as in simulate.
         config = load_campaign_config(args.config, load_scenario(args.scenario))
         config.scenario = apply_assignments(config.scenario, args.set or ())
-        campaign = Campaign(out, args.scenario, args.runs, args.controllers, config)
+        campaign = Campaign(
+            out,
+            scenario_name=args.scenario,
+            runs=args.runs,
+            controllers=args.controllers,
+            config=config,
+        )
         summary, _ = run_campaign(campaign, _executor(args), announce=announce)
     except ScenarioError as err:
         raise BadInput(str(err)) from None
@@ -402,9 +395,6 @@ def cmd_report(args):
     code makes; --readme: only rewrite the README's generated blocks from the report's files."""
     readme = Path("README.md")
     if args.check:
-        from ppc_drake.studies.readme import render
-        from ppc_drake.studies.report import check
-
         problems = check(args.out)
         if (
             readme.exists()
@@ -426,20 +416,15 @@ def cmd_report(args):
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
     _check_writable(args.out)
     if not args.readme:
-        from ppc_drake.studies.executors import Executor
-        from ppc_drake.studies.report import build_report
-
         page = build_report(
             args.out,
-            args.campaign_runs,
-            Executor(workers=args.workers),
+            campaign_runs=args.campaign_runs,
+            executor=Executor(workers=args.workers),
             log=lambda line: print(line, file=sys.stderr),
         )
         print(page.read_text())
         print(f"written {page}")
     if readme.exists() and "begin generated" in readme.read_text():
-        from ppc_drake.studies.readme import render
-
         try:
             text = render(readme.read_text(), args.out)
         except (OSError, ValueError, KeyError) as err:
@@ -453,7 +438,6 @@ def cmd_report(args):
 
 def cmd_tune(args):
     """Search the controller's gains; write history.csv, best.yaml (an overlay) and tune.png."""
-    from ppc_drake.studies.tune import load_tune_config, run_search
 
     if not 1 <= args.budget <= 10000:
         raise BadInput(f"--budget: must be in 1..10000, got {args.budget}")
@@ -636,8 +620,6 @@ def main(argv=None):
         print(f"ppc-drake: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RuntimeError as err:
-        from ppc_drake.studies.executors import WorkerDied
-
         if not isinstance(err, WorkerDied):
             raise
         print(f"ppc-drake: {err}; the same command resumes a campaign", file=sys.stderr)

@@ -19,7 +19,7 @@ def test_non_finite_state_ends_the_run_naming_the_system():
     simulator = make_simulator(scenario, loop)
     simulator.Initialize()
     simulator.AdvanceTo(1.0)
-    guard = RunGuard(simulator, loop.diagram, scenario.control_period_s, 5000)
+    guard = RunGuard(simulator, loop.diagram, period_s=scenario.control_period_s, max_steps=5000)
     context = simulator.get_mutable_context()
     assert guard(context).severity() == guard(context).Severity.kDidNothing
     plant = loop.systems["plant"]
@@ -155,10 +155,10 @@ def test_other_commands_refuse_bad_input_before_work(tmp_path, capsys, command):
 @pytest.mark.parametrize("given", ["folder", "folder/"])
 def test_bench_out_an_existing_folder_writes_bench_json_into_it(tmp_path, monkeypatch, given):
     """The measurement itself is replaced by a stub: what is tested is where the report goes."""
-    import ppc_drake.studies.bench as bench
+    import ppc_drake.cli as cli
 
     (tmp_path / "folder").mkdir()
-    monkeypatch.setattr(bench, "run_bench", lambda quick, log: {"stub": True})
-    monkeypatch.setattr(bench, "format_report", lambda report: "stub report")
+    monkeypatch.setattr(cli, "run_bench", lambda quick, log: {"stub": True})
+    monkeypatch.setattr(cli, "format_report", lambda report: "stub report")
     assert main(["bench", "--out", str(tmp_path / given)]) == 0
     assert json.loads((tmp_path / "folder" / "bench.json").read_text()) == {"stub": True}

@@ -117,7 +117,7 @@ def side_minimum_impulse_n_s(thruster_set):
     return side_thrust_n(thruster_set) * side_minimum_on_time_s(thruster_set)
 
 
-def pwm_on_times(force_command_n, carry_n_s, side_thrust, side_min_on_time, period_s):
+def pwm_on_times(force_command_n, carry_n_s, *, side_thrust, side_min_on_time, period_s):
     """One period's (on_time_s, side) per axis and the new carry (N s), from the command.
 
     The command is clipped at the side's F_max; the impulse to deliver is command x period plus

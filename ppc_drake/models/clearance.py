@@ -67,7 +67,7 @@ def signed_distance(points, boxes, grow_m=None):
     )
 
 
-def segment_distance(a, b, boxes, grow_m=None):
+def segment_distance(a, b, boxes, *, grow_m=None):
     """Least signed distance (m) of the segments from a to b (..., 3) to each box: (..., n_boxes).
 
     A convex set's signed distance is convex, so along a segment it has one minimum: a golden-
@@ -97,7 +97,7 @@ def segment_distance(a, b, boxes, grow_m=None):
     return np.minimum(np.minimum(f1, f2), ends)
 
 
-def truss_clearance(points, boxes, radius_m, grow_m=None):
+def truss_clearance(points, boxes, radius_m, *, grow_m=None):
     """Clearance (m) of the truss to the site per instant, and the nearest box's index.
 
     points: (n_times, n_points, 3) positions along the truss, root to tip. The truss is the
@@ -124,21 +124,21 @@ def truss_clearance(points, boxes, radius_m, grow_m=None):
                 points[t[mine], k[mine]],
                 points[t[mine], k[mine] + 1],
                 boxes[j : j + 1],
-                None if grow is None else grow[t[mine]],
+                grow_m=None if grow is None else grow[t[mine]],
             )[:, 0]
             np.minimum.at(per_box[:, j], t[mine], d)
     per_box -= radius_m
     return per_box.min(axis=1), per_box.argmin(axis=1)
 
 
-def clearance_lower_bound(nominal_clearance_m, bound_m, n_axes, deflection_bound_m):
+def clearance_lower_bound(nominal_clearance_m, *, bound_m, n_axes, deflection_bound_m):
     """The clearance guaranteed while the tug is inside its corridor, any obstacle shape (m)."""
     return (
         np.asarray(nominal_clearance_m) - np.sqrt(n_axes) * np.asarray(bound_m) - deflection_bound_m
     )
 
 
-def box_corridor_clearance_bound(planned_points, boxes, radius_m, bound_m, deflection_bound_m):
+def box_corridor_clearance_bound(planned_points, boxes, *, radius_m, bound_m, deflection_bound_m):
     """The clearance guaranteed while the tug is inside its corridor, for axis-aligned boxes (m):
     the undeformed truss on the plan against the boxes grown by e_h on every axis, less W.
 

@@ -60,8 +60,12 @@ class PpcRbfnnLaw:
             raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
         self.config = config
         self.variant = variant
-        self.net1 = GaussianRbf(config.l1, config.rbf1_low, config.rbf1_high, config.rbf_width)
-        self.net2 = GaussianRbf(config.l2, config.rbf2_low, config.rbf2_high, config.rbf_width)
+        self.net1 = GaussianRbf(
+            config.l1, config.rbf1_low, config.rbf1_high, width=config.rbf_width
+        )
+        self.net2 = GaussianRbf(
+            config.l2, config.rbf2_low, config.rbf2_high, width=config.rbf_width
+        )
 
     def evaluate(
         self, *, x1, x2, y_r, y_r_dot, e_h, e_h_dot, theta1_hat, theta2_hat, y_r_ddot=None

@@ -6,13 +6,16 @@ import math
 import numpy as np
 
 
-def prescribed_bound(t, a, T, b):
-    """Corridor half-width e_h(t) = a exp(-t/T) + b, in metres (t in s, scalar or array)."""
+def prescribed_bound(t, bound):
+    """Corridor half-width e_h(t) = a exp(-t/T) + b, in metres (t in s, scalar or array), for
+    bound = the scenario's corridor (a in m, T in s, b in m)."""
+    a, T, b = bound.a, bound.T, bound.b
     return a * (math.exp(-t / T) if np.isscalar(t) else np.exp(-np.asarray(t) / T)) + b
 
 
-def prescribed_bound_rate(t, a, T, b):
+def prescribed_bound_rate(t, bound):
     """Time derivative e_h'(t) of the corridor half-width, in m/s (t in s, scalar or array)."""
+    a, T = bound.a, bound.T
     return -(a / T) * (math.exp(-t / T) if np.isscalar(t) else np.exp(-np.asarray(t) / T))
 
 

@@ -35,7 +35,7 @@ class GaussianRbf:
     (in those normalised units) fits inputs of very different scales (metres, m/s, lam, theta).
     """
 
-    def __init__(self, num_nodes, low, high, width):
+    def __init__(self, num_nodes, low, high, *, width):
         self.low = np.asarray(low, dtype=float)
         self.span = np.asarray(high, dtype=float) - self.low
         self.centres = halton_centres(num_nodes, self.low.size)
@@ -80,7 +80,7 @@ def _balance(drive, sigma, cubic):
     return drive / sigma if sigma > 0 else math.inf
 
 
-def plan_boxes(y_r, y_r_dot, e_h, corridor_time_s, ppc, reach):
+def plan_boxes(y_r, y_r_dot, e_h, *, corridor_time_s, ppc, reach):
     """The input boxes of both networks, from the plan and the corridor (docs/rbf-design.md).
 
     y_r, y_r_dot: the planned path on the control grid, (samples, axes), m and m/s; e_h: the

@@ -32,6 +32,7 @@ def steady_state_predicted_covariance(
     noise_std_m,
     acceleration_std_m_s2,
     period_s,
+    *,
     prediction_periods=0,
     tolerance=1e-14,
     max_iterations=100000,

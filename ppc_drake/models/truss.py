@@ -86,7 +86,7 @@ class TrussSpread:
     damping_ratio: list[float] = dc.field(default_factory=lambda: [0.005, 0.02])  # uniform
 
 
-def draw_trusses(spread, truss, tug_mass_kg, seed):
+def draw_trusses(spread, truss, *, tug_mass_kg, seed):
     """`spread.count` copies of `truss` with drawn mass, first mode and damping.
 
     Reproducible by seed.
@@ -97,7 +97,12 @@ def draw_trusses(spread, truss, tug_mass_kg, seed):
         ratio = rng.uniform(*spread.mass_ratio)
         f1 = math.exp(rng.uniform(*np.log(spread.first_mode_hz)))
         zeta = rng.uniform(*spread.damping_ratio)
-        drawn = truss_from_targets(truss.length_m, ratio * tug_mass_kg, f1, zeta)
+        drawn = truss_from_targets(
+            length_m=truss.length_m,
+            mass_kg=ratio * tug_mass_kg,
+            first_mode_hz=f1,
+            damping_ratio=zeta,
+        )
         trusses.append(
             dc.replace(
                 truss,
@@ -318,7 +323,7 @@ def towed_truss(truss, tug_mass_kg, n_rad_s):
     )
 
 
-def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs):
+def truss_from_targets(*, length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs):
     """A uniform Truss of the given length (m), mass (kg) and bare-cantilever first mode (Hz)."""
     rho = mass_kg / length_m
     w1 = 2.0 * math.pi * first_mode_hz
@@ -332,7 +337,7 @@ def truss_from_targets(length_m, mass_kg, first_mode_hz, damping_ratio, **kwargs
     )
 
 
-def deflection_bound_m(model, force_limit_n, x_m, samples_per_period=100, decay=1e-7):
+def deflection_bound_m(model, force_limit_n, x_m, *, samples_per_period=100, decay=1e-7):
     """Largest bending deflection |w(x)| (m) any tug force with |F . e_d| <= force_limit_n[d]
     on each bending direction d can cause, at each distance x from the root (len(x),).
 

@@ -5,6 +5,8 @@ import shutil
 import subprocess
 from pathlib import Path
 
+from ppc_drake.output.files import write_text
+
 _ID = re.compile(r"(digraph _|clusters?|\bs)(\d+)")
 
 
@@ -39,7 +41,7 @@ def write_graphviz(diagrams, out_dir):
     written = []
     for name, diagram in diagrams.items():
         dot_path = out / f"{name}.dot"
-        dot_path.write_text(stable_graphviz(diagram))
+        write_text(dot_path, stable_graphviz(diagram))
         written.append(dot_path)
         if shutil.which("dot"):
             svg_path = dot_path.with_suffix(".svg")

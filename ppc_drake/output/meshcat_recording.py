@@ -28,7 +28,7 @@ def _segment_pose(a, b):
 
 
 def record_towing(
-    meshcat, scenario, result, frame_step_s=1.0, playback_speed=30.0, deflection_scale=1.0
+    meshcat, scenario, result, *, frame_step_s=1.0, playback_speed=30.0, deflection_scale=1.0
 ):
     """Draw the site and record the run: one frame per frame_step_s of simulated time, played
     back playback_speed times faster than real time; bending drawn deflection_scale times."""

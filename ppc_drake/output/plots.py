@@ -38,7 +38,7 @@ def _run_label(name, result):
 RATIO_AXIS_LIMIT = 3.0  # |e|/e_h drawn up to this; a run beyond it is clipped and said so
 
 
-def plot_tracking_error(results, path, scenario, title):
+def plot_tracking_error(results, path, *, scenario, title):
     """The paper's Fig. 9 / 12 for each axis: e_j/e_h on a linear axis (the corridor is +-1),
     and e_j in metres over the steady window with the corridor +-e_h drawn."""
     axis_names = scenario.axis_names()
@@ -48,7 +48,7 @@ def plot_tracking_error(results, path, scenario, title):
     )
     # The corridor over the whole planned run, not over what a run that stopped logged.
     t_plan = np.linspace(0.0, scenario.duration_s, 2001)
-    e_h = prescribed_bound(t_plan, scenario.bound.a, scenario.bound.T, scenario.bound.b)
+    e_h = prescribed_bound(t_plan, scenario.bound)
     start = scenario.steady_from()
     window = t_plan >= start
     peak = max(
@@ -140,7 +140,7 @@ def plot_tracking_error(results, path, scenario, title):
     fig.savefig(path, dpi=110, format="png")
 
 
-def plot_planar_path(results, path, title, table_size_m=3.0):
+def plot_planar_path(results, path, *, title, table_size_m=3.0):
     """The paper's Fig. 11: planned and flown paths in the X-Y plane, on the 3 m x 3 m table."""
     fig = Figure(figsize=(6.5, 6.5))
     ax = fig.subplots()
@@ -294,7 +294,7 @@ def plot_search_history(path, history, controller):
     _save(fig, path)
 
 
-def plot_towing(scenario, rows, series_dir, path):
+def plot_towing(scenario, rows, *, series_dir, path):
     """Top view of the site with the flown root paths, and the truss's clearance over time."""
     fig = Figure(figsize=(13, 6))
     top, clear = fig.subplots(1, 2, gridspec_kw={"width_ratios": [0.7, 1.5]})

@@ -42,7 +42,7 @@ def _field_names(schema, seen=None):
         return set()
     while kinds:
         kind = kinds.pop()
-        kinds += list(typing.get_args(kind))  # Optional[X], list[X]
+        kinds += list(typing.get_args(kind))  # X | None, list[X]
         names |= _field_names(kind, seen)
     return names
 
@@ -103,7 +103,7 @@ def apply_assignments(scenario, assignments):
     return scenario
 
 
-def load_scenario(name="paper-orbit", config_files=(), assignments=(), overlay_text=None):
+def load_scenario(name="paper-orbit", config_files=(), assignments=(), *, overlay_text=None):
     """Build a scenario from a preset name, YAML overlays (files, then overlay_text) and KEY=VALUE
     overrides, then validate it."""
     if name not in preset_names():

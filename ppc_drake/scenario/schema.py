@@ -232,10 +232,17 @@ class Scenario:
         else:
             plan = [self.planned_path_at(tk) for tk in t]
             y_r, y_r_dot = np.array([p[0] for p in plan]), np.array([p[1] for p in plan])
-        e_h = prescribed_bound(t, self.bound.a, self.bound.T, self.bound.b)
+        e_h = prescribed_bound(t, self.bound)
         return dc.replace(
             self.ppc,
-            **plan_boxes(y_r, y_r_dot, e_h, self.bound.T, self.ppc, self.ppc.rbf_box_reach),
+            **plan_boxes(
+                y_r,
+                y_r_dot,
+                e_h,
+                corridor_time_s=self.bound.T,
+                ppc=self.ppc,
+                reach=self.ppc.rbf_box_reach,
+            ),
         )
 
     def force_limits_n(self):

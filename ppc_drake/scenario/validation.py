@@ -350,7 +350,7 @@ def _validate_simulator(sim):
 def _validate_initial_error(s):
     # The transformation is defined only strictly inside the corridor, including at t = 0.
     e0 = np.asarray(s.plant().initial_position_m) - s.planned_path_at(0.0)[0]
-    e_h0 = prescribed_bound(0.0, s.bound.a, s.bound.T, s.bound.b)
+    e_h0 = prescribed_bound(0.0, s.bound)
     _check(
         np.all(np.abs(e0) < e_h0),
         f"{s.plant_field()}.initial_position_m",

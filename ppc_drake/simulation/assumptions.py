@@ -73,7 +73,7 @@ def _measured(series):
     return series["estimated_state"] if "estimated_state" in series else series["state"]
 
 
-def rbf_boxes(series, scenario, controller, ppc):
+def rbf_boxes(series, scenario, controller, *, ppc):
     """Per network, the fraction of samples with an input outside its box (any axis, any input);
     ppc: the gains with the boxes resolved (Scenario.resolved_ppc)."""
     t, n = series["t"], len(scenario.axis_names())
@@ -116,7 +116,7 @@ def sensing(series, scenario):
     return _entry(False, share.max(), 0.0, _first(series["t"], share > 0), "share of e_h")
 
 
-def hold_rates(series, scenario, controller, ppc, samples=HOLD_SAMPLES):
+def hold_rates(series, scenario, controller, *, ppc, samples=HOLD_SAMPLES):
     """(t, max(lam1, lam2) T) at evenly spread samples of the run: the hold's rule above."""
     bound, n = scenario.bound, len(scenario.axis_names())
     law = PpcRbfnnLaw(ppc, controller)
@@ -129,7 +129,7 @@ def hold_rates(series, scenario, controller, ppc, samples=HOLD_SAMPLES):
         x1, x2 = x[k, :n], x[k, n : 2 * n]
         ref, th = series["reference"][k], series["theta_hat"][k]
         e_h = series["bound"][k, 0]
-        e_h_dot = prescribed_bound_rate(t[k], bound.a, bound.T, bound.b)
+        e_h_dot = prescribed_bound_rate(t[k], bound)
 
         def law_at(x1, x2):
             return law.evaluate(
@@ -162,9 +162,9 @@ def hold_rates(series, scenario, controller, ppc, samples=HOLD_SAMPLES):
     return t[pick], ratio
 
 
-def hold(series, scenario, controller, ppc):
+def hold(series, scenario, controller, *, ppc):
     """max over the checked samples of max(lam1, lam2) T, against 1."""
-    t, ratio = hold_rates(series, scenario, controller, ppc)
+    t, ratio = hold_rates(series, scenario, controller, ppc=ppc)
     finite = np.isfinite(ratio)
     if not finite.any():
         return _entry(False, float("inf"), 1.0, t[0] if len(t) else None, "lam T")
@@ -172,7 +172,7 @@ def hold(series, scenario, controller, ppc):
     return _entry(not broken.any(), ratio[finite].max(), 1.0, _first(t, broken), "lam T")
 
 
-def assess(series, scenario, controller, force_limits, ppc=None):
+def assess(series, scenario, controller, *, force_limits, ppc=None):
     """{name: {held, measure, limit, first_t_s, unit}} for the assumptions that apply to the
     controller flown (rbf_boxes holds one entry per network). ppc: the gains with their boxes
     resolved, if the caller has them (Scenario.resolved_ppc samples the whole plan)."""
@@ -185,10 +185,10 @@ def assess(series, scenario, controller, force_limits, ppc=None):
     if limited is not None:
         out["saturation"] = limited
     if controller in PPC_FAMILY and controller != "ppc-only":
-        out["rbf_boxes"] = rbf_boxes(series, scenario, controller, ppc)
+        out["rbf_boxes"] = rbf_boxes(series, scenario, controller, ppc=ppc)
     out["sensing"] = sensing(series, scenario)
     if controller in PPC_FAMILY:
-        out["hold"] = hold(series, scenario, controller, ppc)
+        out["hold"] = hold(series, scenario, controller, ppc=ppc)
     return out
 
 

@@ -48,7 +48,9 @@ def run_metrics(result, scenario):
     commanded = float((np.abs(force[1:]) * np.diff(t)[:, None]).sum())
     # The boxes are placed once here (sampling the plan) for both the assumptions and the record.
     ppc = scenario.resolved_ppc() if result.controller in PPC_FAMILY else None
-    checked = assess(s, scenario, result.controller, scenario.force_limits_n(), ppc)
+    checked = assess(
+        s, scenario, result.controller, force_limits=scenario.force_limits_n(), ppc=ppc
+    )
     return {
         "status": result.status,
         "completed_s": float(result.sim_time_s),

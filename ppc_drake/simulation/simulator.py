@@ -78,7 +78,7 @@ class RunGuard:
     takes more than `max_steps` steps within one control period (a stall) or when a continuous
     state becomes NaN or infinite (naming the system that holds it)."""
 
-    def __init__(self, simulator, diagram, period_s, max_steps):
+    def __init__(self, simulator, diagram, *, period_s, max_steps):
         self._integrator = simulator.get_integrator()
         self._diagram = diagram
         self._period = period_s
@@ -229,7 +229,7 @@ def _pwm_totals(pwm, context):
     }
 
 
-def simulate(scenario, controller, loop=None, progress=None):
+def simulate(scenario, controller, *, loop=None, progress=None):
     """Simulate one controller on the scenario; stops at a PPC corridor breach (see CorridorMonitor)
     or when the integrator stalls (more than scenario.max_steps_per_period steps in one period)
     or a state turns non-finite (RunGuard). The result's status says which (run_status).
@@ -240,7 +240,10 @@ def simulate(scenario, controller, loop=None, progress=None):
     simulator = make_simulator(scenario, loop)
     context = simulator.get_mutable_context()
     guard = RunGuard(
-        simulator, loop.diagram, scenario.control_period_s, scenario.max_steps_per_period
+        simulator,
+        loop.diagram,
+        period_s=scenario.control_period_s,
+        max_steps=scenario.max_steps_per_period,
     )
     simulator.set_monitor(guard)
     pwm = (

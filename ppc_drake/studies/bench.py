@@ -124,8 +124,8 @@ def numpy_peer(scenario, step_s=0.01):
             x2=x[3:],
             y_r=y_r,
             y_r_dot=y_r_dot,
-            e_h=prescribed_bound(t, b.a, b.T, b.b),
-            e_h_dot=prescribed_bound_rate(t, b.a, b.T, b.b),
+            e_h=prescribed_bound(t, b),
+            e_h_dot=prescribed_bound_rate(t, b),
             theta1_hat=theta[:3],
             theta2_hat=theta[3:],
         )

@@ -96,7 +96,9 @@ def run_task(task):
     """Simulate one run; return its CSV row (dict). Runs in a worker process."""
     row = {"run": task.index, "controller": task.controller}
     try:
-        scenario = load_scenario(task.scenario_name, (), task.assignments, task.scenario_yaml)
+        scenario = load_scenario(
+            task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
+        )
     except ScenarioError as err:
         # A draw outside the valid range (e.g. a negative mass) is a result of the campaign.
         return {**row, "status": INVALID, "message": str(err)}
@@ -156,7 +158,7 @@ def wilson_interval(successes, trials, z=1.959964):
 class Campaign:
     """One campaign's output folder: results.csv (streamed), runs/<i>.yaml, series/, summary."""
 
-    def __init__(self, out_dir, scenario_name, runs, controllers, config):
+    def __init__(self, out_dir, *, scenario_name, runs, controllers, config):
         self.out = Path(out_dir)
         self.scenario_name = scenario_name
         self.controllers = list(controllers)
@@ -315,7 +317,9 @@ class Campaign:
             os.fsync(f.fileno())
         run_file = self.out / "runs" / f"{task.index}.yaml"
         if row.get("status") != INVALID and not run_file.exists():
-            scenario = load_scenario(task.scenario_name, (), task.assignments, task.scenario_yaml)
+            scenario = load_scenario(
+                task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
+            )
             write_text(run_file, dump_scenario(scenario))
 
 
@@ -360,7 +364,7 @@ def execute(campaign, executor=Executor(), log=None):
         )
 
     if tasks:
-        map_tasks(tasks, record, run_task, executor)
+        map_tasks(tasks, record, run_task, executor=executor)
 
 
 def _progress_printer(total):

@@ -138,7 +138,7 @@ def run_studies(csv_path, executor=Executor(), log=print):
             if len(rows) % 25 == 0 or len(rows) == len(tasks):
                 log(f"  design choices: {len(rows)}/{len(tasks)} runs")
 
-        map_tasks([t for t, _ in tasks], record, run_task, executor)
+        map_tasks([t for t, _ in tasks], record, run_task, executor=executor)
     write_csv(csv_path, [{k: rows[i].get(k, "") for k in ROW_KEYS} for i in sorted(rows)], ROW_KEYS)
     return read_rows(csv_path)
 
@@ -211,16 +211,16 @@ def rbf_table(rows):
                 "tuned_counts": {c: _counts(tuned[c]) for c in ABLATION_FAMILY},
                 "tuned_worst_steady_m": worst,
                 "ppc_only_verdict": ablation_verdict(
-                    literal["ppc-only"],
-                    literal["ppc"],
-                    _counts(tuned["ppc-only"]),
-                    _counts(tuned["ppc"]),
+                    ablation_literal=literal["ppc-only"],
+                    full_literal=literal["ppc"],
+                    ablation_tuned=_counts(tuned["ppc-only"]),
+                    full_tuned=_counts(tuned["ppc"]),
                 ),
                 "rbfnn_only_verdict": ablation_verdict(
-                    literal["rbfnn-only"],
-                    literal["ppc"],
-                    _counts(tuned["rbfnn-only"]),
-                    _counts(tuned["ppc"]),
+                    ablation_literal=literal["rbfnn-only"],
+                    full_literal=literal["ppc"],
+                    ablation_tuned=_counts(tuned["rbfnn-only"]),
+                    full_tuned=_counts(tuned["ppc"]),
                 ),
             }
         )

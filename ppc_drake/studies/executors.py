@@ -73,7 +73,7 @@ def _map_dask(tasks, on_result, function, workers, scheduler):
         cluster.close()
 
 
-def map_tasks(tasks, on_result, function, executor=Executor()):
+def map_tasks(tasks, on_result, function, *, executor=Executor()):
     """Run function(task) for every task in parallel (function: a picklable module-level function
     of one task), calling on_result(task, row) in the parent as each finishes.
 

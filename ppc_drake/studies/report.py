@@ -118,7 +118,9 @@ def _worst_mm(metrics):
 def _campaign(folder, config, controllers, runs, executor, log):
     """Run (or resume) one of the report's campaigns and summarise it. The report owns these
     folders: one made by other code or settings is replaced, and the log says so."""
-    campaign = Campaign(folder, "paper-orbit", runs, controllers, config)
+    campaign = Campaign(
+        folder, scenario_name="paper-orbit", runs=runs, controllers=controllers, config=config
+    )
     summary, replaced = run_campaign(campaign, executor, replace_stale=True)
     if replaced:
         log(f"  {folder.name}: made with other {', '.join(replaced)}; its runs were redone")
@@ -287,7 +289,7 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
                 f"{1000 * _p50(c, 'pid'):.1f} mm "
                 f"(over {c['ppc']['ok']} and {c['pid']['ok']} ok runs)"
             ),
-            accuracy_verdict(ppc, pid, _p50(c, "ppc"), _p50(c, "pid"))
+            accuracy_verdict(ppc, pid, ppc_median_m=_p50(c, "ppc"), pid_median_m=_p50(c, "pid"))
             + " with our tuning"
             + outside_assumptions([ppc, pid], [c["ppc"], c["pid"]]),
         ),
@@ -298,7 +300,12 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
             f"tuned: {_ci(c, 'ppc-only')}, "
             f"median {1000 * _p50(c, 'ppc-only'):.1f} mm "
             f"vs full PPC {1000 * _p50(c, 'ppc'):.1f} mm",
-            ablation_verdict(only, lit, c["ppc-only"], c["ppc"])
+            ablation_verdict(
+                ablation_literal=only,
+                full_literal=lit,
+                ablation_tuned=c["ppc-only"],
+                full_tuned=c["ppc"],
+            )
             + outside_assumptions([only, lit], [c["ppc-only"], c["ppc"]]),
         ),
         (
@@ -306,7 +313,12 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
             "paper-orbit-literal; campaign (tuned gains)",
             f"literal gains: {rb_literal}; tuned: {_ci(c, 'rbfnn-only')}, "
             f"median {1000 * _p50(c, 'rbfnn-only'):.1f} mm",
-            ablation_verdict(rb, lit, c["rbfnn-only"], c["ppc"])
+            ablation_verdict(
+                ablation_literal=rb,
+                full_literal=lit,
+                ablation_tuned=c["rbfnn-only"],
+                full_tuned=c["ppc"],
+            )
             + outside_assumptions([rb, lit], [c["rbfnn-only"], c["ppc"]]),
         ),
     ]
@@ -331,7 +343,9 @@ def _air_bearing_claims(table_results, table_m):
             "air-bearing, seed 0",
             f"max |e| {1000 * early:.0f} mm before 200 s, {1000 * later:.1f} mm after; PID "
             f"{1000 * pid_early:.0f} mm before 200 s",
-            transient_verdict(tp, table_m["pid"], early, later, pid_early)
+            transient_verdict(
+                tp, table_m["pid"], early_m=early, later_m=later, pid_early_m=pid_early
+            )
             + TABLE_RESTS_ON
             + outside_assumptions([tp, table_m["pid"]]),
         ),
@@ -486,7 +500,7 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
     return "\n".join(lines)
 
 
-def build_report(out_dir, campaign_runs=100, executor=Executor(), log=print):
+def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
@@ -494,20 +508,22 @@ def build_report(out_dir, campaign_runs=100, executor=Executor(), log=print):
     plot_tracking_error(
         {k: orbit_results[k] for k in ("ppc", "pid")},
         out / "paper-orbit.png",
-        orbit,
-        "paper-orbit, seed 0",
+        scenario=orbit,
+        title="paper-orbit, seed 0",
     )
     literal, literal_results, literal_m = _runs("paper-orbit-literal", CONTROLLERS, log)
     plot_tracking_error(
         {k: literal_results[k] for k in ("ppc", "pid")},
         out / "paper-orbit-literal.png",
-        literal,
-        "paper-orbit-literal, seed 0",
+        scenario=literal,
+        title="paper-orbit-literal, seed 0",
     )
     table, table_results, table_m = _runs("air-bearing", CONTROLLERS, log)
     shown = {k: table_results[k] for k in ("ppc", "pid")}
-    plot_tracking_error(shown, out / "air-bearing-error.png", table, "air-bearing, seed 0")
-    plot_planar_path(shown, out / "air-bearing-path.png", "air-bearing, seed 0")
+    plot_tracking_error(
+        shown, out / "air-bearing-error.png", scenario=table, title="air-bearing, seed 0"
+    )
+    plot_planar_path(shown, out / "air-bearing-path.png", title="air-bearing, seed 0")
     _, _, pwm_m = _runs("orbit-pwm", ("ppc", "pid"), log)
 
     log(f"  campaign paper-orbit, {campaign_runs} runs x {len(CONTROLLERS)} controllers")

@@ -40,7 +40,10 @@ def truss_scenarios(scenario):
     if scenario.truss_spread is None:
         return [scenario]
     trusses = draw_trusses(
-        scenario.truss_spread, scenario.truss, scenario.orbit.mass_kg, scenario.random_seed
+        scenario.truss_spread,
+        scenario.truss,
+        tug_mass_kg=scenario.orbit.mass_kg,
+        seed=scenario.random_seed,
     )
     return [dc.replace(scenario, truss=t, truss_spread=None) for t in trusses]
 
@@ -96,9 +99,9 @@ def planned_corridor_clearance(scenario):
     return t, box_corridor_clearance_bound(
         planned_points(scenario, roots),
         scenario.site.boxes,
-        scenario.truss.radius_m,
-        prescribed_bound(t, b.a, b.T, b.b),
-        0.0,
+        radius_m=scenario.truss.radius_m,
+        bound_m=prescribed_bound(t, b),
+        deflection_bound_m=0.0,
     )
 
 
@@ -117,7 +120,11 @@ def clearance_series(scenario, result):
     clearance, nearest = truss_clearance(points, site.boxes, truss.radius_m)
     nominal, _ = truss_clearance(planned, site.boxes, truss.radius_m)
     corridor = box_corridor_clearance_bound(
-        planned, site.boxes, truss.radius_m, result.series["bound"][:, 0], 0.0
+        planned,
+        site.boxes,
+        radius_m=truss.radius_m,
+        bound_m=result.series["bound"][:, 0],
+        deflection_bound_m=0.0,
     )
     return {
         "t": result.series["t"],
@@ -205,7 +212,7 @@ def towing_tasks(scenario, controllers, out_dir):
     return tasks
 
 
-def run_study(scenario, controllers, out_dir, executor=Executor(), log=None):
+def run_study(scenario, controllers, out_dir, *, executor=Executor(), log=None):
     """Fly every truss with every controller (in worker processes); rows in task order."""
     tasks = towing_tasks(scenario, controllers, out_dir)
     rows = {}
@@ -219,7 +226,7 @@ def run_study(scenario, controllers, out_dir, executor=Executor(), log=None):
                 f"min clearance {row['min_clearance_m']:.3f} m"
             )
 
-    map_tasks(tasks, record, run_towing_task, executor)
+    map_tasks(tasks, record, run_towing_task, executor=executor)
     return [rows[(t.truss_index, t.controller)] for t in tasks]
 
 
@@ -271,7 +278,7 @@ def summarize_study(rows):
     return summary
 
 
-def write_study(out_dir, scenario, rows, summary):
+def write_study(out_dir, *, scenario, rows, summary):
     """scenario.yaml, towing.csv, summary.json and towing.png into out_dir (its series/ holds
     the runs' npz files)."""
     out = Path(out_dir)
@@ -281,4 +288,6 @@ def write_study(out_dir, scenario, rows, summary):
         out / "summary.json",
         {"scenario": scenario.name, "versions": versions(), "controllers": summary},
     )
-    write_atomic(out / "towing.png", lambda p: plot_towing(scenario, rows, out / "series", p))
+    write_atomic(
+        out / "towing.png", lambda p: plot_towing(scenario, rows, series_dir=out / "series", path=p)
+    )

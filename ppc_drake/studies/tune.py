@@ -142,7 +142,7 @@ def run_search(
         if len(rows) % max(1, len(tasks) // 10) == 0 or len(rows) == len(tasks):
             log(f"  {len(rows)}/{len(tasks)} runs")
 
-    map_tasks(tasks, record, run_task, executor)
+    map_tasks(tasks, record, run_task, executor=executor)
     history = []
     for index, values in gains:
         per_seed = [rows[index * len(config.seeds) + j] for j in range(len(config.seeds))]

@@ -60,7 +60,7 @@ def single_run_corridor_verdict(metrics):
     return f"**refuted** ({metrics['status']})"
 
 
-def ablation_verdict(ablation_literal, full_literal, ablation_tuned, full_tuned):
+def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tuned):
     """The claim is that the ablation fails where the full law does not. A run "fails" if it
     breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign)."""
 
@@ -84,7 +84,7 @@ def ablation_verdict(ablation_literal, full_literal, ablation_tuned, full_tuned)
     return "**refuted**"
 
 
-def accuracy_verdict(ppc, pid, ppc_median_m, pid_median_m):
+def accuracy_verdict(ppc, pid, *, ppc_median_m, pid_median_m):
     """ "PPC more accurate than PID": on every axis of the two runs and in the campaign medians.
     Inconclusive when a run has no steady window or a median is missing (NaN)."""
     missing = not_flown(("PPC", ppc), ("PID", pid))
@@ -101,7 +101,7 @@ def accuracy_verdict(ppc, pid, ppc_median_m, pid_median_m):
     ) + f" ({pid_median_m / ppc_median_m:.1f}x)"
 
 
-def transient_verdict(ppc, pid, early_m, later_m, pid_early_m):
+def transient_verdict(ppc, pid, *, early_m, later_m, pid_early_m):
     """ "Large error before 200 s while the network learns": a large early error (more than 3x the
     later one) is the transient; if PID has one at least half as large, learning is not its
     cause."""

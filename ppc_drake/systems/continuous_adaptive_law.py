@@ -25,7 +25,7 @@ class ContinuousAdaptiveLaw(LeafSystem):
         (see DoCalcTimeDerivatives).
     """
 
-    def __init__(self, ppc_config, bound_config, n_axes, variant="ppc"):
+    def __init__(self, ppc_config, bound_config, n_axes, *, variant="ppc"):
         super().__init__()
         self._law = PpcRbfnnLaw(ppc_config, variant)
         self._bound = bound_config
@@ -41,7 +41,7 @@ class ContinuousAdaptiveLaw(LeafSystem):
         x = self._state_port.Eval(context)
         ref = self._reference_port.Eval(context)
         theta = context.get_continuous_state_vector().CopyToVector()
-        e_h = prescribed_bound(t, bound.a, bound.T, bound.b)
+        e_h = prescribed_bound(t, bound)
         # An implicit integrator's trial states (Newton iterates, Jacobian differences) can lie
         # outside the corridor, where the law is NaN; NaN trials make radau3 recurse until the
         # stack overflows (a segfault, seen on paper-orbit-literal). The drives of such trials
@@ -54,7 +54,7 @@ class ContinuousAdaptiveLaw(LeafSystem):
             y_r=ref[:n],
             y_r_dot=ref[n : 2 * n],
             e_h=e_h,
-            e_h_dot=prescribed_bound_rate(t, bound.a, bound.T, bound.b),
+            e_h_dot=prescribed_bound_rate(t, bound),
             theta1_hat=theta[:n],
             theta2_hat=theta[n:],
             y_r_ddot=ref[2 * n :],

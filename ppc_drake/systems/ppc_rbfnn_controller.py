@@ -28,13 +28,21 @@ class PpcRbfnnController(Diagram):
         super().__init__()
         builder = DiagramBuilder()
         sampler = builder.AddNamedSystem(
-            "ppc_rbfnn_law", PpcRbfnnSampler(ppc_config, bound_config, n_axes, period_s, variant)
+            "ppc_rbfnn_law",
+            PpcRbfnnSampler(
+                ppc_config=ppc_config,
+                bound_config=bound_config,
+                n_axes=n_axes,
+                period_s=period_s,
+                variant=variant,
+            ),
         )
         builder.ExportInput(sampler.GetInputPort("state"), "state")
         builder.ExportInput(sampler.GetInputPort("reference"), "reference")
         if ppc_config.adaptive_drive == "continuous":
             adaptive = builder.AddNamedSystem(
-                "adaptive_law", ContinuousAdaptiveLaw(ppc_config, bound_config, n_axes, variant)
+                "adaptive_law",
+                ContinuousAdaptiveLaw(ppc_config, bound_config, n_axes, variant=variant),
             )
             builder.ConnectInput("state", adaptive.GetInputPort("state"))
             builder.ConnectInput("reference", adaptive.GetInputPort("reference"))

@@ -23,7 +23,7 @@ class PpcRbfnnSampler(LeafSystem):
     in a digital controller; the adaptive laws then integrate them in continuous time.
     """
 
-    def __init__(self, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
+    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
         super().__init__()
         self._law = PpcRbfnnLaw(ppc_config, variant)
         self._bound = bound_config
@@ -51,8 +51,8 @@ class PpcRbfnnSampler(LeafSystem):
             x2=x[n:],
             y_r=ref[:n],
             y_r_dot=ref[n : 2 * n],
-            e_h=prescribed_bound(t, bound.a, bound.T, bound.b),
-            e_h_dot=prescribed_bound_rate(t, bound.a, bound.T, bound.b),
+            e_h=prescribed_bound(t, bound),
+            e_h_dot=prescribed_bound_rate(t, bound),
             theta1_hat=theta[:n],
             theta2_hat=theta[n:],
             y_r_ddot=ref[2 * n :],

@@ -137,9 +137,9 @@ class ThrusterPwm(LeafSystem):
         axis_on_time, axis_side, carry = pwm_on_times(
             self._command_port.Eval(context),
             carry,
-            self._side_thrust,
-            self._side_min_on_time,
-            self._period,
+            side_thrust=self._side_thrust,
+            side_min_on_time=self._side_min_on_time,
+            period_s=self._period,
         )
         length = np.where(
             axis_side[self._axes] == self._thruster_side, axis_on_time[self._axes], 0.0
@@ -165,9 +165,9 @@ class ThrusterPwm(LeafSystem):
         axis_on_time, _, _ = pwm_on_times(
             self._command_port.Eval(context),
             carry,
-            self._side_thrust,
-            self._side_min_on_time,
-            self._period,
+            side_thrust=self._side_thrust,
+            side_min_on_time=self._side_min_on_time,
+            period_s=self._period,
         )
         pending = (axis_on_time > 0.0) & (axis_on_time < _FULL_PULSE * self._period)
         return t_next + np.min(axis_on_time[pending]) if np.any(pending) else np.inf

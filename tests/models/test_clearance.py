@@ -63,12 +63,18 @@ def test_box_corridor_map_is_exact_in_the_corridor_term():
     truss = np.array([[[0.0, 0.0, 0.0], [0.0, 10.0, 0.0]]])
     face = SiteBox(center_m=[3.0, 5.0, 0.0], size_m=[2.0, 20.0, 20.0])  # face at x = 2
     assert_allclose(
-        box_corridor_clearance_bound(truss, [face], 0.0, [0.3], 0.1), [2.0 - 0.3 - 0.1], atol=1e-12
+        box_corridor_clearance_bound(
+            truss, [face], radius_m=0.0, bound_m=[0.3], deflection_bound_m=0.1
+        ),
+        [2.0 - 0.3 - 0.1],
+        atol=1e-12,
     )
     point = np.array([[[0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]])
     corner = SiteBox(center_m=[2.0, 2.0, 2.0], size_m=[2.0, 2.0, 2.0])  # nearest corner (1, 1, 1)
     assert_allclose(
-        box_corridor_clearance_bound(point, [corner], 0.0, [0.3], 0.0),
+        box_corridor_clearance_bound(
+            point, [corner], radius_m=0.0, bound_m=[0.3], deflection_bound_m=0.0
+        ),
         [np.sqrt(3.0) * (1.0 - 0.3)],
         atol=1e-12,
     )

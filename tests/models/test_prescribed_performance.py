@@ -15,6 +15,7 @@ from ppc_drake.models.prescribed_performance import (
     prescribed_bound,
     prescribed_bound_rate,
 )
+from ppc_drake.scenario.schema import Bound
 
 BOUNDS = [(30.0, 100.0, 0.5), (0.5, 300.0, 0.05), (1.0, 2.0, 0.5)]  # (a, T, b): both scenarios
 
@@ -23,12 +24,12 @@ BOUNDS = [(30.0, 100.0, 0.5), (0.5, 300.0, 0.05), (1.0, 2.0, 0.5)]  # (a, T, b):
 def test_bound_hand_values(a, T, b):
     """e_h(0) = a + b, e_h(T) = a/e + b, e_h(50 T) = b (+ a e^-50 ~ 2e-22 a). Round-off only:
     rtol 1e-14."""
-    assert_allclose(prescribed_bound(0.0, a, T, b), a + b, rtol=1e-14)
-    assert_allclose(prescribed_bound(T, a, T, b), a / math.e + b, rtol=1e-14)
-    assert_allclose(prescribed_bound(50.0 * T, a, T, b), b, rtol=1e-14)
+    assert_allclose(prescribed_bound(0.0, Bound(a=a, T=T, b=b)), a + b, rtol=1e-14)
+    assert_allclose(prescribed_bound(T, Bound(a=a, T=T, b=b)), a / math.e + b, rtol=1e-14)
+    assert_allclose(prescribed_bound(50.0 * T, Bound(a=a, T=T, b=b)), b, rtol=1e-14)
     # Rate: e_h'(0) = -a/T, e_h'(T) = -a/(e T).
-    assert_allclose(prescribed_bound_rate(0.0, a, T, b), -a / T, rtol=1e-14)
-    assert_allclose(prescribed_bound_rate(T, a, T, b), -a / (math.e * T), rtol=1e-14)
+    assert_allclose(prescribed_bound_rate(0.0, Bound(a=a, T=T, b=b)), -a / T, rtol=1e-14)
+    assert_allclose(prescribed_bound_rate(T, Bound(a=a, T=T, b=b)), -a / (math.e * T), rtol=1e-14)
 
 
 @pytest.mark.parametrize("a, T, b", BOUNDS)
@@ -37,8 +38,11 @@ def test_bound_rate_is_derivative_of_bound(a, T, b, frac):
     """Central difference with h = 1e-4 T: truncation ~ (h/T)^2 / 6 ~ 2e-9 relative, round-off
     ~ 1e-16 (a+b) / h; rtol 1e-7 covers both with margin."""
     t, h = frac * T, 1e-4 * T
-    fd = (prescribed_bound(t + h, a, T, b) - prescribed_bound(t - h, a, T, b)) / (2.0 * h)
-    assert_allclose(prescribed_bound_rate(t, a, T, b), fd, rtol=1e-7)
+    fd = (
+        prescribed_bound(t + h, Bound(a=a, T=T, b=b))
+        - prescribed_bound(t - h, Bound(a=a, T=T, b=b))
+    ) / (2.0 * h)
+    assert_allclose(prescribed_bound_rate(t, Bound(a=a, T=T, b=b)), fd, rtol=1e-7)
 
 
 # Hand-computed points (e, e_h, e_h', z1, lam, psi), with D = e_h^2 - e^2,
@@ -123,7 +127,7 @@ def test_lam_and_psi_are_partial_derivatives_of_z1(e, e_h):
 @pytest.mark.parametrize("t", [0.1, 0.7, 1.3, 2.0, 3.5, 6.0])
 def test_z1_rate_identity_along_trajectory(t):
     """z1' = Psi + lam e' (the identity the stability proof needs), along e(t) = 0.3 sin t and
-    e_h(t) = prescribed_bound(t, a=1, T=2, b=0.5) (>= 0.5 > 0.3, so always inside). z1(t) is
+    e_h(t) = prescribed_bound(t, Bound(a=1, T=2, b=0.5)) (>= 0.5 > 0.3, so always inside). z1(t) is
     differenced at h = 1e-5 s: truncation ~ h^2 ~ 1e-10 relative to O(1) rates, round-off
     ~ 1e-16 / h ~ 1e-11; atol 1e-7 on rates of order 0.1-1."""
     a, T, b = 1.0, 2.0, 0.5
@@ -132,12 +136,16 @@ def test_z1_rate_identity_along_trajectory(t):
 
     def z1_of(s):
         return error_transform(
-            e_of(s), prescribed_bound(s, a, T, b), prescribed_bound_rate(s, a, T, b)
+            e_of(s),
+            prescribed_bound(s, Bound(a=a, T=T, b=b)),
+            prescribed_bound_rate(s, Bound(a=a, T=T, b=b)),
         )[0]
 
     dz1_fd = (z1_of(t + h) - z1_of(t - h)) / (2.0 * h)
     _, lam, psi = error_transform(
-        e_of(t), prescribed_bound(t, a, T, b), prescribed_bound_rate(t, a, T, b)
+        e_of(t),
+        prescribed_bound(t, Bound(a=a, T=T, b=b)),
+        prescribed_bound_rate(t, Bound(a=a, T=T, b=b)),
     )
     e_dot = 0.3 * math.cos(t)
     assert_allclose(psi + lam * e_dot, dz1_fd, rtol=1e-7, atol=1e-7)

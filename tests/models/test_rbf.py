@@ -110,7 +110,7 @@ def test_energy_matches_direct_loop_sum(num_nodes, low, high, width):
     rng = np.random.default_rng(1)
     low_a, high_a = np.array(low), np.array(high)
     X = low_a + (high_a - low_a) * rng.uniform(-0.2, 1.2, size=(3, len(low)))
-    net = GaussianRbf(num_nodes, low, high, width)
+    net = GaussianRbf(num_nodes, low, high, width=width)
     E = net.energy(X)
     assert E.shape == (3,)
     assert_allclose(
@@ -122,7 +122,7 @@ def test_energy_hand_value_single_node():
     """One node in 1-D: the centre is the Halton value 1/2. low = 0, high = 2, eta = 0.5,
     x = 1.5: x~ = 0.75, d2 = 0.0625, s = exp(-0.0625 / 0.5) = exp(-0.125), s^2 = exp(-0.25).
     Round-off only: rtol 1e-14."""
-    net = GaussianRbf(1, [0.0], [2.0], 0.5)
+    net = GaussianRbf(1, [0.0], [2.0], width=0.5)
     assert_allclose(net.energy(np.array([[1.5]])), [np.exp(-0.25)], rtol=1e-14)
     # At the centre itself (x = 1): s = 1 exactly.
     assert_allclose(net.energy(np.array([[1.0]])), [1.0], rtol=1e-15)
@@ -136,16 +136,17 @@ def test_energy_in_zero_num_nodes(num_nodes, low, high, width):
     rng = np.random.default_rng(2)
     low_a, high_a = np.array(low), np.array(high)
     X = low_a + (high_a - low_a) * rng.uniform(0.0, 1.0, size=(50, len(low)))
-    E = GaussianRbf(num_nodes, low, high, width).energy(X)
+    E = GaussianRbf(num_nodes, low, high, width=width).energy(X)
     assert np.all(E > 0.0) and np.all(E <= num_nodes)
-    wide = GaussianRbf(num_nodes, low, high, 1e4).energy(X)
+    wide = GaussianRbf(num_nodes, low, high, width=1e4).energy(X)
     assert_allclose(wide, num_nodes, rtol=1e-6)
 
 
 def test_energy_vectorised_over_rows():
     """Each row's energy is that row's energy computed alone. The matrix product may sum in
     another order for 4 rows than for 1 (BLAS kernels), so round-off only: rtol 1e-12."""
-    net = GaussianRbf(*NETS[1])
+    num_nodes, low, high, width = NETS[1]
+    net = GaussianRbf(num_nodes, low, high, width=width)
     rng = np.random.default_rng(3)
     X = rng.uniform(-5.0, 5.0, size=(4, 6))
     E = net.energy(X)

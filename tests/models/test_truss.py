@@ -377,7 +377,9 @@ def test_deflection_bound_is_the_l1_norm_of_the_single_mode_impulse_response():
     (s = zeta w / mu, w_n^2 = w^2 / mu). Sampled at 400 points per period (the rectangle rule
     on |sin| humps is low by (pi / 400)^2 / 3 = 2e-5) and truncated at 1e-7: 1e-4 relative."""
     for zeta in (0.005, 0.02):
-        truss = truss_from_targets(30.0, 300.0, 0.2, zeta, modes=1)
+        truss = truss_from_targets(
+            length_m=30.0, mass_kg=300.0, first_mode_hz=0.2, damping_ratio=zeta, modes=1
+        )
         model = towed_truss(truss, 300.0, 0.0)
         x = np.array([10.0, 20.0, 30.0])
         bound = deflection_bound_m(model, [0.6, 0.8], x, samples_per_period=400)
@@ -405,9 +407,9 @@ def test_draw_trusses_reproducible_and_within_ranges():
     0.05 is 4.5 sigma while a uniform draw would give 0.24."""
     base = beam(attached=[AttachedMass(at_fraction=0.5, mass_kg=20.0)], axis=[1.0, 0.0, 0.0])
     spread = TrussSpread(count=2000)
-    first = draw_trusses(spread, base, 300.0, seed=4)
-    assert first == draw_trusses(spread, base, 300.0, seed=4)
-    other = draw_trusses(spread, base, 300.0, seed=5)
+    first = draw_trusses(spread, base, tug_mass_kg=300.0, seed=4)
+    assert first == draw_trusses(spread, base, tug_mass_kg=300.0, seed=4)
+    other = draw_trusses(spread, base, tug_mass_kg=300.0, seed=5)
     assert all(a != b for a, b in zip(first, other))
     assert len(first) == 2000
     ratio = np.array([t.length_m * t.mass_per_length_kg_m for t in first]) / 300.0

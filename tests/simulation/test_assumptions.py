@@ -110,7 +110,7 @@ def test_hold_rate_against_the_hand_derivative():
         "bound": np.array([[100.0]]),
         "theta_hat": np.zeros((1, 6)),
     }
-    _, ratio = hold_rates(series, scenario, "ppc", ppc)
+    _, ratio = hold_rates(series, scenario, "ppc", ppc=ppc)
     lam1 = 1.5 * 2**-0.75 / (2 * np.sqrt(np.abs(e)))
     lam2 = 0.4 * 2**-0.75 / (2 * np.sqrt(np.abs(speed)) * ppc.phi_low_2 * 300.0)
     # e/e_h <= 1e-3: lam and z1 differ from 1 and e by 1e-6 relative; central differences 1e-8.

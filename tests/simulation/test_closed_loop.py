@@ -34,7 +34,7 @@ def test_logged_error_and_bound_are_the_corridor_of_the_logged_state(run):
     s = result.series
     assert_allclose(s["error"], s["state"][:, :3] - s["reference"][:, :3], atol=1e-12)
     b = scenario.bound
-    assert_allclose(s["bound"][:, 0], prescribed_bound(s["t"], b.a, b.T, b.b), rtol=1e-12)
+    assert_allclose(s["bound"][:, 0], prescribed_bound(s["t"], b), rtol=1e-12)
     assert_allclose(np.diff(s["t"]), scenario.control_period_s, atol=1e-9)  # logged at the hold
 
 
@@ -59,7 +59,7 @@ def test_literal_preset_breach_is_reported_at_the_crossing(run):
     # Located by the witness function: |e| equals e_h to the isolation tolerance (accuracy 1e-4).
     assert breach["error_m"] == pytest.approx(breach["bound_m"], rel=1e-3)
     b = scenario.bound
-    assert breach["bound_m"] == pytest.approx(prescribed_bound(breach["t_s"], b.a, b.T, b.b))
+    assert breach["bound_m"] == pytest.approx(prescribed_bound(breach["t_s"], b))
     # Every logged value is finite: the run stopped before the law became undefined.
     for name, values in result.series.items():
         assert np.all(np.isfinite(values)), name
@@ -127,8 +127,8 @@ def test_force_at_t0_is_the_law_at_the_initial_state(run):
             x2=np.array(p.initial_velocity_m_s),
             y_r=y_r,
             y_r_dot=y_r_dot,
-            e_h=prescribed_bound(0.0, b.a, b.T, b.b),
-            e_h_dot=prescribed_bound_rate(0.0, b.a, b.T, b.b),
+            e_h=prescribed_bound(0.0, b),
+            e_h_dot=prescribed_bound_rate(0.0, b),
             theta1_hat=np.full(3, theta0[0]),
             theta2_hat=np.full(3, theta0[1]),
         )

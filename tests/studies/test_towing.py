@@ -52,7 +52,9 @@ def test_clearance_map_holds_in_closed_loop(towing_run):
     assert c["deflection_m"].max() > 0  # the truss does bend under the thrust
     slack = np.linalg.norm(error, axis=1) + c["deflection_m"]
     assert np.all(np.abs(c["clearance_m"] - c["nominal_clearance_m"]) <= slack + 1e-12)  # (b)
-    lower = clearance_lower_bound(c["nominal_clearance_m"], e_h, 3, c["deflection_m"].max())
+    lower = clearance_lower_bound(
+        c["nominal_clearance_m"], bound_m=e_h, n_axes=3, deflection_bound_m=c["deflection_m"].max()
+    )
     assert np.all(c["clearance_m"] >= lower - 1e-12)  # (c)
     # The boxes' map: at least the sphere's (it is exact in the corridor term), and it holds.
     box_map = c["corridor_clearance_m"] - c["deflection_m"].max()
@@ -111,7 +113,9 @@ def test_clearance_of_an_undeformed_truss_on_its_path_is_the_nominal_and_the_map
     assert_allclose(c["deflection_m"], 0.0, atol=1e-15)
     assert_allclose(
         c["clearance_m"][1],
-        clearance_lower_bound(c["nominal_clearance_m"][1], e_h, 3, 0.0),
+        clearance_lower_bound(
+            c["nominal_clearance_m"][1], bound_m=e_h, n_axes=3, deflection_bound_m=0.0
+        ),
         rtol=0,
         atol=1e-12,
     )

@@ -102,7 +102,12 @@ def test_ablation_verdict_counts_stalls_as_failures(
     ablation, full, ablation_tuned, full_tuned, expected
 ):
     assert (
-        ablation_verdict(_run(ablation), _run(full), _entry(**ablation_tuned), _entry(**full_tuned))
+        ablation_verdict(
+            ablation_literal=_run(ablation),
+            full_literal=_run(full),
+            ablation_tuned=_entry(**ablation_tuned),
+            full_tuned=_entry(**full_tuned),
+        )
         == expected
     )
 
@@ -130,11 +135,17 @@ def test_outcome_words():
     ],
 )
 def test_accuracy_verdict(ppc, pid, medians, expected):
-    assert accuracy_verdict(_run("ok", ppc), _run("ok", pid), *medians) == expected
+    ppc_median_m, pid_median_m = medians
+    verdict = accuracy_verdict(
+        _run("ok", ppc), _run("ok", pid), ppc_median_m=ppc_median_m, pid_median_m=pid_median_m
+    )
+    assert verdict == expected
 
 
 def test_accuracy_verdict_without_a_steady_window_is_inconclusive():
-    words = accuracy_verdict(_run("stalled", None, t=300.0), _run("ok"), 0.05, 0.1)
+    words = accuracy_verdict(
+        _run("stalled", None, t=300.0), _run("ok"), ppc_median_m=0.05, pid_median_m=0.1
+    )
     assert words.startswith("**inconclusive**: PPC stalled at 300.0 s")
 
 
@@ -159,7 +170,12 @@ def test_accuracy_verdict_without_a_steady_window_is_inconclusive():
     ],
 )
 def test_transient_verdict(early, later, pid_early, expected):
-    assert transient_verdict(_run("ok"), _run("ok"), early, later, pid_early) == expected
+    assert (
+        transient_verdict(
+            _run("ok"), _run("ok"), early_m=early, later_m=later, pid_early_m=pid_early
+        )
+        == expected
+    )
 
 
 @pytest.mark.parametrize(

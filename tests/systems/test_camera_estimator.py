@@ -234,7 +234,9 @@ def test_kalman_error_matches_predicted_covariance(
     # Per axis samples of the [p, v] error, pooled over the independent axes.
     samples = np.concatenate([error[[i, n_axes + i]].T for i in range(n_axes)])
     S = samples.T @ samples / len(samples)  # the model's error is zero-mean
-    P = steady_state_predicted_covariance(noise_std, accel_std, PERIOD, prediction_periods)
+    P = steady_state_predicted_covariance(
+        noise_std, accel_std, PERIOD, prediction_periods=prediction_periods
+    )
     autocov = error_autocovariances(noise_std, accel_std, prediction_periods, lags=3000)
     assert_allclose(autocov[0], P, rtol=1e-12)
     se = sample_covariance_standard_error(autocov, len(samples))

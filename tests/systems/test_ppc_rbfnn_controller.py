@@ -46,8 +46,8 @@ def _expected(config, t):
         x2=STATE[N:],
         y_r=REFERENCE[:N],
         y_r_dot=REFERENCE[N : 2 * N],
-        e_h=prescribed_bound(t, BOUND.a, BOUND.T, BOUND.b),
-        e_h_dot=prescribed_bound_rate(t, BOUND.a, BOUND.T, BOUND.b),
+        e_h=prescribed_bound(t, BOUND),
+        e_h_dot=prescribed_bound_rate(t, BOUND),
         theta1_hat=THETA[:N],
         theta2_hat=THETA[N:],
     )

@@ -105,13 +105,21 @@ def test_pwm_arithmetic_by_hand():
     assert_allclose(sides, F_MAX, rtol=1e-15)
     assert_allclose(t_min, T_MIN, rtol=1e-12)
     assert_allclose(side_minimum_impulse_n_s(ts), BIT, rtol=1e-12)
-    on, side, carry = pwm_on_times([0.004, -0.02, 0.0006], [0.0, 0.0, 0.0], sides, t_min, PERIOD)
+    on, side, carry = pwm_on_times(
+        [0.004, -0.02, 0.0006],
+        [0.0, 0.0, 0.0],
+        side_thrust=sides,
+        side_min_on_time=t_min,
+        period_s=PERIOD,
+    )
     # x: 0.004 N x 0.1 s / 0.01 N = 0.04 s on the + side; y: clipped, whole period on the - side,
     # the clipped 0.001 N s dropped; z: 6e-5 N s < 1e-4 N s, not fired, carried.
     assert_allclose(on, [0.04, 0.1, 0.0], rtol=1e-12)
     assert side.tolist() == [1, 0, 1]
     assert_allclose(carry, [0.0, 0.0, 6e-5], atol=1e-18)
-    on, side, carry = pwm_on_times([0.004, -0.02, 0.0006], carry, sides, t_min, PERIOD)
+    on, side, carry = pwm_on_times(
+        [0.004, -0.02, 0.0006], carry, side_thrust=sides, side_min_on_time=t_min, period_s=PERIOD
+    )
     assert_allclose(on, [0.04, 0.1, 0.012], rtol=1e-12)  # z: 1.2e-4 N s fires for 12 ms
     assert_allclose(carry, 0.0, atol=1e-18)
 
