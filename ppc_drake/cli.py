@@ -358,7 +358,9 @@ def cmd_campaign(args):
     out = Path(args.out or f"results/campaign-{args.scenario}")
     _check_writable(out)
 
-    def announce():
+    def announce(
+        _replaced,
+    ):  # always empty here: without replace_stale a differing folder is refused
         dispersed = (
             f"dispersions of {', '.join(sorted(config.dispersions))}"
             if config.dispersions

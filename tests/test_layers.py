@@ -1,9 +1,5 @@
 """The package's layers: imports run one way, top to bottom, and the numpy models never import
-pydrake. The layers (README, "Layout"), each with the layers it may import:
-
-    cli -> studies -> simulation -> systems -> models
-                  \\-> output -> models      simulation -> scenario -> models
-"""
+pydrake. ALLOWED below is the rule (README, "Layout"): each layer and the layers it may import."""
 
 import ast
 import subprocess

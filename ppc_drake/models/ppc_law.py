@@ -29,7 +29,8 @@ class PpcSample:
     z2: np.ndarray  # velocity error against the virtual control, x2 - alpha1 (m/s)
 
 
-VARIANTS = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff")
+# The law and its variants: the PPC family of controllers.
+PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff")
 
 
 def adaptive_law_leakage(config, n_axes):
@@ -56,8 +57,8 @@ class PpcRbfnnLaw:
     """
 
     def __init__(self, config, variant="ppc"):
-        if variant not in VARIANTS:
-            raise ValueError(f"variant must be one of {VARIANTS}, got {variant!r}")
+        if variant not in PPC_FAMILY:
+            raise ValueError(f"variant must be one of {PPC_FAMILY}, got {variant!r}")
         self.config = config
         self.variant = variant
         self.net1 = GaussianRbf(

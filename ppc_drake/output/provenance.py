@@ -37,7 +37,7 @@ def versions():
 
 
 def machine():
-    """What a timing was measured on: the CPU and platform, with versions()."""
+    """What a timing was measured on: the CPU, Python, drake, numpy and the platform."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -47,4 +47,11 @@ def machine():
                     break
     except OSError:
         pass
-    return {"cpu": cpu, "platform": platform.platform(), **versions()}
+    v = versions()
+    return {
+        "cpu": cpu,
+        "python": v["python"],
+        "drake": v["drake"],
+        "numpy": v["numpy"],
+        "platform": platform.platform(),
+    }

@@ -59,14 +59,26 @@ def unknown_field_hint(message, schema):
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
-def _overlay(scenario, text, where):
+def _read(path):
     try:
-        return yaml_load_typed(schema=Scenario, data=text, defaults=scenario)
+        return Path(path).read_text()
+    except OSError as err:
+        raise ScenarioError(f"--config {path}: cannot read ({err.strerror})") from None
+
+
+def _load(schema, text, where, defaults):
+    """yaml_load_typed with its errors as one ScenarioError line that says where."""
+    try:
+        return yaml_load_typed(schema=schema, data=text, defaults=defaults)
     except AssertionError:  # what yaml_load_typed raises for a scalar where a mapping belongs
         raise ScenarioError(f"{where}: a value is given where a group of fields belongs") from None
     except Exception as err:  # yaml_load_typed raises RuntimeError/ValueError/yaml errors
         msg = " ".join(str(err).split())
-        raise ScenarioError(f"{where}: {msg}{unknown_field_hint(msg, Scenario)}") from None
+        raise ScenarioError(f"{where}: {msg}{unknown_field_hint(msg, schema)}") from None
+
+
+def _overlay(scenario, text, where):
+    return _load(Scenario, text, where, scenario)
 
 
 def _set_to_yaml(assignment):
@@ -89,7 +101,9 @@ def field_value(scenario, key):
     """The value of the dotted scenario key (e.g. "ppc.K11"); ScenarioError if there is none."""
     value = scenario
     for part in key.split("."):
-        if not dc.is_dataclass(value) or not hasattr(value, part):
+        # A group is a dataclass or a pydrake schema class (simulator_config); a number is not.
+        group = dc.is_dataclass(value) or hasattr(type(value), "__fields__")
+        if not group or not hasattr(value, part):
             raise ScenarioError(f"{key!r} is not a scenario field")
         value = getattr(value, part)
     return value
@@ -112,11 +126,7 @@ def load_scenario(name="paper-orbit", config_files=(), assignments=(), *, overla
     scenario = _overlay(Scenario(), preset.read_text(), f"preset {name}")
     scenario.name = name
     for path in config_files:
-        try:
-            text = Path(path).read_text()
-        except OSError as err:
-            raise ScenarioError(f"--config {path}: cannot read ({err.strerror})") from None
-        scenario = _overlay(scenario, text, f"--config {path}")
+        scenario = _overlay(scenario, _read(path), f"--config {path}")
     if overlay_text is not None:
         scenario = _overlay(scenario, overlay_text, "scenario overlay")
     return apply_assignments(scenario, assignments)
@@ -124,15 +134,7 @@ def load_scenario(name="paper-orbit", config_files=(), assignments=(), *, overla
 
 def load_yaml_file(schema, path, defaults):
     """A YAML file of `schema` laid over `defaults`; ScenarioError names the file and the fault."""
-    try:
-        text = Path(path).read_text()
-    except OSError as err:
-        raise ScenarioError(f"--config {path}: cannot read ({err.strerror})") from None
-    try:
-        return yaml_load_typed(schema=schema, data=text, defaults=defaults)
-    except Exception as err:  # yaml_load_typed raises RuntimeError/ValueError/yaml errors
-        msg = " ".join(str(err).split())
-        raise ScenarioError(f"--config {path}: {msg}{unknown_field_hint(msg, schema)}") from None
+    return _load(schema, _read(path), f"--config {path}", defaults)
 
 
 def _with_nulls(value, data):

@@ -19,8 +19,7 @@ it too, so that tables compare like with like.
 
 import numpy as np
 
-from ppc_drake.models.ppc_law import VARIANTS as PPC_FAMILY
-from ppc_drake.models.ppc_law import PpcRbfnnLaw
+from ppc_drake.models.ppc_law import PPC_FAMILY, PpcRbfnnLaw
 from ppc_drake.models.prescribed_performance import prescribed_bound_rate
 
 NAMES = ("mass", "saturation", "rbf_boxes", "sensing", "hold")
@@ -225,3 +224,17 @@ def describe(name, assumptions):
         f"max lam T = {entry['measure']:.3g} >= 1",
     }
     return words[group] + first
+
+
+def table_entries(assumptions):
+    """A run's checked assumptions flat, in table order: mass, saturation, rbf1, rbf2, sensing,
+    hold (each its entry, or None where it does not apply)."""
+    boxes = assumptions.get("rbf_boxes", {})
+    return (
+        assumptions.get("mass"),
+        assumptions.get("saturation"),
+        boxes.get("rbf1"),
+        boxes.get("rbf2"),
+        assumptions.get("sensing"),
+        assumptions.get("hold"),
+    )

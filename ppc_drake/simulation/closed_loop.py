@@ -7,7 +7,7 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
 
-from ppc_drake.models.ppc_law import VARIANTS
+from ppc_drake.models.ppc_law import PPC_FAMILY
 from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
 from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
@@ -23,8 +23,7 @@ from ppc_drake.systems.truss_plant import TowedTrussPlant
 from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 # The paper's controller, its two ablations (docs/model.md §4.4), our feed-forward variant
-# (the PPC family: models/ppc_law.VARIANTS), and the PID baseline.
-PPC_FAMILY = VARIANTS
+# (the PPC family, models/ppc_law.PPC_FAMILY), and the PID baseline.
 CONTROLLERS = (*PPC_FAMILY, "pid")
 # The distinct Diagrams: the ablations and ppc-ff have the PPC's structure.
 DIAGRAM_CONTROLLERS = ("ppc", "pid")

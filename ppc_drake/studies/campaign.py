@@ -31,6 +31,7 @@ from ppc_drake.scenario import (
     load_yaml_file,
     validate,
 )
+from ppc_drake.simulation.assumptions import table_entries
 from ppc_drake.simulation.metrics import run_metrics, run_row
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, INVALID, NOT_KEPT, status_counts
 from ppc_drake.simulation.simulator import simulate
@@ -133,15 +134,7 @@ ASSUMPTION_COLUMNS = (
 
 def _assumption_measures(assumptions):
     """The assumptions' measures as CSV columns ("" where one does not apply)."""
-    a, boxes = assumptions, assumptions.get("rbf_boxes", {})
-    values = (
-        a.get("mass"),
-        a.get("saturation"),
-        boxes.get("rbf1"),
-        boxes.get("rbf2"),
-        a.get("sensing"),
-        a.get("hold"),
-    )
+    values = table_entries(assumptions)
     return {k: (v["measure"] if v is not None else "") for k, v in zip(ASSUMPTION_COLUMNS, values)}
 
 
@@ -519,12 +512,12 @@ def write_summary(campaign, summary):
 
 def run_campaign(campaign, executor=Executor(), *, replace_stale=False, announce=None, log=None):
     """The campaign from start to end: check its dispersion keys, prepare its folder (refusing,
-    or with replace_stale replacing, one made by another campaign), call announce(), run what is
-    pending, and write the summary. Returns (summary, the manifest sections that differed)."""
+    or with replace_stale replacing, one made by another campaign), call announce(sections that
+    differed), run what is pending, and write the summary. Returns (summary, those sections)."""
     campaign.check_dispersion_keys()
     replaced = campaign.prepare(replace_stale=replace_stale)
     if announce:
-        announce()
+        announce(replaced)
     execute(campaign, executor, log)
     summary = summarize(campaign)
     write_summary(campaign, summary)

@@ -6,7 +6,8 @@ Two studies, each run by `ppc-drake report`:
   ablation verdicts are recomputed for every design;
 - the adaptive-law drive: held (the drives of each sample, our default) or continuous (the
   paper's continuous-time laws), on the literal gains, the ablations and paper-orbit.
-Runs go through the campaign executors (RunTask rows), so the studies use every core.
+Runs go through the study executors (studies/executors.py, RunTask rows), so the studies use
+every core.
 """
 
 import csv
@@ -16,7 +17,7 @@ from pathlib import Path
 
 from ppc_drake.output.files import write_csv
 from ppc_drake.output.markdown import table_lines
-from ppc_drake.scenario import dump_scenario, load_scenario
+from ppc_drake.scenario import assignment, dump_scenario, load_scenario
 from ppc_drake.simulation.run_status import status_counts
 from ppc_drake.studies.campaign import RunTask, run_task
 from ppc_drake.studies.executors import Executor, map_tasks
@@ -56,13 +57,14 @@ def designs():
 
 
 def _design_assignments(reach, width, nodes, drive="held"):
-    return (
-        f"ppc.rbf_box_reach={reach!r}",
-        f"ppc.rbf_width={width!r}",
-        f"ppc.l1={nodes[0]}",
-        f"ppc.l2={nodes[1]}",
-        f"ppc.adaptive_drive={drive}",
-    )
+    values = {
+        "ppc.rbf_box_reach": reach,
+        "ppc.rbf_width": width,
+        "ppc.l1": nodes[0],
+        "ppc.l2": nodes[1],
+        "ppc.adaptive_drive": drive,
+    }
+    return tuple(assignment(k, v) for k, v in values.items())
 
 
 def _tasks(folder):

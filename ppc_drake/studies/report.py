@@ -16,6 +16,7 @@ from ppc_drake.output.markdown import table_lines
 from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.output.provenance import source_hash, versions
 from ppc_drake.scenario import dump_scenario, load_scenario, package_file
+from ppc_drake.simulation.assumptions import table_entries
 from ppc_drake.simulation.closed_loop import CONTROLLERS
 from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.run_status import OK
@@ -91,23 +92,13 @@ ASSUMPTION_HEADER = (
 
 def _assumption_row(label, metrics):
     """One run's assumptions as table cells: "held", the broken measure, or "-"."""
-    a = metrics["assumptions"]
-    boxes = a.get("rbf_boxes", {})
 
     def cell(entry, digits=3):
         if entry is None:
             return "-"
         return "held" if entry["held"] else f"**{entry['measure']:.{digits}g}**"
 
-    return (
-        label,
-        cell(a.get("mass")),
-        cell(a.get("saturation")),
-        cell(boxes.get("rbf1")),
-        cell(boxes.get("rbf2")),
-        cell(a.get("sensing")),
-        cell(a.get("hold")),
-    )
+    return (label, *(cell(entry) for entry in table_entries(metrics["assumptions"])))
 
 
 def _worst_mm(metrics):
@@ -121,9 +112,12 @@ def _campaign(folder, config, controllers, runs, executor, log):
     campaign = Campaign(
         folder, scenario_name="paper-orbit", runs=runs, controllers=controllers, config=config
     )
-    summary, replaced = run_campaign(campaign, executor, replace_stale=True)
-    if replaced:
-        log(f"  {folder.name}: made with other {', '.join(replaced)}; its runs were redone")
+
+    def announce(replaced):
+        if replaced:
+            log(f"  {folder.name}: made with other {', '.join(replaced)}; its runs are redone")
+
+    summary, _ = run_campaign(campaign, executor, replace_stale=True, announce=announce)
     return summary
 
 
@@ -150,10 +144,16 @@ def _ci(c, name):
     )
 
 
+def _steady_percentile(entry, key):
+    """A campaign controller's steady max |e| percentile (m), None if no run flew the window."""
+    e = entry["steady_max_abs_error_m"]
+    return e[key] if e else None
+
+
 def _p50(c, name, key="p50"):
-    """A campaign controller's steady max |e| percentile (m), NaN if no run flew the window."""
-    e = c[name]["steady_max_abs_error_m"]
-    return e[key] if e else float("nan")
+    """As _steady_percentile, NaN if absent (for arithmetic in the page's sentences)."""
+    value = _steady_percentile(c[name], key)
+    return float("nan") if value is None else value
 
 
 REPORTED_SCENARIOS = ("paper-orbit", "paper-orbit-literal", "air-bearing", "orbit-pwm")
@@ -168,7 +168,7 @@ def provenance():
             return (
                 subprocess.run(
                     ["git", *args],
-                    cwd=Path(__file__).parent,
+                    cwd=Path(__file__).resolve().parents[1],  # the package: -- . is all of it
                     capture_output=True,
                     text=True,
                     timeout=10,
@@ -212,9 +212,6 @@ def _headline(summary, tuned_summary, literal_m, table_m):
     """The numbers the project README quotes, each from this report's own runs."""
     c, t = summary["controllers"], tuned_summary["controllers"]
 
-    def median(entry):
-        return entry["steady_max_abs_error_m"]["p50"] if entry["steady_max_abs_error_m"] else None
-
     return {
         "campaign_runs": summary["runs"],
         "campaign": {
@@ -225,7 +222,7 @@ def _headline(summary, tuned_summary, literal_m, table_m):
                 "failed": v["failed"],
                 "simulated": v["simulated"],
                 "breach_or_stall_rate_95ci": v["breach_or_stall_rate_95ci"],
-                "median_steady_max_abs_error_m": median(v),
+                "median_steady_max_abs_error_m": _steady_percentile(v, "p50"),
             }
             for k, v in c.items()
         },
@@ -233,10 +230,8 @@ def _headline(summary, tuned_summary, literal_m, table_m):
             k: {
                 "ok": v["ok"],
                 "simulated": v["simulated"],
-                "median_steady_max_abs_error_m": median(v),
-                "p95_steady_max_abs_error_m": v["steady_max_abs_error_m"]["p95"]
-                if v["steady_max_abs_error_m"]
-                else None,
+                "median_steady_max_abs_error_m": _steady_percentile(v, "p50"),
+                "p95_steady_max_abs_error_m": _steady_percentile(v, "p95"),
             }
             for k, v in t.items()
         },
@@ -518,6 +513,11 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         scenario=literal,
         title="paper-orbit-literal, seed 0",
     )
+    log(f"  campaign paper-orbit, {campaign_runs} runs x {len(CONTROLLERS)} controllers")
+    config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit"))
+    summary = _campaign(
+        out / "campaign-paper-orbit", config, CONTROLLERS, campaign_runs, executor, log
+    )
     table, table_results, table_m = _runs("air-bearing", CONTROLLERS, log)
     shown = {k: table_results[k] for k in ("ppc", "pid")}
     plot_tracking_error(
@@ -525,12 +525,6 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     )
     plot_planar_path(shown, out / "air-bearing-path.png", title="air-bearing, seed 0")
     _, _, pwm_m = _runs("orbit-pwm", ("ppc", "pid"), log)
-
-    log(f"  campaign paper-orbit, {campaign_runs} runs x {len(CONTROLLERS)} controllers")
-    config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit"))
-    summary = _campaign(
-        out / "campaign-paper-orbit", config, CONTROLLERS, campaign_runs, executor, log
-    )
     log(f"  campaign paper-orbit with tuned gains, {campaign_runs} runs x 2 controllers")
     tuned_config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit", TUNED_FILES))
     tuned = _campaign(

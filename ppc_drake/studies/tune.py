@@ -2,8 +2,8 @@
 
 Candidate 0 is the scenario's own gains; candidates 1..budget are drawn log-uniformly within the
 ranges. A candidate's objective is its worst steady max|e| over the seeds; any breach, stall or
-invalid run makes it infeasible. Runs go through the campaign executors, so a search runs on all
-cores or on Dask, and its result does not depend on which.
+invalid run makes it infeasible. Runs go through the study executors (studies/executors.py), so a
+search runs on all cores or on Dask, and its result does not depend on which.
 """
 
 import dataclasses as dc
@@ -58,13 +58,13 @@ DEFAULT_RANGES = {
         "ppc.eps1": GainRange(1e-3, 0.1),
         "ppc.eps2": GainRange(1e-3, 0.1),
     },
-    "pid": {
-        "pid.kp": GainRange(0.05, 5.0),
-        "pid.ki": GainRange(1e-4, 0.3),
-        "pid.kd": GainRange(0.3, 10.0),
-    },
 }
 DEFAULT_RANGES["ppc-ff"] = DEFAULT_RANGES["ppc"]
+DEFAULT_RANGES["pid"] = {
+    "pid.kp": GainRange(0.05, 5.0),
+    "pid.ki": GainRange(1e-4, 0.3),
+    "pid.kd": GainRange(0.3, 10.0),
+}
 TUNABLE_CONTROLLERS = tuple(DEFAULT_RANGES)
 
 

@@ -85,8 +85,8 @@ def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tun
 
 
 def accuracy_verdict(ppc, pid, *, ppc_median_m, pid_median_m):
-    """ "PPC more accurate than PID": on every axis of the two runs and in the campaign medians.
-    Inconclusive when a run has no steady window or a median is missing (NaN)."""
+    """Verdict of "PPC more accurate than PID": on every axis of the two runs and in the campaign
+    medians. Inconclusive when a run has no steady window or a median is missing (NaN)."""
     missing = not_flown(("PPC", ppc), ("PID", pid))
     if missing:
         return missing
@@ -102,9 +102,9 @@ def accuracy_verdict(ppc, pid, *, ppc_median_m, pid_median_m):
 
 
 def transient_verdict(ppc, pid, *, early_m, later_m, pid_early_m):
-    """ "Large error before 200 s while the network learns": a large early error (more than 3x the
-    later one) is the transient; if PID has one at least half as large, learning is not its
-    cause."""
+    """Verdict of "large error before 200 s while the network learns": a large early error (more
+    than 3x the later one) is the transient; if PID has one at least half as large, learning is not
+    its cause."""
     missing = not_flown(("PPC", ppc), ("PID", pid))
     if missing:
         return missing
@@ -123,7 +123,8 @@ ABOUT_TOLERANCE = 0.4
 
 
 def about_verdict(metrics, target_m, tolerance=ABOUT_TOLERANCE):
-    """ "About target on every axis": each steady max |e| within target (1 -+ tolerance)."""
+    """Verdict of "about target on every axis": each steady max |e| within target (1 -+
+    tolerance)."""
     missing = not_flown(("PPC", metrics))
     if missing:
         return missing
@@ -155,8 +156,9 @@ def same_as_full_law_verdict(named_metrics, full="ppc", tolerance=0.05):
 
 
 def outside_assumptions(runs=(), campaigns=()):
-    """ "; tested outside the law's assumptions: hold (1 run), ..." for the runs (metrics.json
-    entries) and campaign summary entries behind a verdict, or "" when all held them."""
+    """The note "; tested outside the law's assumptions: hold (1 run), ..." for the runs
+    (metrics.json entries) and campaign summary entries behind a verdict, or "" when all held
+    them."""
     counts = {}
     for m in runs:
         for name in m.get("assumptions_broken", []):

@@ -16,7 +16,8 @@ class ContinuousAdaptiveLaw(LeafSystem):
     (b/r) theta_hat^3, the paper's continuous-time reading; the force stays a zero-order hold.
 
     Ports:
-        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n)
+        in  `state` [x1 (n, m), x2 (n, m/s)],
+            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
         out `theta_hat` [theta1_hat, theta2_hat] (2n)
     State: theta_hat (continuous).
     Assumptions and limitations: every derivative evaluation calls the numpy law in Python, so

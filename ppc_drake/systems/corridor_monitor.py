@@ -23,6 +23,7 @@ class CorridorMonitor(LeafSystem):
     Ports:
         in  `error` (n, m)
         out `bound` e_h(t) (1, m); `breach` the BreachRecord of the first crossing
+            [breached (0/1), t (s), axis index, |e| (m), e_h (m)]
     State: the BreachRecord (discrete, written once by the witness's event).
     Assumptions and limitations: the crossing is located to the integrator's witness isolation
         tolerance; an excursion that leaves and re-enters within one step is not seen here

@@ -11,7 +11,8 @@ class DiscretePid(LeafSystem):
     (velocity is measured) and accumulates the integral at the samples, as a digital PID does.
 
     Ports:
-        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n)
+        in  `state` [x1 (n, m), x2 (n, m/s)],
+            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
         out `force` (n, N), held over each period
     State (discrete): the force; the integral sum e_i T over the samples before the latest
         (m s); the latest sample's error (m) and time (s).
@@ -47,9 +48,8 @@ class DiscretePid(LeafSystem):
         integral_before = context.get_discrete_state(self._integral_index).get_value()
         latest_error = context.get_discrete_state(self._latest_error_index).get_value()
         latest_time = context.get_discrete_state(self._latest_time_index).get_value()[0]
-        if (
-            t > latest_time
-        ):  # a new sample: the previous one joins the integral (none at first: e = 0)
+        # A new sample: the previous one joins the integral (none at first: e = 0).
+        if t > latest_time:
             integral_before = integral_before + latest_error * self._period
         integral = integral_before + e * self._period
         force = -g.nominal_mass_kg * (g.kp * e + g.ki * integral + g.kd * e_dot)

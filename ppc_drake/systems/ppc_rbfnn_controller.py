@@ -12,7 +12,8 @@ class PpcRbfnnController(Diagram):
     """The sampled law (PpcRbfnnSampler) closed with its adaptive laws.
 
     Ports:
-        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n)
+        in  `state` [x1 (n, m), x2 (n, m/s)],
+            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
         out `force` (n, N), held over each control period; `theta_hat` (2n)
     State: the sampler's held force and drives (discrete); theta_hat (continuous).
     Assumptions and limitations: those of the guarantee (docs/model.md §11); checked per run

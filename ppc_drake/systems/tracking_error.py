@@ -9,7 +9,8 @@ class TrackingError(Diagram):
     """e = x1 - y_r per axis, from the plant's state and the planned path.
 
     Ports:
-        in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n)
+        in  `state` [x1 (n, m), x2 (n, m/s)],
+            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
         out `error` (n, m)
     State: none.
     Assumptions and limitations: Drake primitives (Multiplexer, MatrixGain), so that the error

@@ -36,8 +36,7 @@ class VelocityEstimator(Diagram):
     prediction of the state one period after the latest frame it used was taken; a camera
     latency of m whole periods makes that m periods older. prediction_periods applies A^d to
     compensate; the error covariance is then models/sensing.steady_state_predicted_covariance
-    (..., d). A
-    controller sampling at the same instants reads the value held before them, so
+    (..., d). A controller sampling at the same instants reads the value held before them, so
     prediction_periods = m + 1 gives it the estimate of the state at its own sample. The
     estimate starts at 0.
     """

@@ -16,7 +16,7 @@ orbit:
   disturbance_period_s: 0.1
   initial_position_m: [5.3, 0.2, -0.2]
   initial_velocity_m_s: [0.0, 0.0, 0.0]
-thrusters: {}  # the paper's 12 x 5 mN n-butane thrusters, PWM at 0.1 s (ppc_drake/thrusters.py)
+thrusters: {}  # the paper's 12 x 5 mN n-butane thrusters, PWM at 0.1 s (ppc_drake/models/actuators.py)
 camera:
   noise_std_m: 0.01  # a time-of-flight camera at 5-10 m: 1 cm (1 sigma) per axis
   period_s: 0.1

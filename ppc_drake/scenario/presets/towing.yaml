@@ -1,8 +1,8 @@
-# The towing mission (docs/model.md §8-9, the paper's Fig. 1, not simulated in the paper; all values ours):
+# The towing mission (docs/model.md sections 8-9, the paper's Fig. 1, not simulated in the paper; all values ours):
 # a 300 kg tug holds the root of a 30 m truss and slides it into a slot between two assembled
 # trusses, 8 m apart, until its tip is 2 m short of the node that joins them. The trusses tried
 # are drawn (truss_spread) from 0.2-3 tug masses, a 0.05-0.5 Hz first mode and 0.5-2 % damping.
-description: "A tug tows a flexible truss into a slot between two assembled trusses (docs/model.md §8-9)."
+description: "A tug tows a flexible truss into a slot between two assembled trusses (docs/model.md sections 8-9)."
 duration_s: 1200.0
 random_seed: 0
 control_period_s: 0.1
