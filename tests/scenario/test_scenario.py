@@ -110,3 +110,28 @@ def test_the_presets_steady_windows_at_their_own_durations(name, start):
 def test_an_unknown_field_suggests_the_nearest(key, hint):
     with pytest.raises(ScenarioError, match=f"did you mean '{hint}'"):
         load_scenario("paper-orbit", assignments=[f"{key}=1"])
+
+
+def test_field_value_reads_dotted_keys_and_refuses_what_is_not_a_field():
+    """The one dotted-key lookup (campaign dispersions, tune ranges): groups are dataclasses or
+    pydrake schema classes; a number has no fields, whatever attributes Python gives it."""
+    from ppc_drake.scenario import field_value
+
+    scenario = load_scenario("paper-orbit")
+    assert field_value(scenario, "ppc.K11") == scenario.ppc.K11
+    assert field_value(scenario, "simulator_config.accuracy") == 1e-4
+    for key in ("ppc.K11.real", "ppc.nope", "nope", "simulator_config.accuracy.imag"):
+        with pytest.raises(ScenarioError, match="is not a scenario field"):
+            field_value(scenario, key)
+
+
+def test_assignment_writes_a_float_to_its_last_bit():
+    """KEY=VALUE text of a drawn value: loading it back gives the same float, bit for bit."""
+    from ppc_drake.scenario import apply_assignments, assignment
+
+    value = 0.1 + 0.2  # 0.30000000000000004: str() of a numpy float could round it
+    text = assignment("orbit.mass_kg", 250.0 + value)
+    assert text == f"orbit.mass_kg={250.0 + value!r}"
+    scenario = apply_assignments(load_scenario("paper-orbit"), [text])
+    assert scenario.orbit.mass_kg == 250.0 + value
+    assert assignment("ppc.l1", 27) == "ppc.l1=27"
