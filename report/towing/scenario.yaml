@@ -1,4 +1,5 @@
-description: A tug tows a flexible truss into a slot between two assembled trusses (SPEC 7).
+description: A tug tows a flexible truss into a slot between two assembled trusses (docs/model.md sections
+  8-9).
 name: towing
 duration_s: 1200.0
 random_seed: 0

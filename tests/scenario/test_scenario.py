@@ -129,9 +129,9 @@ def test_assignment_writes_a_float_to_its_last_bit():
     """KEY=VALUE text of a drawn value: loading it back gives the same float, bit for bit."""
     from ppc_drake.scenario import apply_assignments, assignment
 
-    value = 0.1 + 0.2  # 0.30000000000000004: str() of a numpy float could round it
-    text = assignment("orbit.mass_kg", 250.0 + value)
-    assert text == f"orbit.mass_kg={250.0 + value!r}"
-    scenario = apply_assignments(load_scenario("paper-orbit"), [text])
-    assert scenario.orbit.mass_kg == 250.0 + value
+    assert assignment("k", 0.1 + 0.2) == "k=0.30000000000000004"
+    assert assignment("k", 1 / 3) == "k=0.3333333333333333"
     assert assignment("ppc.l1", 27) == "ppc.l1=27"
+    drawn = 200.0 + 1 / 3  # a drawn mass: every bit of it reaches the scenario
+    scenario = apply_assignments(load_scenario("paper-orbit"), [assignment("orbit.mass_kg", drawn)])
+    assert scenario.orbit.mass_kg == drawn
