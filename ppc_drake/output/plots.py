@@ -194,6 +194,7 @@ def plot_campaign(campaign, summary):
     ]
     # One set of bins for every controller, so that their histograms compare.
     bins = np.linspace(min(all_errors), max(all_errors), 41) if all_errors else 20
+    corridor = None  # (t, e_h) of a simulated run: none when every draw was invalid
     for controller in campaign.controllers:
         series = [np.load(p) for p in sorted((campaign.out / "series").glob(f"*-{controller}.npy"))]
         if not series:
@@ -218,7 +219,7 @@ def plot_campaign(campaign, summary):
             label=f"{style.get('label', controller)} ({len(full)} full runs)",
             color=style.get("color"),
         )
-        bound = full[0][:, 2]
+        corridor = (t, full[0][:, 2])
         errors = [
             float(r["steady_max_abs_error_m"])
             for r in rows
@@ -232,13 +233,21 @@ def plot_campaign(campaign, summary):
                 color=style.get("color"),
                 label=style.get("label", controller),
             )
-    if campaign.controllers:
-        ax_env.plot(t, bound, "k--", lw=0.8, label="$e_h$")
-    ax_env.set_yscale("log")
+    if corridor is not None:
+        ax_env.plot(*corridor, "k--", lw=0.8, label="$e_h$")
+        ax_env.set_yscale("log")
+        ax_env.legend(fontsize=8)
+    else:
+        ax_env.text(
+            0.5,
+            0.5,
+            "no run was simulated (every draw invalid)",
+            ha="center",
+            transform=ax_env.transAxes,
+        )
     ax_env.set_xlabel("t (s)")
     ax_env.set_ylabel("max$_j$ |e$_j$| (m): median, 5-95 %")
     ax_env.grid(alpha=0.3)
-    ax_env.legend(fontsize=8)
     ax_hist.set_xlabel("steady max|e| (m)")
     ax_hist.set_ylabel("runs")
     ax_hist.grid(alpha=0.3)

@@ -103,28 +103,11 @@ def _tasks(folder):
             for seed in TUNED_SEEDS:
                 add("rbf", reach, width, nodes, "held", "paper-orbit", seed, controller)
     preset = load_scenario("paper-orbit").ppc
+    design = (preset.rbf_box_reach, preset.rbf_width, (preset.l1, preset.l2))
     for drive in DRIVES:
         for controller in ABLATION_FAMILY:
-            add(
-                "drive",
-                preset.rbf_box_reach,
-                preset.rbf_width,
-                (preset.l1, preset.l2),
-                drive,
-                "paper-orbit-literal",
-                0,
-                controller,
-            )
-        add(
-            "drive",
-            preset.rbf_box_reach,
-            preset.rbf_width,
-            (preset.l1, preset.l2),
-            drive,
-            "paper-orbit",
-            0,
-            "ppc",
-        )
+            add("drive", *design, drive, "paper-orbit-literal", 0, controller)
+        add("drive", *design, drive, "paper-orbit", 0, "ppc")
     return out
 
 

@@ -1,6 +1,7 @@
 """Campaigns: reproducible rows, resumption after a kill, executors that agree, the summary."""
 
 import csv
+import json
 import os
 import signal
 import subprocess
@@ -228,6 +229,26 @@ def test_campaign_bad_dispersion_key(tmp_path, capsys):
     assert main(["campaign", "--runs", "2", "--config", str(bad), "--out", str(out)]) == 2
     assert "mass" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_campaign_whose_every_draw_is_invalid_still_ends_with_its_summary(tmp_path, capsys):
+    """Nothing to simulate is a result too: every run counted invalid, the table printed, the
+    figure says why it is empty (it used to raise inside the envelope plot)."""
+    never = tmp_path / "never.yaml"
+    never.write_text("dispersions:\n  orbit.mass_kg: !Uniform {min: -2.0, max: -1.0}\n")
+    out = tmp_path / "never"
+    assert (
+        main(
+            ["campaign", "--runs", "2", "--config", str(never), "--out", str(out), "--workers", "1"]
+        )
+        == 0
+    )
+    summary = json.loads((out / "summary.json").read_text())
+    for controller in ("ppc", "pid"):
+        entry = summary["controllers"][controller]
+        assert (entry["invalid"], entry["simulated"], entry["breach_rate"]) == (2, 0, None)
+    assert (out / "envelopes.png").stat().st_size > 0
+    assert "invalid" in capsys.readouterr().out
 
 
 def test_an_out_of_range_draw_is_an_invalid_run_not_an_abort(tmp_path, capsys):
