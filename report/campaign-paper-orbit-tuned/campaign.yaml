@@ -3,7 +3,7 @@
 preset: paper-orbit
 controllers: [ppc-ff, pid]
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: fce515a768a15890, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 7b0dc738a0c8a223, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
