@@ -132,6 +132,17 @@ def test_bare_cantilever_effective_masses_and_tip_values():
     assert_allclose(gram, np.eye(3), atol=1e-10)
 
 
+def tip_mass_truss(mu):
+    """The 30 m, 300 kg bare beam of these tests with a tip mass of mu times its mass."""
+    return Truss(
+        length_m=30.0,
+        mass_per_length_kg_m=10.0,
+        bending_stiffness_n_m2=2.0e5,
+        modes=3,
+        attached=[AttachedMass(at_fraction=1.0, mass_kg=mu * 300.0)],
+    )
+
+
 def test_tip_mass_first_frequency_matches_frequency_equation():
     """A tip mass of half the beam's: the first root of the closed-form tip-mass frequency equation
     (beta L = 1.41996, as tabulated by Blevins) by bisection. The assumed modes (12 basis functions
@@ -139,13 +150,7 @@ def test_tip_mass_first_frequency_matches_frequency_equation():
     the default basis and fails for a wrong mass coupling of the tip (a 1 % change of the tip mass
     moves w_1 by ~3e-3)."""
     mu = 0.5
-    truss = Truss(
-        length_m=30.0,
-        mass_per_length_kg_m=10.0,
-        bending_stiffness_n_m2=2.0e5,
-        modes=3,
-        attached=[AttachedMass(at_fraction=1.0, mass_kg=mu * 300.0)],
-    )
+    truss = tip_mass_truss(mu)
     x1 = tip_mass_beta_l(mu, 1.0, 1.8)
     assert abs(x1 - 1.41996) < 1e-5  # the oracle against the table (5 digits)
     w1 = x1**2 * math.sqrt(2.0e5 / (10.0 * 30.0**4))
@@ -157,13 +162,7 @@ def test_tip_mass_frequencies_converge_from_above():
     the basis grows. The exact ones are the first three roots of the tip-mass equation. The
     1e-12 relative slack is round-off of the eigensolver (the steps are >= 2e-7 relative)."""
     mu = 0.5
-    truss = Truss(
-        length_m=30.0,
-        mass_per_length_kg_m=10.0,
-        bending_stiffness_n_m2=2.0e5,
-        modes=3,
-        attached=[AttachedMass(at_fraction=1.0, mass_kg=mu * 300.0)],
-    )
+    truss = tip_mass_truss(mu)
     roots = np.array(
         [
             tip_mass_beta_l(mu, 1.0, 1.8),

@@ -103,12 +103,9 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     assert (out / "envelopes.png").exists()
 
 
-def _campaign_cli(out, campaign_file):
-    """A 12-run, 2-controller, single-worker campaign as a separate process's command line."""
+def _campaign_args(out, campaign_file, workers):
+    """A 12-run, 2-controller campaign's `ppc-drake` arguments."""
     return [
-        sys.executable,
-        "-m",
-        "ppc_drake.cli",
         "campaign",
         "--runs",
         "12",
@@ -120,8 +117,13 @@ def _campaign_cli(out, campaign_file):
         "--out",
         str(out),
         "--workers",
-        "1",
+        str(workers),
     ]
+
+
+def _campaign_cli(out, campaign_file):
+    """The same campaign, single-worker, as a separate process's command line."""
+    return [sys.executable, "-m", "ppc_drake.cli", *_campaign_args(out, campaign_file, 1)]
 
 
 def _signal_after_rows(argv, csv_path, rows, signum):
@@ -152,25 +154,8 @@ def test_killed_campaign_loses_and_repeats_nothing(tmp_path, campaign_file):
     keys = [(r["run"], r["controller"]) for r in rows]
     assert len(keys) == len(set(keys)) == 24
     clean = tmp_path / "clean"
-    assert (
-        main(
-            [
-                "campaign",
-                "--runs",
-                "12",
-                "--controllers",
-                "ppc",
-                "pid",
-                "--config",
-                str(campaign_file),
-                "--out",
-                str(clean),
-                "--workers",
-                "2",
-            ]
-        )
-        == 0
-    )
+    # Another worker count, the same rows.
+    assert main(_campaign_args(clean, campaign_file, 2)) == 0
     assert rows == _rows(clean / "results.csv")
 
 
