@@ -9,37 +9,43 @@ from pathlib import Path
 
 import numpy as np
 
+from ppc_drake import (
+    CONTROLLERS,
+    Campaign,
+    Executor,
+    PluginError,
+    ScenarioError,
+    animation_html,
+    apply_assignments,
+    build_closed_loop,
+    dump_scenario,
+    format_summary,
+    load_campaign_config,
+    load_scenario,
+    plot_planar_path,
+    plot_tracking_error,
+    preset_names,
+    run_campaign,
+    run_metrics,
+    run_search,
+    run_study,
+    simulate,
+    truss_scenarios,
+)
 from ppc_drake.output.files import write_atomic, write_json, write_text
 from ppc_drake.output.graphviz import write_graphviz
-from ppc_drake.output.meshcat_recording import animation_html
-from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.output.provenance import versions
-from ppc_drake.scenario import (
-    ScenarioError,
-    apply_assignments,
-    dump_scenario,
-    load_scenario,
-    preset_names,
-)
 from ppc_drake.simulation.assumptions import describe
-from ppc_drake.simulation.closed_loop import CONTROLLERS, DIAGRAM_CONTROLLERS, build_closed_loop
-from ppc_drake.simulation.metrics import breach_line, run_metrics
+from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS
+from ppc_drake.simulation.controllers import resolve_controllers
+from ppc_drake.simulation.metrics import breach_line
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
-from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.bench import format_report, run_bench, write_report
-from ppc_drake.studies.campaign import Campaign, format_summary, load_campaign_config, run_campaign
-from ppc_drake.studies.executors import EXECUTORS, Executor, WorkerDied
+from ppc_drake.studies.executors import EXECUTORS, WorkerDied
 from ppc_drake.studies.readme import render
 from ppc_drake.studies.report import build_report, check
-from ppc_drake.studies.towing import (
-    TOWING_CONTROLLERS,
-    format_study,
-    run_study,
-    summarize_study,
-    truss_scenarios,
-    write_study,
-)
-from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config, run_search
+from ppc_drake.studies.towing import TOWING_CONTROLLERS, format_study, summarize_study, write_study
+from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config
 
 EXIT_BAD_INPUT = 2
 EXIT_INCOMPLETE = 3  # simulate: a run stalled or failed (its results are written and marked)
@@ -140,9 +146,24 @@ def _table(runs, axis_names):
     return "\n".join(lines)
 
 
+CONTROLLER_HELP = (
+    f"{', '.join(CONTROLLERS)}, or your own: package.module:factory or path/to/file.py:factory "
+    "(docs/plugins.md)"
+)
+
+
 def _controllers(choice, default):
-    """The controllers --controller names: one, both (ppc, pid), all, or None for `default`."""
-    return {None: default, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(choice, [choice])
+    """The controllers --controller names (one, both (ppc, pid), all, or None for `default`),
+    resolved: [Controller]. BadInput if a plug-in cannot be used."""
+    specs = {None: default, "both": ["ppc", "pid"], "all": list(CONTROLLERS)}.get(choice, [choice])
+    return _resolved(specs, "--controller")
+
+
+def _resolved(specs, option):
+    try:
+        return resolve_controllers(specs)
+    except PluginError as err:
+        raise BadInput(f"{option}: {err}") from None
 
 
 def cmd_simulate(args):
@@ -155,16 +176,19 @@ def cmd_simulate(args):
     controllers = _controllers(args.controller, ["ppc", "pid"])
     results, runs = {}, {}
     for controller in controllers:
-        progress = _progress(controller)
-        result = simulate(scenario, controller, progress=progress)
+        name = controller.name
+        progress = _progress(name)
+        result = _simulate(scenario, controller, progress)
         print(
             ""
             if progress
-            else f"  {controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
+            else f"  {name}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
             file=sys.stderr,
         )
-        results[controller] = result
-        runs[controller] = run_metrics(result, scenario)
+        results[name] = result
+        runs[name] = run_metrics(result, scenario)
+        if controller.is_plugin:
+            runs[name]["plugin"] = {"spec": controller.spec, "sha256": controller.source_sha256}
 
     out.mkdir(parents=True, exist_ok=True)
     write_text(out / "scenario.yaml", dump_scenario(scenario))
@@ -215,6 +239,14 @@ def cmd_simulate(args):
     return 0
 
 
+def _simulate(scenario, controller, progress):
+    """simulate(), with a plug-in that cannot be built or cannot start as BadInput."""
+    try:
+        return simulate(scenario, controller.spec, progress=progress)
+    except PluginError as err:
+        raise BadInput(str(err)) from None
+
+
 def _status_line(name, m):
     """What happened to one run, in words: completed, breached (where), stalled or failed (why)."""
 
@@ -235,16 +267,23 @@ def _simulate_towing(args, scenario, out):
     """simulate for a scenario with a truss spread: every truss with every controller."""
 
     controllers = _controllers(args.controller, list(TOWING_CONTROLLERS))
+    for controller in controllers:
+        _check_buildable(scenario, controller)
     count = scenario.truss_spread.count if scenario.truss_spread is not None else 1
     print(
         f"{scenario.name}: {count} trusses x {len(controllers)} controllers "
-        f"({', '.join(controllers)})",
+        f"({', '.join(c.name for c in controllers)})",
         file=sys.stderr,
     )
     out.mkdir(parents=True, exist_ok=True)
     series = out / "series"
     series.mkdir(exist_ok=True)
-    rows = run_study(scenario, controllers, series, log=lambda line: print(line, file=sys.stderr))
+    rows = run_study(
+        scenario,
+        [c.spec for c in controllers],
+        series,
+        log=lambda line: print(line, file=sys.stderr),
+    )
     summary = summarize_study(rows)
     write_study(out, scenario=scenario, rows=rows, summary=summary)
     print(format_study(rows))
@@ -260,6 +299,17 @@ def _simulate_towing(args, scenario, out):
         print(f"{controller}: {s['trusses']} trusses: {counts}; {worst}")
     print(f"results in {out}/")
     return 0  # a study: its stalls are counted results, as in a campaign
+
+
+def _check_buildable(scenario, controller):
+    """BadInput if a plug-in cannot be built for the scenario: before workers are started and
+    before any file is written, rather than as a failed row per run."""
+    if not controller.is_plugin:
+        return
+    try:
+        build_closed_loop(scenario, controller.spec)
+    except PluginError as err:
+        raise BadInput(str(err)) from None
 
 
 PLAYBACK_SPEED = 30.0  # the animation plays 30 simulated seconds per second
@@ -284,14 +334,16 @@ def cmd_animate(args):
     _check_writable(out.parent)
 
     scenario = trusses[args.truss]
-    result = simulate(scenario, args.controller, progress=_progress(args.controller))
+    (controller,) = _controllers(args.controller, None)
+    name = controller.name
+    result = _simulate(scenario, controller, _progress(name))
     print(
-        f"  {args.controller}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
+        f"  {name}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
         file=sys.stderr,
     )
     if result.status != OK:
         print(
-            f"{args.controller}: {result.status.upper()}: {result.status_message}; the recording "
+            f"{name}: {result.status.upper()}: {result.status_message}; the recording "
             f"shows the {result.sim_time_s:g} s flown of {scenario.duration_s:g} s"
         )
     html = animation_html(
@@ -300,7 +352,7 @@ def cmd_animate(args):
     out.parent.mkdir(parents=True, exist_ok=True)
     write_text(out, html)
     print(
-        f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {args.controller}, "
+        f"written {out} ({len(html) / 1e6:.1f} MB; truss {args.truss}, {name}, "
         f"bending drawn x{args.deflection_scale:g}, {result.sim_time_s:g} s played "
         f"{PLAYBACK_SPEED:g}x real time)"
     )
@@ -337,7 +389,10 @@ def cmd_bench(args):
     print(
         "ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr
     )
-    report = run_bench(quick=args.quick, log=lambda line: print(line, file=sys.stderr))
+    plugins = [c.spec for c in _resolved(args.controller or [], "--controller")]
+    report = run_bench(
+        quick=args.quick, log=lambda line: print(line, file=sys.stderr), plugins=plugins
+    )
     out.parent.mkdir(parents=True, exist_ok=True)
     write_report(report, out)
     print(format_report(report))
@@ -350,9 +405,7 @@ def cmd_campaign(args):
 
     if args.runs < 1 or args.runs > 100000:
         raise BadInput(f"--runs: must be in 1..100000, got {args.runs}")
-    bad = [c for c in args.controllers if c not in CONTROLLERS]
-    if bad:
-        raise BadInput(f"--controllers: unknown {bad}; known: {', '.join(CONTROLLERS)}")
+    controllers = _resolved(args.controllers, "--controllers")
     if args.workers is not None and args.workers < 1:
         raise BadInput(f"--workers: must be >= 1, got {args.workers}")
     out = Path(args.out or f"results/campaign-{args.scenario}")
@@ -377,6 +430,8 @@ def cmd_campaign(args):
         # --set applies last, over the file's scenario block, as in simulate.
         config = load_campaign_config(args.config, load_scenario(args.scenario))
         config.scenario = apply_assignments(config.scenario, args.set or ())
+        for controller in controllers:
+            _check_buildable(config.scenario, controller)
         campaign = Campaign(
             out,
             scenario_name=args.scenario,
@@ -443,14 +498,16 @@ def cmd_tune(args):
 
     if not 1 <= args.budget <= 10000:
         raise BadInput(f"--budget: must be in 1..10000, got {args.budget}")
-    out = Path(args.out or f"results/tune-{args.scenario}-{args.controller}")
+    (controller,) = _controllers(args.controller, None)
+    out = Path(args.out or f"results/tune-{args.scenario}-{controller.name}")
     _check_writable(out)
     try:
-        config = load_tune_config(args.config, load_scenario(args.scenario), args.controller)
+        config = load_tune_config(args.config, load_scenario(args.scenario), controller.name)
         config.scenario = apply_assignments(config.scenario, args.set or ())  # last, as in simulate
+        _check_buildable(config.scenario, controller)
         history, best = run_search(
             scenario_name=args.scenario,
-            controller=args.controller,
+            controller=controller.spec,
             config=config,
             budget=args.budget,
             out_dir=out,
@@ -470,7 +527,7 @@ def cmd_tune(args):
         return 1
     own = history[0]
     print(
-        f"tune {args.scenario} {args.controller}: {args.budget} drawn candidates "
+        f"tune {args.scenario} {controller.name}: {args.budget} drawn candidates "
         f"and the own gains x {len(config.seeds)} seeds; feasible (every seed ok) "
         f"{sum(h['feasible'] for h in history)}; runs "
         + ", ".join(f"{k} {v}" for k, v in counts.items())
@@ -512,9 +569,9 @@ def _parser():
     scenario_options(sim)
     sim.add_argument(
         "--controller",
-        choices=[*CONTROLLERS, "both", "all"],
-        help="both (the default): ppc and pid; all: with the two ablations and ppc-ff "
-        "too; a towing spread defaults to ppc, ppc-ff and pid",
+        metavar="CONTROLLER",
+        help=f"{CONTROLLER_HELP}; both (the default): ppc and pid; all: the built-in ones; a "
+        "towing spread defaults to ppc, ppc-ff and pid",
     )
     sim.add_argument("--seed", type=int, help="random_seed of the disturbance")
     sim.add_argument("--duration", type=float, help="duration_s of the run")
@@ -527,7 +584,9 @@ def _parser():
     scenario_options(ani, default="towing")
     ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
     ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
-    ani.add_argument("--controller", choices=list(TOWING_CONTROLLERS), default="ppc-ff")
+    ani.add_argument(
+        "--controller", metavar="CONTROLLER", default="ppc-ff", help=f"{CONTROLLER_HELP}"
+    )
     ani.add_argument(
         "--deflection-scale",
         type=float,
@@ -549,7 +608,8 @@ def _parser():
         "--controllers",
         nargs="+",
         default=["ppc", "pid"],
-        help=f"any of {', '.join(CONTROLLERS)} (default: ppc pid)",
+        metavar="CONTROLLER",
+        help=f"any of {CONTROLLER_HELP} (default: ppc pid)",
     )
     camp.add_argument(
         "--config", metavar="FILE", help="campaign file: scenario overlay and dispersions"
@@ -565,7 +625,13 @@ def _parser():
 
     tune = commands.add_parser("tune", help="seeded random search of a controller's gains")
     tune.add_argument("scenario", nargs="?", default="paper-orbit")
-    tune.add_argument("--controller", choices=TUNABLE_CONTROLLERS, default="ppc")
+    tune.add_argument(
+        "--controller",
+        metavar="CONTROLLER",
+        default="ppc",
+        help=f"{', '.join(TUNABLE_CONTROLLERS)} (default ppc; they have default ranges), or any "
+        "other whose fields the tune file's ranges name (a plug-in's: controller_gains.<gain>)",
+    )
     tune.add_argument("--budget", type=int, default=40, help="candidates drawn (default 40)")
     tune.add_argument(
         "--config", metavar="FILE", help="tune file: scenario, seeds, dispersions, ranges"
@@ -605,6 +671,12 @@ def _parser():
     )
     bench.add_argument("--quick", action="store_true", help="200 s runs, one repeat (about 15 s)")
     bench.add_argument(
+        "--controller",
+        action="append",
+        metavar="PLUGIN",
+        help="also time this plug-in controller on every preset (repeatable)",
+    )
+    bench.add_argument(
         "--out",
         default="results/bench.json",
         help="JSON report, or a folder to write bench.json into (default results/bench.json)",
@@ -618,7 +690,7 @@ def main(argv=None):
     args = _parser().parse_args(argv)
     try:
         return args.run(args)
-    except BadInput as err:
+    except (BadInput, PluginError) as err:
         print(f"ppc-drake: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RuntimeError as err:

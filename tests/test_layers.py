@@ -16,7 +16,7 @@ ALLOWED = {
     "systems": {"systems", "models"},
     "simulation": {"simulation", "systems", "scenario", "models"},
     "studies": {"studies", "simulation", "scenario", "output", "models"},
-    "cli": {"cli", "studies", "simulation", "scenario", "output", "models"},
+    "cli": {"cli", "package", "studies", "simulation", "scenario", "output", "models"},
     "package": set(),  # ppc_drake/__init__.py
 }
 

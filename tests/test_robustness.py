@@ -158,7 +158,7 @@ def test_bench_out_an_existing_folder_writes_bench_json_into_it(tmp_path, monkey
     import ppc_drake.cli as cli
 
     (tmp_path / "folder").mkdir()
-    monkeypatch.setattr(cli, "run_bench", lambda quick, log: {"stub": True})
+    monkeypatch.setattr(cli, "run_bench", lambda quick, log, plugins: {"stub": True})
     monkeypatch.setattr(cli, "format_report", lambda report: "stub report")
     assert main(["bench", "--out", str(tmp_path / given)]) == 0
     assert json.loads((tmp_path / "folder" / "bench.json").read_text()) == {"stub": True}

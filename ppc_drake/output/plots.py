@@ -16,6 +16,17 @@ _STYLE = {
     "rbfnn-only": dict(color="tab:purple", label="RBFNN only"),
     "ppc-ff": dict(color="tab:red", label="PPC-FF (ours)"),
 }
+# Plug-in controllers (docs/plugins.md), by their names: colours no built-in uses.
+_PLUGIN_COLORS = ("tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
+
+
+def style(name):
+    """The colour and legend label of a controller's curves: a plug-in is labelled by its name
+    and coloured by it (the same name, the same colour, in every figure)."""
+    if name in _STYLE:
+        return _STYLE[name]
+    index = sum(name.encode()) % len(_PLUGIN_COLORS)
+    return dict(color=_PLUGIN_COLORS[index], label=name)
 
 
 def _save(fig, path):
@@ -26,7 +37,7 @@ def _save(fig, path):
 
 def _run_label(name, result):
     """The legend entry of a run: its controller, and how it ended unless it completed inside."""
-    label = _STYLE[name]["label"]
+    label = style(name)["label"]
     if result.status == "ok":
         return label
     if result.status == "breached":
@@ -71,11 +82,11 @@ def plot_tracking_error(results, path, *, scenario, title):
             ratio = e / result.series["bound"][:, 0]
             row_peak = max(row_peak, float(np.nanmax(np.abs(ratio))))
             (line,) = ratio_ax.plot(
-                t, np.clip(ratio, -limit, limit), lw=1.0, color=_STYLE[name]["color"]
+                t, np.clip(ratio, -limit, limit), lw=1.0, color=style(name)["color"]
             )
             handles.setdefault(_run_label(name, result), line)
             steady = t >= start
-            metre_ax.plot(t[steady], e[steady], lw=1.0, color=_STYLE[name]["color"])
+            metre_ax.plot(t[steady], e[steady], lw=1.0, color=style(name)["color"])
             if steady.any():
                 inner.append(np.abs(e[steady]).max())
             if result.breach and result.breach["axis"] == axis_name:
@@ -127,7 +138,7 @@ def plot_tracking_error(results, path, *, scenario, title):
     axes[0, 1].set_title(f"error (m), steady window t >= {start:g} s")
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
-    fig.suptitle(f"{title}: tracking error, {', '.join(_STYLE[n]['label'] for n in results)}")
+    fig.suptitle(f"{title}: tracking error, {', '.join(style(n)['label'] for n in results)}")
     fig.legend(
         list(handles.values()),
         list(handles),
@@ -153,7 +164,7 @@ def plot_planar_path(results, path, *, title, table_size_m=3.0):
             state[:, 0],
             state[:, 1],
             lw=1.0,
-            color=_STYLE[name]["color"],
+            color=style(name)["color"],
             label=_run_label(name, result),
         )
     ax.set_title(f"{title}: planned and flown paths")
@@ -195,8 +206,10 @@ def plot_campaign(campaign, summary):
     # One set of bins for every controller, so that their histograms compare.
     bins = np.linspace(min(all_errors), max(all_errors), 41) if all_errors else 20
     corridor = None  # (t, e_h) of a simulated run: none when every draw was invalid
-    for controller in campaign.controllers:
-        series = [np.load(p) for p in sorted((campaign.out / "series").glob(f"*-{controller}.npy"))]
+    for controller in campaign.names:
+        # "<run>-<controller>.npy"; a glob on the suffix would also take "3-ppc-only" for "only".
+        paths = (campaign.out / "series").glob(f"*-{controller}.npy")
+        series = [np.load(p) for p in sorted(paths) if p.stem.split("-", 1)[1] == controller]
         if not series:
             continue
         # Runs stopped by a breach are shorter: the envelope is over the runs that went the
@@ -204,20 +217,20 @@ def plot_campaign(campaign, summary):
         full = [s for s in series if len(s) == max(len(s) for s in series)]
         stack = np.array([s[:, 1] for s in full])
         t = full[0][:, 0]
-        style = _STYLE.get(controller, {})
+        look = style(controller)
         ax_env.fill_between(
             t,
             np.percentile(stack, 5, axis=0),
             np.percentile(stack, 95, axis=0),
-            color=style.get("color"),
+            color=look["color"],
             alpha=0.2,
         )
         ax_env.plot(
             t,
             np.median(stack, axis=0),
             lw=1.0,
-            label=f"{style.get('label', controller)} ({len(full)} full runs)",
-            color=style.get("color"),
+            label=f"{look['label']} ({len(full)} full runs)",
+            color=look["color"],
         )
         corridor = (t, full[0][:, 2])
         errors = [
@@ -230,8 +243,8 @@ def plot_campaign(campaign, summary):
                 errors,
                 bins=bins,
                 alpha=0.6,
-                color=style.get("color"),
-                label=style.get("label", controller),
+                color=look["color"],
+                label=look["label"],
             )
     if corridor is not None:
         ax_env.plot(*corridor, "k--", lw=0.8, label="$e_h$")
@@ -263,7 +276,7 @@ def plot_campaign(campaign, summary):
         )
     fig.suptitle(
         f"{summary['scenario']}: {summary['runs']} runs per controller "
-        f"({', '.join(campaign.controllers)}), noise seed random_seed + run"
+        f"({', '.join(campaign.names)}), noise seed random_seed + run"
     )
     _save(fig, campaign.out / "envelopes.png")
 
@@ -315,14 +328,14 @@ def plot_towing(scenario, rows, *, series_dir, path):
     worst_map = None
     for row in rows:
         s = np.load(Path(series_dir) / f"truss{row['truss']}-{row['controller']}.npz")
-        style = dict(_STYLE[row["controller"]])
-        name = style.pop("label")
+        look = dict(style(row["controller"]))
+        name = look.pop("label")
         label = name if row["controller"] not in drawn else None
         drawn.add(row["controller"])
         top.plot(
-            s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **style
+            s["position_m"][:, 0], s["position_m"][:, 1], lw=0.8, alpha=0.7, label=label, **look
         )
-        clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **style)
+        clear.plot(s["t"], s["clearance_m"], lw=0.8, alpha=0.7, label=label, **look)
         if (
             worst_map is None or s["t"].size > worst_map[0].size
         ):  # the plan is every run's: take the longest

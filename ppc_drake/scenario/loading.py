@@ -101,6 +101,11 @@ def field_value(scenario, key):
     """The value of the dotted scenario key (e.g. "ppc.K11"); ScenarioError if there is none."""
     value = scenario
     for part in key.split("."):
+        if isinstance(value, dict):  # controller_gains: its keys are the plug-in's gains
+            if part not in value:
+                raise ScenarioError(f"{key!r} is not a scenario field")
+            value = value[part]
+            continue
         # A group is a dataclass or a pydrake schema class (simulator_config); a number is not.
         group = dc.is_dataclass(value) or hasattr(type(value), "__fields__")
         if not group or not hasattr(value, part):

@@ -190,6 +190,9 @@ class Scenario:
     bound: Bound = dc.field(default_factory=Bound)
     ppc: PpcRbfnn = dc.field(default_factory=PpcRbfnn)
     pid: Pid = dc.field(default_factory=Pid)
+    # The gains of a plug-in controller (docs/plugins.md), by the names it reads; the built-in
+    # controllers ignore them. Fields like the others: --set, overlays, tune and dispersions.
+    controller_gains: dict[str, float] = dc.field(default_factory=dict)
     # Error-controlled RK3: far from the corridor it matches a runge_kutta5 1e-10 reference to
     # 6e-6 m and is 1.45x faster than radau3. Runs that approach the bound (the adaptive laws turn
     # stiff: b1/r1 = 100 and a cubic decay) are better resolved by radau3: see the literal preset.

@@ -377,5 +377,7 @@ def validate(s):
     _positive(s.bound.b, "bound.b")
     _validate_ppc(s.ppc)
     _validate_pid(s.pid)
+    for name, value in s.controller_gains.items():  # the plug-in itself says which it knows
+        _finite(value, f"controller_gains.{name}")
     _validate_simulator(s.simulator_config)
     _validate_initial_error(s)

@@ -8,6 +8,7 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
 
 from ppc_drake.models.ppc_law import PPC_FAMILY
+from ppc_drake.simulation.controllers import CONTROLLERS, resolve_controller
 from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
 from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
@@ -22,9 +23,7 @@ from ppc_drake.systems.transfer_path_reference import TransferPathSource
 from ppc_drake.systems.truss_plant import TowedTrussPlant
 from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
-# The paper's controller, its two ablations (docs/model.md §4.4), our feed-forward variant
-# (the PPC family, models/ppc_law.PPC_FAMILY), and the PID baseline.
-CONTROLLERS = (*PPC_FAMILY, "pid")
+__all__ = ["CONTROLLERS", "DIAGRAM_CONTROLLERS", "ClosedLoop", "build_closed_loop"]
 # The distinct Diagrams: the ablations and ppc-ff have the PPC's structure.
 DIAGRAM_CONTROLLERS = ("ppc", "pid")
 
@@ -43,9 +42,10 @@ class ClosedLoop:
     """A built closed loop and the handles needed to initialise and read it."""
 
     diagram: object
-    controller_name: str
+    controller_name: str  # what rows, files and plots call it (Controller.name)
     systems: dict
     loggers: dict
+    controller: object = None  # the Controller (simulation/controllers.py)
 
 
 def _plant(scenario):
@@ -69,6 +69,9 @@ def _actuator(scenario, n_axes):
 
 
 def _controller(scenario, controller, n_axes):
+    if controller.is_plugin:
+        return controller.make_system(scenario)
+    controller = controller.name
     if controller in PPC_FAMILY:
         return PpcRbfnnController(
             ppc_config=scenario.resolved_ppc(),
@@ -123,7 +126,8 @@ def _add_sensing(builder, systems, scenario, n_axes):
             camera.GetOutputPort("measured_position"), estimator.GetInputPort("measured_position")
         )
         measured = estimator.GetOutputPort("estimated_state")
-    builder.Connect(measured, control.GetInputPort("state"))
+    if control.HasInputPort("state"):
+        builder.Connect(measured, control.GetInputPort("state"))
 
 
 def _add_loggers(builder, systems, scenario, controller):
@@ -147,9 +151,9 @@ def _add_loggers(builder, systems, scenario, controller):
 
 def build_closed_loop(scenario, controller):
     """The Diagram of plant, disturbance, reference, corridor monitor, sensor, controller,
-    actuator and loggers."""
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller must be one of {CONTROLLERS}, got {controller!r}")
+    actuator and loggers; `controller` is a built-in name or a plug-in's spec
+    (simulation/controllers.py). PluginError if a plug-in cannot be used."""
+    controller = resolve_controller(controller)
     n = len(scenario.axis_names())
     builder = DiagramBuilder()
     systems = {"plant": _add_plant_and_disturbance(builder, scenario, n)}
@@ -162,19 +166,29 @@ def build_closed_loop(scenario, controller):
     # Past the corridor the transformed laws are undefined; rbfnn-only and PID are not.
     systems["corridor"] = builder.AddNamedSystem(
         "corridor",
-        CorridorMonitor(scenario.bound, n, stop_on_breach=controller not in ("rbfnn-only", "pid")),
+        CorridorMonitor(
+            scenario.bound,
+            n,
+            stop_on_breach=controller.name in PPC_FAMILY and controller.name != "rbfnn-only",
+        ),
     )
     systems["controller"] = builder.AddSystem(_controller(scenario, controller, n))
     _add_actuation(builder, systems, scenario, n)
     _add_sensing(builder, systems, scenario, n)
     # The corridor is a physical fact: the error is always that of the true state.
     builder.Connect(systems["plant"].GetOutputPort("state"), systems["error"].GetInputPort("state"))
-    for consumer in ("controller", "error"):
+    builder.Connect(
+        systems["reference"].get_output_port(), systems["error"].GetInputPort("reference")
+    )
+    control = systems["controller"]
+    if control.HasInputPort("reference"):  # a plug-in declares only the inputs it reads
+        builder.Connect(systems["reference"].get_output_port(), control.GetInputPort("reference"))
+    if control.HasInputPort("corridor"):
         builder.Connect(
-            systems["reference"].get_output_port(), systems[consumer].GetInputPort("reference")
+            systems["corridor"].GetOutputPort("corridor"), control.GetInputPort("corridor")
         )
     builder.Connect(systems["error"].get_output_port(), systems["corridor"].GetInputPort("error"))
-    loggers = _add_loggers(builder, systems, scenario, controller)
+    loggers = _add_loggers(builder, systems, scenario, controller.name)
     diagram = builder.Build()
-    diagram.set_name(f"closed_loop_{controller}")
-    return ClosedLoop(diagram, controller, systems, loggers)
+    diagram.set_name(f"closed_loop_{controller.name}")
+    return ClosedLoop(diagram, controller.name, systems, loggers, controller)

@@ -11,6 +11,7 @@ from pydrake.systems.framework import EventStatus
 
 from ppc_drake.simulation import run_status
 from ppc_drake.simulation.closed_loop import PPC_FAMILY, build_closed_loop
+from ppc_drake.systems.plugin_controller import PluginError
 from ppc_drake.systems.thruster_pwm import ThrusterPwm
 
 
@@ -63,6 +64,14 @@ def make_simulator(scenario, loop):
         estimator.GetMyMutableContextFromRoot(context).SetDiscreteState(
             np.concatenate([plant_config.initial_position_m, plant_config.initial_velocity_m_s])
         )
+    if loop.controller is not None and loop.controller.is_plugin:
+        try:
+            loop.systems["controller"].latch_initial_force(context)
+        except Exception as err:  # the user's code, at t = 0: a plug-in that cannot fly at all
+            raise PluginError(
+                f"controller {loop.controller.spec}: its force at t = 0 raised "
+                f"{type(err).__name__}: {' '.join(str(err).split())}"
+            ) from None
     if loop.controller_name in PPC_FAMILY:
         control = loop.systems["controller"]
         # ppc-only has no adaptation: its estimates are held at 0.
@@ -159,8 +168,9 @@ def advance_exactly(simulator, pwm_systems, boundary_time):
             return status
 
 
-def _advance(simulator, scenario, pwm, progress):
-    """Advance to the duration (through the progress checkpoints); (status, failure message)."""
+def _advance(simulator, scenario, pwm, progress, *, errors=RuntimeError):
+    """Advance to the duration (through the progress checkpoints); (status, failure message).
+    `errors`: the exceptions that end the run as failed (a plug-in's code may raise any)."""
     context = simulator.get_mutable_context()
     status = simulator.Initialize()
     stops = _checkpoints(scenario) if progress else [scenario.duration_s]
@@ -170,9 +180,11 @@ def _advance(simulator, scenario, pwm, progress):
         try:
             # With thrusters, stop at every off instant so that each switch is a step boundary.
             status = advance_exactly(simulator, pwm, t_stop) if pwm else simulator.AdvanceTo(t_stop)
-        except RuntimeError as err:  # e.g. the integrator gave up (step size below its minimum)
+        except errors as err:  # e.g. the integrator gave up (step size below its minimum)
+            kind = "" if type(err) is RuntimeError else f"{type(err).__name__}: "
             return status, (
-                f"simulation failed at t={context.get_time():.6g} s: {' '.join(str(err).split())}"
+                f"simulation failed at t={context.get_time():.6g} s: "
+                f"{kind}{' '.join(str(err).split())}"
             )
         if progress:
             progress(context.get_time(), scenario.duration_s)
@@ -208,6 +220,16 @@ def _first_breach(loop, context, scenario, stopped_early):
     if error[axis] >= bound:
         return _breach_entry(context.get_time(), axes[axis], error[axis], bound), ""
     return None, f" (|e|/e_h = {error[axis] / bound:.6g} on {axes[axis]})"  # e.g. a stall
+
+
+def _non_finite_force(loop, context):
+    """Words naming the controller if its held force is NaN or infinite (what a failed run's
+    non-finite plant state then comes from), else ""."""
+    control = loop.systems["controller"]
+    force = control.GetOutputPort("force").Eval(control.GetMyContextFromRoot(context))
+    if np.all(np.isfinite(force)):
+        return ""
+    return f"the controller {loop.controller_name} commands a non-finite force {force}; "
 
 
 def _series(loop, context):
@@ -250,8 +272,11 @@ def simulate(scenario, controller, *, loop=None, progress=None):
         [loop.systems["actuator"]] if isinstance(loop.systems.get("actuator"), ThrusterPwm) else []
     )
 
+    plugin = loop.controller is not None and loop.controller.is_plugin
     start = time.perf_counter()
-    status, failure = _advance(simulator, scenario, pwm, progress)
+    status, failure = _advance(
+        simulator, scenario, pwm, progress, errors=Exception if plugin else RuntimeError
+    )
     wall = time.perf_counter() - start
     simulator.clear_monitor()  # the guard refers to the simulator: a cycle Python cannot collect
     stopped_early = context.get_time() < scenario.duration_s
@@ -269,9 +294,11 @@ def simulate(scenario, controller, *, loop=None, progress=None):
         ended = guard.status
     else:  # the integrator threw, or the run ended for a reason nothing here foresaw
         ended = run_status.FAILED
+    if ended == run_status.FAILED:
+        message = _non_finite_force(loop, context) + message
     integrator = simulator.get_integrator()
     return RunResult(
-        controller=controller,
+        controller=loop.controller_name,
         series=_series(loop, context),
         breach=breach,
         stopped_early=stopped_early,

@@ -22,6 +22,7 @@ from ppc_drake.output.files import write_json
 from ppc_drake.output.provenance import machine
 from ppc_drake.scenario import load_scenario, preset_names
 from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
+from ppc_drake.simulation.controllers import resolve_controllers
 from ppc_drake.simulation.run_status import FAILED, OK
 from ppc_drake.simulation.simulator import make_simulator, simulate
 
@@ -232,15 +233,18 @@ def peak_memory_mib(duration_s, runs):
     }
 
 
-def run_bench(quick=False, log=print):
-    """Measure everything; return the JSON-ready report."""
+def run_bench(quick=False, log=print, *, plugins=()):
+    """Measure everything; return the JSON-ready report. `plugins`: specs of plug-in
+    controllers (docs/plugins.md) timed on every preset beside the built-in ones."""
     duration = 200.0 if quick else 1000.0
     repeats = 1 if quick else 3
     report = {"machine": machine(), "duration_s": duration, "repeats": repeats, "loops": {}}
+    plugins = resolve_controllers(plugins)
     for name in preset_names():
         scenario = load_scenario(name, assignments=[f"duration_s={duration}"])
-        for controller in bench_controllers(name):
-            row = _best_of(repeats, lambda: time_closed_loop(scenario, controller))
+        timed = [(c, c) for c in bench_controllers(name)] + [(p.name, p.spec) for p in plugins]
+        for controller, spec in timed:
+            row = _best_of(repeats, lambda: time_closed_loop(scenario, spec))
             report["loops"][f"{name}/{controller}"] = row
             log(f"  {name}/{controller}: {row['wall_s']:.3f} s wall, {row['rtf']:.0f}x real time")
     scenario = load_scenario("paper-orbit", assignments=[f"duration_s={duration}"])

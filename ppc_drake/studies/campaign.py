@@ -32,8 +32,16 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.assumptions import table_entries
+from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
 from ppc_drake.simulation.metrics import run_metrics, run_row
-from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, INVALID, NOT_KEPT, status_counts
+from ppc_drake.simulation.run_status import (
+    BREACHED,
+    FAILED,
+    INCOMPLETE,
+    INVALID,
+    NOT_KEPT,
+    status_counts,
+)
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.executors import Executor, map_tasks
 
@@ -89,13 +97,13 @@ class RunTask:
     scenario_yaml: str  # the campaign's resolved scenario before dispersion, as YAML text
     assignments: tuple  # --set style KEY=VALUE, the drawn values last
     index: int
-    controller: str
+    controller: str  # its spec (simulation/controllers.py)
     envelope_path: str
 
 
 def run_task(task):
     """Simulate one run; return its CSV row (dict). Runs in a worker process."""
-    row = {"run": task.index, "controller": task.controller}
+    row = {"run": task.index, "controller": resolve_controller(task.controller).name}
     try:
         scenario = load_scenario(
             task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
@@ -103,7 +111,10 @@ def run_task(task):
     except ScenarioError as err:
         # A draw outside the valid range (e.g. a negative mass) is a result of the campaign.
         return {**row, "status": INVALID, "message": str(err)}
-    result = simulate(scenario, task.controller)
+    try:
+        result = simulate(scenario, task.controller)
+    except PluginError as err:  # a plug-in that cannot fly this draw: the run's result
+        return {**row, "seed": scenario.random_seed, "status": FAILED, "message": str(err)}
     m = run_metrics(result, scenario)
     row.update(
         {"seed": scenario.random_seed, **run_row(m), **_assumption_measures(m["assumptions"])}
@@ -154,7 +165,10 @@ class Campaign:
     def __init__(self, out_dir, *, scenario_name, runs, controllers, config):
         self.out = Path(out_dir)
         self.scenario_name = scenario_name
+        # Specs select the controllers (campaign.yaml keeps them, so the folder reruns); rows,
+        # series files and the summary carry their names (simulation/controllers.py).
         self.controllers = list(controllers)
+        self.names = [c.name for c in resolve_controllers(self.controllers)]
         self.config = config
         self.runs = runs
         self.base = config.scenario
@@ -183,15 +197,15 @@ class Campaign:
             assignments = (f"random_seed={seed}",) + tuple(
                 assignment(k, v) for k, v in drawn.items()
             )
-            for controller in self.controllers:
-                if (index, controller) not in done:
+            for spec, name in zip(self.controllers, self.names):
+                if (index, name) not in done:
                     yield RunTask(
                         self.scenario_name,
                         self.scenario_yaml,
                         assignments,
                         index,
-                        controller,
-                        str(self.out / "series" / f"{index}-{controller}.npy"),
+                        spec,
+                        str(self.out / "series" / f"{index}-{name}.npy"),
                     )
 
     def manifest(self):
@@ -208,6 +222,11 @@ class Campaign:
                 "# is refused (the number of runs may grow; runs already done are kept).",
                 f"preset: {self.scenario_name}",
                 f"controllers: [{', '.join(self.controllers)}]",
+                *(
+                    f"plug-in {c.name}: {{source_sha256: {c.source_sha256}}}"
+                    for c in resolve_controllers(self.controllers)
+                    if c.is_plugin
+                ),
                 f"seeds: random_seed + run index, random_seed = {self.base.random_seed}",
                 f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
                 f"drake: {v['drake']}}}",
@@ -392,7 +411,7 @@ def summarize(campaign):
         "versions": versions(),
         "controllers": {},
     }
-    for controller in campaign.controllers:
+    for controller in campaign.names:
         mine = [r for r in rows if r["controller"] == controller]
         counts = status_counts(r["status"] for r in mine)
         simulated = len(mine) - counts[INVALID]

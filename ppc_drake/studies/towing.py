@@ -21,6 +21,7 @@ from ppc_drake.output.files import write_atomic, write_csv, write_json, write_te
 from ppc_drake.output.plots import plot_towing
 from ppc_drake.output.provenance import versions
 from ppc_drake.scenario import Scenario, dump_scenario
+from ppc_drake.simulation.controllers import resolve_controller
 from ppc_drake.simulation.metrics import run_metrics, run_row
 from ppc_drake.simulation.run_status import OK, RUN_STATUSES, status_counts
 from ppc_drake.simulation.simulator import simulate
@@ -142,7 +143,7 @@ class TowingTask:
 
     scenario_yaml: str  # the scenario with this truss, resolved
     truss_index: int
-    controller: str
+    controller: str  # its spec (simulation/controllers.py); rows and files carry its name
     series_path: str  # where the run's npz of positions and clearance goes
 
 
@@ -163,7 +164,7 @@ def run_towing_task(task):
     run = run_row(m)
     row = {
         "truss": task.truss_index,
-        "controller": task.controller,
+        "controller": result.controller,
         **truss_summary(scenario.truss, without_orbit),
         **{
             k: run[k]
@@ -205,10 +206,9 @@ def towing_tasks(scenario, controllers, out_dir):
     tasks = []
     for i, drawn in enumerate(truss_scenarios(scenario)):
         text = dump_scenario(drawn)
-        for controller in controllers:
-            tasks.append(
-                TowingTask(text, i, controller, str(Path(out_dir) / f"truss{i}-{controller}.npz"))
-            )
+        for spec in controllers:
+            name = resolve_controller(spec).name
+            tasks.append(TowingTask(text, i, spec, str(Path(out_dir) / f"truss{i}-{name}.npz")))
     return tasks
 
 
@@ -221,7 +221,7 @@ def run_study(scenario, controllers, out_dir, *, executor=Executor(), log=None):
         rows[(task.truss_index, task.controller)] = row
         if log:
             log(
-                f"  [{len(rows)}/{len(tasks)}] truss {task.truss_index} {task.controller}: "
+                f"  [{len(rows)}/{len(tasks)}] truss {task.truss_index} {row['controller']}: "
                 f"{row['status']}, "
                 f"min clearance {row['min_clearance_m']:.3f} m"
             )

@@ -75,6 +75,12 @@ def load_tune_config(path, scenario, controller):
         config = load_yaml_file(TuneConfig, path, config)
         validate(config.scenario)
     if not config.ranges:
+        if controller not in DEFAULT_RANGES:
+            raise ScenarioError(
+                f"ranges: {controller} has no default ranges; name the fields to search in the "
+                "tune file (ranges: {<field>: {low: ..., high: ...}}; a plug-in's gains are "
+                "controller_gains.<gain>)"
+            )
         config.ranges = dict(DEFAULT_RANGES[controller])
     for key, r in config.ranges.items():
         if not (math.isfinite(r.low) and math.isfinite(r.high) and 0 < r.low <= r.high):
@@ -92,7 +98,13 @@ def candidates(config, budget):
         try:
             own[key] = float(field_value(config.scenario, key))
         except ScenarioError as err:
-            raise ScenarioError(f"ranges: {err}") from None
+            hint = (
+                " (candidate 0 is the scenario's own gains: give the plug-in's in the tune "
+                "file's scenario block, scenario: {controller_gains: {<gain>: <value>}})"
+                if key.startswith("controller_gains.")
+                else ""
+            )
+            raise ScenarioError(f"ranges: {err}{hint}") from None
     out = [(0, own)]
     for index in range(1, budget + 1):
         drawn = {}

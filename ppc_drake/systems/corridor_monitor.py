@@ -13,6 +13,8 @@ from pydrake.systems.framework import (
     WitnessFunctionDirection,
 )
 
+from ppc_drake.models.prescribed_performance import prescribed_bound_rate
+
 # The `breach` discrete state: breached (0/1), its time (s), the axis index, |e| and e_h (m).
 BreachRecord = namedview("BreachRecord", ["breached", "t_s", "axis", "error_m", "bound_m"])
 
@@ -22,7 +24,8 @@ class CorridorMonitor(LeafSystem):
 
     Ports:
         in  `error` (n, m)
-        out `bound` e_h(t) (1, m); `breach` the BreachRecord of the first crossing
+        out `bound` e_h(t) (1, m); `corridor` [e_h (m), e_h' (m/s)], what a plug-in
+            controller may read; `breach` the BreachRecord of the first crossing
             [breached (0/1), t (s), axis index, |e| (m), e_h (m)]
     State: the BreachRecord (discrete, written once by the witness's event).
     Assumptions and limitations: the crossing is located to the integrator's witness isolation
@@ -39,11 +42,13 @@ class CorridorMonitor(LeafSystem):
 
     def __init__(self, bound_config, n_axes, stop_on_breach):
         super().__init__()
+        self._bound = bound_config
         self._a, self._T, self._b = bound_config.a, bound_config.T, bound_config.b
         self._stop = stop_on_breach
         self._error_port = self.DeclareVectorInputPort("error", n_axes)
         self._breach_index = self.DeclareDiscreteState(len(BreachRecord.get_fields()))
         self.DeclareVectorOutputPort("bound", BasicVector(1), self._calc_bound)
+        self.DeclareVectorOutputPort("corridor", BasicVector(2), self._calc_corridor)
         self.DeclareStateOutputPort("breach", self._breach_index)
         self._witness = self.MakeWitnessFunction(
             "corridor_margin",
@@ -66,6 +71,10 @@ class CorridorMonitor(LeafSystem):
 
     def _calc_bound(self, context, output):
         output.SetAtIndex(0, self._e_h(context))
+
+    def _calc_corridor(self, context, output):
+        rate = prescribed_bound_rate(context.get_time(), self._bound)
+        output.SetFromVector([self._e_h(context), rate])
 
     def breach_record(self, context):
         """The BreachRecord held in this system's context (a copy)."""
