@@ -385,11 +385,10 @@ def cmd_bench(args):
     if out.is_dir() or args.out.endswith(("/", os.sep)):
         out = out / "bench.json"  # a folder: the report goes into it
     _check_writable(out.parent)
-
+    plugins = [c.spec for c in _resolved(args.controller or [], "--controller")]
     print(
         "ppc-drake bench" + (" --quick" if args.quick else "") + ": measuring...", file=sys.stderr
     )
-    plugins = [c.spec for c in _resolved(args.controller or [], "--controller")]
     report = run_bench(
         quick=args.quick, log=lambda line: print(line, file=sys.stderr), plugins=plugins
     )

@@ -222,16 +222,6 @@ def _first_breach(loop, context, scenario, stopped_early):
     return None, f" (|e|/e_h = {error[axis] / bound:.6g} on {axes[axis]})"  # e.g. a stall
 
 
-def _non_finite_force(loop, context):
-    """Words naming the controller if its held force is NaN or infinite (what a failed run's
-    non-finite plant state then comes from), else ""."""
-    control = loop.systems["controller"]
-    force = control.GetOutputPort("force").Eval(control.GetMyContextFromRoot(context))
-    if np.all(np.isfinite(force)):
-        return ""
-    return f"the controller {loop.controller_name} commands a non-finite force {force}; "
-
-
 def _series(loop, context):
     series = {}
     for name, logger in loop.loggers.items():
@@ -294,8 +284,6 @@ def simulate(scenario, controller, *, loop=None, progress=None):
         ended = guard.status
     else:  # the integrator threw, or the run ended for a reason nothing here foresaw
         ended = run_status.FAILED
-    if ended == run_status.FAILED:
-        message = _non_finite_force(loop, context) + message
     integrator = simulator.get_integrator()
     return RunResult(
         controller=loop.controller_name,

@@ -1,0 +1,3 @@
+"""A plug-in module that fails on import."""
+
+raise ImportError("needs a package that is not installed")
