@@ -82,7 +82,8 @@ def record_towing(
 
 
 def animation_html(scenario, result, **options):
-    """The run's recording as one self-contained HTML page (str)."""
+    """The run's recording as one self-contained HTML page (str); options are record_towing's
+    (frame_step_s in s, playback_speed, deflection_scale)."""
     meshcat = Meshcat()
     record_towing(meshcat, scenario, result, **options)
     return meshcat.StaticHtml()

@@ -532,7 +532,11 @@ def write_summary(campaign, summary):
 def run_campaign(campaign, executor=Executor(), *, replace_stale=False, announce=None, log=None):
     """The campaign from start to end: check its dispersion keys, prepare its folder (refusing,
     or with replace_stale replacing, one made by another campaign), call announce(sections that
-    differed), run what is pending, and write the summary. Returns (summary, those sections)."""
+    differed), run what is pending, and write the summary. Returns (summary, those sections).
+
+    log, if given, is called after each run as log(done, breached, stalled_or_failed,
+    elapsed_s, pending_at_start); None prints a progress line to stderr.
+    """
     campaign.check_dispersion_keys()
     replaced = campaign.prepare(replace_stale=replace_stale)
     if announce:

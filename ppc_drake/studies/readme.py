@@ -136,11 +136,15 @@ def adaptive_drive(report):
     return table(("run", "held drives (default)", "continuous drives"), rows)
 
 
+def _records(rows, first_column):
+    """A table of JSON records (dicts with the same keys, in column order)."""
+    header = tuple(rows[0]) if rows else (first_column,)
+    return table(header, [tuple(r[h] for h in header) for r in rows])
+
+
 def assumptions(report):
     """The report's per-run assumptions table."""
-    rows = report["assumptions"]
-    header = tuple(rows[0]) if rows else ("run",)
-    return table(header, [tuple(r[h] for h in header) for r in rows])
+    return _records(report["assumptions"], "run")
 
 
 def bench(data):
@@ -242,6 +246,11 @@ def towing(summary):
     )
 
 
+def plugin_example(report):
+    """The example plug-in's table (report.json "plugin_example")."""
+    return _records(report["plugin_example"], "scenario")
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -249,6 +258,7 @@ RENDERERS = {
     "rbf-design": ("report.json", rbf_design),
     "adaptive-drive": ("report.json", adaptive_drive),
     "assumptions": ("report.json", assumptions),
+    "plugin-example": ("report.json", plugin_example),
     "bench": ("bench.json", bench),
     "towing": ("towing/summary.json", towing),
 }

@@ -17,7 +17,7 @@ from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.output.provenance import source_hash, versions
 from ppc_drake.scenario import dump_scenario, load_scenario, package_file
 from ppc_drake.simulation.assumptions import table_entries
-from ppc_drake.simulation.closed_loop import CONTROLLERS
+from ppc_drake.simulation.controllers import CONTROLLERS, PluginError, resolve_controller
 from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.simulation.simulator import simulate
@@ -32,6 +32,7 @@ from ppc_drake.studies.design_choices import (
     run_studies,
 )
 from ppc_drake.studies.executors import Executor
+from ppc_drake.studies.towing import truss_scenarios
 from ppc_drake.studies.verdicts import (
     ablation_verdict,
     about_verdict,
@@ -45,20 +46,28 @@ from ppc_drake.studies.verdicts import (
 )
 
 CAMPAIGN_FILE = package_file("campaigns", "paper-orbit.yaml")
+# The example plug-in (docs/plugins.md), selected as a user would, from the repository root:
+# the report runs from a checkout (it writes report/ and README.md there).
+EXAMPLE_PLUGIN = "examples/lqr_controller.py:make"
+EXAMPLE_FILE = Path(__file__).resolve().parents[2] / "examples" / "lqr_controller.py"
 TUNED_FILES = [
     package_file("tuned", "paper-orbit-ppc-ff.yaml"),
     package_file("tuned", "paper-orbit-pid.yaml"),
 ]
 
 
-def _runs(name, controllers, log):
-    """(scenario, results, metrics) of the preset's seed-0 run with each controller."""
+def _runs(name, controllers, log, *, truss=None):
+    """(scenario, results, metrics) of the preset's seed-0 run with each controller (specs;
+    keyed by name); `truss`: fly that truss of the preset's spread."""
     scenario = load_scenario(name)
+    if truss is not None:
+        scenario = truss_scenarios(scenario)[truss]
     results, metrics = {}, {}
     for controller in controllers:
         log(f"  {name} / {controller}")
-        results[controller] = simulate(scenario, controller)
-        metrics[controller] = run_metrics(results[controller], scenario)
+        result = simulate(scenario, controller)
+        results[result.controller] = result
+        metrics[result.controller] = run_metrics(result, scenario)
     return scenario, results, metrics
 
 
@@ -184,6 +193,7 @@ def provenance():
         "commit": git("rev-parse", "HEAD"),
         "uncommitted_changes": bool(git("status", "--porcelain", "--", ".")),
         "source": source_hash(),
+        "example_plugin": hashlib.sha256(EXAMPLE_FILE.read_bytes()).hexdigest()[:16],
         "scenarios": {
             name: hashlib.sha256(dump_scenario(s).encode()).hexdigest()[:16]
             for name, s in scenarios.items()
@@ -202,6 +212,8 @@ def check(report_dir):
     problems = []
     if made["source"] != now["source"]:
         problems.append(f"made by other code: source {made['source']}, this code {now['source']}")
+    if made.get("example_plugin") != now["example_plugin"]:
+        problems.append(f"made with another {EXAMPLE_FILE.name} than this one")
     for name, digest in now["scenarios"].items():
         if made["scenarios"].get(name) != digest:
             problems.append(f"scenario {name} differs from the one the report flew")
@@ -423,7 +435,59 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
     ]
 
 
-def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
+def _plugin_rows(example, runs_by_preset, summary, campaign_runs):
+    """The example plug-in beside the PID on every preset (seed 0), and in the campaign."""
+
+    def cells(m):
+        steady = m["steady_max_abs_error_m"]
+        spent = (
+            f"{m['propellant_kg'] * 1000:.0f} g"
+            if "propellant_kg" in m
+            else f"{m['delivered_impulse_n_s']:.0f} N s"
+        )
+        return (
+            outcome(m),
+            _mm(steady) if steady else "not flown",
+            f"{m['steady_max_bound_ratio']:.3f}" if steady else "-",
+            spent,
+            " ".join(m["assumptions_broken"]) or "none",
+        )
+
+    rows = []
+    for preset, runs in runs_by_preset.items():
+        for controller in (example, "pid"):
+            rows.append((preset, controller, *cells(runs[controller])))
+    c = summary["controllers"]
+    for controller in (example, "pid"):
+        s = c[controller]
+        p50 = s["steady_max_abs_error_m"]
+        rows.append(
+            (
+                f"paper-orbit campaign, {campaign_runs} runs",
+                controller,
+                f"{s['breached']} breached, {s['stalled']} stalled, {s['failed']} failed "
+                f"of {s['simulated']}",
+                f"median {1000 * p50['p50']:.1f} (p95 {1000 * p50['p95']:.1f})" if p50 else "-",
+                "-",
+                "-",
+                "-",
+            )
+        )
+    return rows
+
+
+PLUGIN_HEADER = (
+    "scenario (seed 0)",
+    "controller",
+    "outcome",
+    "steady max |e| (mm, per axis)",
+    "steady max |e|/e_h",
+    "impulse or propellant",
+    "assumptions broken",
+)
+
+
+def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows):
     """The report's Markdown page."""
     lines = [
         "# ppc-drake report: the paper's claims, measured",
@@ -444,6 +508,16 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
         "```",
         format_summary(tuned),
         "```",
+        "",
+        "## Your own controller: the example plug-in",
+        "",
+        "`examples/lqr_controller.py` (docs/plugins.md), selected with `--controller "
+        f"{EXAMPLE_PLUGIN}`: a discrete LQR on the nominal per-axis double integrator (the "
+        "PID's 300 kg) with the path's acceleration fed forward, default weights, no integral "
+        "action, not tuned. Beside it, the PID with the paper's gains on the same runs; the "
+        "towing row flies the spread's first truss.",
+        "",
+        *table_lines(PLUGIN_HEADER, plugin_rows),
         "",
         "## The guarantee's assumptions, run by run",
         "",
@@ -497,34 +571,38 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned):
 
 def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures."""
+    try:
+        example = resolve_controller(EXAMPLE_PLUGIN).name
+    except PluginError as err:
+        raise PluginError(f"{err} (run the report from the repository's root)") from None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    orbit, orbit_results, orbit_m = _runs("paper-orbit", CONTROLLERS, log)
+    flown = (*CONTROLLERS, EXAMPLE_PLUGIN)
+    orbit, orbit_results, orbit_m = _runs("paper-orbit", flown, log)
     plot_tracking_error(
         {k: orbit_results[k] for k in ("ppc", "pid")},
         out / "paper-orbit.png",
         scenario=orbit,
         title="paper-orbit, seed 0",
     )
-    literal, literal_results, literal_m = _runs("paper-orbit-literal", CONTROLLERS, log)
+    literal, literal_results, literal_m = _runs("paper-orbit-literal", flown, log)
     plot_tracking_error(
         {k: literal_results[k] for k in ("ppc", "pid")},
         out / "paper-orbit-literal.png",
         scenario=literal,
         title="paper-orbit-literal, seed 0",
     )
-    log(f"  campaign paper-orbit, {campaign_runs} runs x {len(CONTROLLERS)} controllers")
+    log(f"  campaign paper-orbit, {campaign_runs} runs x {len(flown)} controllers")
     config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit"))
-    summary = _campaign(
-        out / "campaign-paper-orbit", config, CONTROLLERS, campaign_runs, executor, log
-    )
-    table, table_results, table_m = _runs("air-bearing", CONTROLLERS, log)
+    summary = _campaign(out / "campaign-paper-orbit", config, flown, campaign_runs, executor, log)
+    table, table_results, table_m = _runs("air-bearing", flown, log)
     shown = {k: table_results[k] for k in ("ppc", "pid")}
     plot_tracking_error(
         shown, out / "air-bearing-error.png", scenario=table, title="air-bearing, seed 0"
     )
     plot_planar_path(shown, out / "air-bearing-path.png", title="air-bearing, seed 0")
-    _, _, pwm_m = _runs("orbit-pwm", ("ppc", "pid"), log)
+    _, _, pwm_m = _runs("orbit-pwm", ("ppc", "pid", EXAMPLE_PLUGIN), log)
+    _, _, towing_m = _runs("towing", ("pid", EXAMPLE_PLUGIN), log, truss=0)
     log(f"  campaign paper-orbit with tuned gains, {campaign_runs} runs x 2 controllers")
     tuned_config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit", TUNED_FILES))
     tuned = _campaign(
@@ -545,17 +623,25 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         *_orbit_pwm_rows(pwm_m),
     ]
     beyond = _beyond_rows(summary, tuned, table_m, campaign_runs)
+    by_preset = {
+        "paper-orbit": orbit_m,
+        "paper-orbit-literal": literal_m,
+        "air-bearing": table_m,
+        "orbit-pwm": pwm_m,
+    }
     assumption_rows = [
         _assumption_row(f"{name} / {controller}", m)
-        for name, runs in (
-            ("paper-orbit", orbit_m),
-            ("paper-orbit-literal", literal_m),
-            ("air-bearing", table_m),
-            ("orbit-pwm", pwm_m),
-        )
+        for name, runs in by_preset.items()
         for controller, m in runs.items()
+        if controller != example  # its own table below
     ]
-    write_text(out / "README.md", _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned))
+    plugin_rows = _plugin_rows(
+        example, {**by_preset, "towing (truss 0)": towing_m}, summary, campaign_runs
+    )
+    write_text(
+        out / "README.md",
+        _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows),
+    )
     write_json(
         out / "report.json",
         {
@@ -571,6 +657,7 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
             ],
             "campaign": summary,
             "campaign_tuned": tuned,
+            "plugin_example": [dict(zip(PLUGIN_HEADER, r)) for r in plugin_rows],
         },
     )
     return out / "README.md"
