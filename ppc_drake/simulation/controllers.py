@@ -125,9 +125,10 @@ def resolve_controller(spec):
             "'.', '_' or '-' (it names files and table rows)"
         )
     if name in CONTROLLERS or name in RESERVED:
+        taken = "a built-in controller's" if name in CONTROLLERS else "a word of the command line"
         raise PluginError(
-            f"controller {spec}: its name {name!r} is a built-in controller's; give the "
-            "factory another (factory.name = ...)"
+            f"controller {spec}: its name {name!r} is {taken}; give the factory another "
+            "(factory.name = ...)"
         )
     source = getattr(module, "__file__", None)
     digest = hashlib.sha256(Path(source).read_bytes()).hexdigest()[:16] if source else None

@@ -467,7 +467,9 @@ def _plugin_rows(example, runs_by_preset, summary, campaign_runs):
                 controller,
                 f"{s['breached']} breached, {s['stalled']} stalled, {s['failed']} failed "
                 f"of {s['simulated']}",
-                f"median {1000 * p50['p50']:.1f} (p95 {1000 * p50['p95']:.1f})" if p50 else "-",
+                f"worst axis: median {1000 * p50['p50']:.1f}, p95 {1000 * p50['p95']:.1f}"
+                if p50
+                else "-",
                 "-",
                 "-",
                 "-",
