@@ -75,3 +75,23 @@ def test_the_example_in_a_campaign_beside_the_pid(tmp_path, capsys):
     assert summary["controllers"]["lqr"]["runs"] == 3 and summary["controllers"]["lqr"]["ok"] == 3
     assert (out / "envelopes.png").exists()
     assert "lqr" in capsys.readouterr().out
+
+
+def test_the_example_reads_its_gains_and_assumes_the_pids_mass():
+    # Other weights and a heavier tug: the first force is the PID's nominal mass (not the
+    # plant's) times the law with the gain of those weights.
+    gains = ["controller_gains.position_weight=4", "controller_gains.effort_weight=0.2"]
+    scenario = pd.load_scenario(
+        "paper-orbit", assignments=["duration_s=5", "orbit.mass_kg=330", *gains]
+    )
+    result = pd.simulate(scenario, SPEC)
+    k_e, k_v = _riccati_gain(0.1, [4.0, 0.0], 0.2)[0]
+    x, ref = result.series["state"][0], result.series["reference"][0]
+    expected = 300.0 * (ref[6:9] - k_e * (x[:3] - ref[:3]) - k_v * (x[3:] - ref[3:6]))
+    np.testing.assert_allclose(result.series["force"][0], expected, rtol=1e-9, atol=1e-12)
+
+
+def test_the_example_refuses_a_gain_it_does_not_know():
+    scenario = pd.load_scenario("paper-orbit", assignments=["controller_gains.position_wieght=4"])
+    with pytest.raises(pd.PluginError, match=r"unknown \['position_wieght'\]; known: "):
+        pd.simulate(scenario, SPEC)

@@ -60,6 +60,12 @@ def nan_after_5_s(scenario):
     return _Law(n, [], lambda context, v: np.full(n, np.nan if context.get_time() >= 5 else 0.0))
 
 
+def inf_after_5_s(scenario):
+    """An infinite force from t = 5 s on."""
+    n = len(scenario.axis_names())
+    return _Law(n, [], lambda context, v: np.full(n, np.inf if context.get_time() >= 5 else 0.0))
+
+
 def raises_after_5_s(scenario):
     """An exception inside the law at t = 5 s."""
     n = len(scenario.axis_names())
@@ -98,3 +104,19 @@ def badly_named(scenario):
 badly_named.name = "My Law/2"
 
 NOT_CALLABLE = 3
+
+
+def named_all(scenario):
+    """A name that is a word of the command line."""
+    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
+
+
+named_all.name = "all"
+
+
+def slash_named(scenario):
+    """A name that starts well and then cannot name a file."""
+    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
+
+
+slash_named.name = "law/2"

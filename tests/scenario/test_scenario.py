@@ -135,3 +135,19 @@ def test_assignment_writes_a_float_to_its_last_bit():
     drawn = 200.0 + 1 / 3  # a drawn mass: every bit of it reaches the scenario
     scenario = apply_assignments(load_scenario("paper-orbit"), [assignment("orbit.mass_kg", drawn)])
     assert scenario.orbit.mass_kg == drawn
+
+
+def test_controller_gains_are_fields_of_the_scenario():
+    from ppc_drake.scenario import field_value
+
+    s = load_scenario("paper-orbit", assignments=["controller_gains.k=4.0"])
+    assert s.controller_gains == {"k": 4.0} and field_value(s, "controller_gains.k") == 4.0
+    # An overlay merges into the map; the dump reruns it.
+    s = load_scenario(
+        "paper-orbit", overlay_text=dump_scenario(s), assignments=["controller_gains.m=2"]
+    )
+    assert s.controller_gains == {"k": 4.0, "m": 2.0}
+    with pytest.raises(ScenarioError, match="'controller_gains.nope' is not a scenario field"):
+        field_value(s, "controller_gains.nope")
+    with pytest.raises(ScenarioError, match=r"controller_gains\.k: must be finite"):
+        load_scenario("paper-orbit", assignments=["controller_gains.k=nan"])

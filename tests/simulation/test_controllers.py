@@ -3,7 +3,11 @@ sees the documented inputs at the documented instants; each kind of bad one is o
 exit code 2 or a failed run, never a traceback."""
 
 import csv
+import hashlib
+import json
 import math
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -67,7 +71,8 @@ def test_a_plugin_keeps_flying_after_a_breach_like_the_pid():
 
 def test_names_specs_and_the_source_hash():
     good = resolve_controller(f"{GOOD}:make_pd")
-    assert (good.name, good.is_plugin, len(good.source_sha256)) == ("pd", True, 16)
+    assert (good.name, good.is_plugin) == ("pd", True)
+    assert good.source_sha256 == hashlib.sha256(Path(GOOD).read_bytes()).hexdigest()[:16]
     assert resolve_controller("pid") == pd.Controller(name="pid", spec="pid")
     # No name given: the module's stem.
     assert resolve_controller("tests.plugins.bad:returns_number").name == "bad"
@@ -84,6 +89,8 @@ def test_names_specs_and_the_source_hash():
         (f"{BAD}:NOT_CALLABLE", "has no callable 'NOT_CALLABLE'"),
         (f"{BAD}:named_pid", "its name 'pid' is a built-in controller's"),
         (f"{BAD}:badly_named", "its name 'My Law/2' must be lower-case letters"),
+        (f"{BAD}:slash_named", "its name 'law/2' must be lower-case letters"),
+        (f"{BAD}:named_all", "its name 'all' is a word of the command line"),
     ],
 )
 def test_a_plugin_that_cannot_be_resolved_says_why(spec, words):
@@ -114,16 +121,32 @@ def test_a_plugin_that_cannot_fly_says_why(factory, words):
     with pytest.raises(pd.PluginError) as err:
         pd.simulate(_scenario(), f"{BAD}:{factory}")
     assert words in str(err.value) and "\n" not in str(err.value)
+    # The user's exception is in the words, not chained below them as a second traceback.
+    chained = err.value.__context__ is not None and not err.value.__suppress_context__
+    assert err.value.__cause__ is None and not chained
 
 
-def test_a_non_finite_force_fails_the_run_and_names_the_controller():
-    result = pd.simulate(_scenario(), f"{BAD}:nan_after_5_s")
-    assert result.status == "failed" and result.breach is None
+@pytest.mark.parametrize("factory, shown", [("nan_after_5_s", "nan"), ("inf_after_5_s", "inf")])
+def test_a_non_finite_force_fails_the_run_and_names_the_controller(factory, shown):
+    # Past the hold, a NaN or an infinity in the plant's input makes the error-controlled
+    # integrator retry its step without end, in C++: the hold must refuse it at the sample. The
+    # run is in a subprocess with a deadline, so that a regression fails instead of hanging.
+    code = (
+        "import json, ppc_drake as pd\n"
+        "s = pd.load_scenario('paper-orbit', assignments=['duration_s=20'])\n"
+        f"r = pd.simulate(s, {f'{BAD}:{factory}'!r})\n"
+        "print(json.dumps([r.status, r.status_message, r.sim_time_s, r.breach]))"
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, timeout=60, check=True
+    )
+    status, message, sim_time_s, breach = json.loads(run.stdout.splitlines()[-1])
+    assert status == "failed" and breach is None
     assert (
-        f"NonFiniteForce: controller {BAD}:nan_after_5_s commanded a non-finite force "
-        "[nan nan nan] at t=5 s"
-    ) in result.status_message
-    assert result.sim_time_s == 5.0
+        f"NonFiniteForce: controller {BAD}:{factory} commanded a non-finite force "
+        f"[{shown} {shown} {shown}] at t=5 s"
+    ) in message
+    assert sim_time_s == 5.0
 
 
 def test_an_exception_inside_the_law_fails_the_run_with_its_words():
@@ -177,6 +200,7 @@ def test_a_plugin_in_a_campaign_has_its_rows_and_a_failed_row_where_its_factory_
         mass = float(by[("pd", run)]["drawn:orbit.mass_kg"])
         limited = by[("mass-limited", run)]
         assert by[("pd", run)]["status"] == "ok"
+        assert limited["seed"] == by[("pd", run)]["seed"] == str(run)  # random_seed 0 + run
         if mass > 310.0:
             assert (
                 limited["status"] == "failed" and "outside this law's range" in limited["message"]
@@ -187,6 +211,28 @@ def test_a_plugin_in_a_campaign_has_its_rows_and_a_failed_row_where_its_factory_
         flew = by[("mass-limited", run)]["status"] != "failed"
         assert (out / "series" / f"{run}-pd.npy").exists()
         assert (out / "series" / f"{run}-mass-limited.npy").exists() == flew
+    refused = sum(by[("mass-limited", run)]["status"] == "failed" for run in range(6))
+    assert 0 < refused < 6  # the draws straddle the factory's limit
+    # The mean wall time is over the runs that flew: a refused draw is not a 0 s run.
+    walls = [
+        float(r["wall_time_s"])
+        for r in rows
+        if r["controller"] == "mass-limited" and r["wall_time_s"]
+    ]
+    summary = json.loads((out / "summary.json").read_text())["controllers"]["mass-limited"]
+    assert len(walls) == 6 - refused
+    assert math.isclose(summary["mean_wall_time_s"], sum(walls) / len(walls), rel_tol=1e-12)
     manifest = (out / "campaign.yaml").read_text()
     assert f"{GOOD}:make_pd" in manifest and "plug-in pd: {source_sha256: " in manifest
     assert "pd" in capsys.readouterr().out
+
+    # Resumed with one more run: the rows done are found by name (the task carries the spec),
+    # only run 6 is flown, and the figure is redrawn from every run that flew.
+    figure = (out / "envelopes.png").stat().st_mtime_ns
+    argv[2] = "7"
+    assert main([*argv, "--workers", "2"]) == 0
+    with open(out / "results.csv") as f:
+        again = list(csv.DictReader(f))
+    assert len(again) == 14 and len({(r["run"], r["controller"]) for r in again}) == 14
+    assert "envelopes.png kept" not in capsys.readouterr().err
+    assert (out / "envelopes.png").stat().st_mtime_ns != figure
