@@ -88,35 +88,20 @@ def raises_at_start(scenario):
     return _Law(n, [], law)
 
 
-def named_pid(scenario):
-    """A name that is a built-in controller's."""
-    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
-
-
-named_pid.name = "pid"
-
-
-def badly_named(scenario):
-    """A name that cannot name a file."""
-    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
-
-
-badly_named.name = "My Law/2"
-
 NOT_CALLABLE = 3
 
 
-def named_all(scenario):
-    """A name that is a word of the command line."""
-    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
+def _zero_force_named(name, doc):
+    """A zero-force factory whose name is `name`."""
+
+    def factory(scenario):
+        return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
+
+    factory.name, factory.__doc__ = name, doc
+    return factory
 
 
-named_all.name = "all"
-
-
-def slash_named(scenario):
-    """A name that starts well and then cannot name a file."""
-    return ConstantVectorSource(np.zeros(len(scenario.axis_names())))
-
-
-slash_named.name = "law/2"
+named_pid = _zero_force_named("pid", "A name that is a built-in controller's.")
+named_all = _zero_force_named("all", "A name that is a word of the command line.")
+badly_named = _zero_force_named("My Law/2", "A name that cannot name a file.")
+slash_named = _zero_force_named("law/2", "A name that starts well, then cannot name a file.")
