@@ -1,9 +1,10 @@
 # Everything this folder's rows depend on: reusing the folder with any of it different
 # is refused (the number of runs may grow; runs already done are kept).
 preset: paper-orbit
-controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, pid]
+controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, pid, examples/lqr_controller.py:make]
+plug-in lqr: {source_sha256: 1b83dd119f51e72e}
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: 7b0dc738a0c8a223, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 2a3521229f01b40b, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
@@ -69,5 +70,6 @@ scenario:
     adaptive_drive: held
     feedforward_mass_kg: null
   pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
+  controller_gains: {}
   simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
     start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}

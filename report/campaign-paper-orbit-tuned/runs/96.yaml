@@ -55,5 +55,6 @@ ppc:
   adaptive_drive: held
   feedforward_mass_kg: null
 pid: {kp: 3.6902605988126993, ki: 0.12383889113118066, kd: 1.6481229099440449, nominal_mass_kg: 300.0}
+controller_gains: {}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
   start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}

@@ -55,5 +55,6 @@ ppc:
   adaptive_drive: held
   feedforward_mass_kg: null
 pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
+controller_gains: {}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
   start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}
