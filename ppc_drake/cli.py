@@ -178,7 +178,7 @@ def cmd_simulate(args):
     for controller in controllers:
         name = controller.name
         progress = _progress(name)
-        result = _simulate(scenario, controller, progress)
+        result = simulate(scenario, controller.spec, progress=progress)
         print(
             ""
             if progress
@@ -239,14 +239,6 @@ def cmd_simulate(args):
     return 0
 
 
-def _simulate(scenario, controller, progress):
-    """simulate(), with a plug-in that cannot be built or cannot start as BadInput."""
-    try:
-        return simulate(scenario, controller.spec, progress=progress)
-    except PluginError as err:
-        raise BadInput(str(err)) from None
-
-
 def _status_line(name, m):
     """What happened to one run, in words: completed, breached (where), stalled or failed (why)."""
 
@@ -302,14 +294,10 @@ def _simulate_towing(args, scenario, out):
 
 
 def _check_buildable(scenario, controller):
-    """BadInput if a plug-in cannot be built for the scenario: before workers are started and
-    before any file is written, rather than as a failed row per run."""
-    if not controller.is_plugin:
-        return
-    try:
+    """PluginError (exit 2, main) if a plug-in cannot be built for the scenario: before workers
+    are started and before any file is written, rather than as a failed row per run."""
+    if controller.is_plugin:
         build_closed_loop(scenario, controller.spec)
-    except PluginError as err:
-        raise BadInput(str(err)) from None
 
 
 PLAYBACK_SPEED = 30.0  # the animation plays 30 simulated seconds per second
@@ -336,7 +324,7 @@ def cmd_animate(args):
     scenario = trusses[args.truss]
     (controller,) = _controllers(args.controller, None)
     name = controller.name
-    result = _simulate(scenario, controller, _progress(name))
+    result = simulate(scenario, controller.spec, progress=_progress(name))
     print(
         f"  {name}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
         file=sys.stderr,

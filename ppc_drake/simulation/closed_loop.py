@@ -42,10 +42,14 @@ class ClosedLoop:
     """A built closed loop and the handles needed to initialise and read it."""
 
     diagram: object
-    controller_name: str  # what rows, files and plots call it (Controller.name)
+    controller: object  # the Controller (simulation/controllers.py)
     systems: dict
     loggers: dict
-    controller: object = None  # the Controller (simulation/controllers.py)
+
+    @property
+    def controller_name(self):
+        """What rows, files and plots call the controller (Controller.name)."""
+        return self.controller.name
 
 
 def _plant(scenario):
@@ -191,4 +195,4 @@ def build_closed_loop(scenario, controller):
     loggers = _add_loggers(builder, systems, scenario, controller.name)
     diagram = builder.Build()
     diagram.set_name(f"closed_loop_{controller.name}")
-    return ClosedLoop(diagram, controller.name, systems, loggers, controller)
+    return ClosedLoop(diagram, controller, systems, loggers)

@@ -64,7 +64,7 @@ def make_simulator(scenario, loop):
         estimator.GetMyMutableContextFromRoot(context).SetDiscreteState(
             np.concatenate([plant_config.initial_position_m, plant_config.initial_velocity_m_s])
         )
-    if loop.controller is not None and loop.controller.is_plugin:
+    if loop.controller.is_plugin:
         try:
             loop.systems["controller"].latch_initial_force(context)
         except Exception as err:  # the user's code, at t = 0: a plug-in that cannot fly at all
@@ -262,10 +262,13 @@ def simulate(scenario, controller, *, loop=None, progress=None):
         [loop.systems["actuator"]] if isinstance(loop.systems.get("actuator"), ThrusterPwm) else []
     )
 
-    plugin = loop.controller is not None and loop.controller.is_plugin
     start = time.perf_counter()
     status, failure = _advance(
-        simulator, scenario, pwm, progress, errors=Exception if plugin else RuntimeError
+        simulator,
+        scenario,
+        pwm,
+        progress,
+        errors=Exception if loop.controller.is_plugin else RuntimeError,
     )
     wall = time.perf_counter() - start
     simulator.clear_monitor()  # the guard refers to the simulator: a cycle Python cannot collect
