@@ -4,7 +4,7 @@ preset: paper-orbit
 controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, pid, examples/lqr_controller.py:make]
 plug-in lqr: {source_sha256: 1b83dd119f51e72e}
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: 2a3521229f01b40b, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: fe31d9da6ff0c196, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
