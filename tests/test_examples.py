@@ -3,6 +3,7 @@ every preset through the command line and a campaign like a built-in controller.
 
 import csv
 import json
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -13,6 +14,11 @@ from ppc_drake.cli import main
 
 EXAMPLE = Path(__file__).resolve().parents[1] / "examples" / "lqr_controller.py"
 SPEC = f"{EXAMPLE}:make"
+
+
+def _example_module():
+    """The example's module as the product imported it (its lqr_gain and DEFAULT_GAINS)."""
+    return sys.modules[pd.resolve_controller(SPEC).factory.__module__]
 
 
 def _riccati_gain(T, q, r, iterations=20000):
@@ -28,17 +34,16 @@ def _riccati_gain(T, q, r, iterations=20000):
 
 @pytest.mark.parametrize("weights", [(1.0, 0.0, 10.0), (4.0, 0.5, 0.2)])
 def test_the_example_gain_is_the_discrete_lqr(weights):
-    module = pd.resolve_controller(SPEC).factory.__globals__
     q_e, q_v, r = weights
-    K = module["lqr_gain"](0.1, position_weight=q_e, velocity_weight=q_v, effort_weight=r)
+    K = _example_module().lqr_gain(0.1, position_weight=q_e, velocity_weight=q_v, effort_weight=r)
     np.testing.assert_allclose(K, _riccati_gain(0.1, [q_e, q_v], r), rtol=1e-9)
 
 
 def test_the_example_force_is_the_mass_times_the_law():
     scenario = pd.load_scenario("paper-orbit", assignments=["duration_s=5"])
     result = pd.simulate(scenario, SPEC)
-    module = pd.resolve_controller(SPEC).factory.__globals__
-    k_e, k_v = module["lqr_gain"](0.1, **module["DEFAULT_GAINS"])[0]
+    module = _example_module()
+    k_e, k_v = module.lqr_gain(0.1, **module.DEFAULT_GAINS)[0]
     # The first sample (t = 0, held and logged at t = 0) from the initial state and the path.
     x, ref = result.series["state"][0], result.series["reference"][0]
     expected = scenario.pid.nominal_mass_kg * (
