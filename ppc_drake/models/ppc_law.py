@@ -30,7 +30,9 @@ class PpcSample:
 
 
 # The law and its variants: the PPC family of controllers.
-PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff")
+PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff", "ppc-ff-bias")
+# The variants with the path's feed-forward (docs/ppc-ff.md).
+FEEDFORWARD = ("ppc-ff", "ppc-ff-bias")
 
 
 def adaptive_law_leakage(config, n_axes):
@@ -40,6 +42,12 @@ def adaptive_law_leakage(config, n_axes):
         np.repeat([config.sigma1, config.sigma2], n_axes),
         np.repeat([config.b1 / config.r1, config.b2 / config.r2], n_axes),
     )
+
+
+def feedforward_mass_kg(config):
+    """m_ff (kg): the mass the feed-forward variants push the path's and the bias's
+    accelerations through."""
+    return config.feedforward_mass_kg or 1.0 / config.phi_low_2
 
 
 class PpcRbfnnLaw:
@@ -53,7 +61,8 @@ class PpcRbfnnLaw:
     Beyond the paper, "ppc-ff" adds what is known of the path (docs/ppc-ff.md): the reference
     velocity to the first virtual control, alpha1 = y_r' + alpha1(paper), and the reference
     acceleration to the force, u = u(paper) + y_r'' m_ff, with m_ff = config.feedforward_mass_kg
-    or, if None, the mass bound 1 / phi_low_2.
+    or, if None, the mass bound 1 / phi_low_2. "ppc-ff-bias" is ppc-ff that also cancels an
+    estimated bias acceleration b_hat through the same mass: u = u(ppc-ff) - b_hat m_ff.
     """
 
     def __init__(self, config, variant="ppc"):
@@ -69,11 +78,23 @@ class PpcRbfnnLaw:
         )
 
     def evaluate(
-        self, *, x1, x2, y_r, y_r_dot, e_h, e_h_dot, theta1_hat, theta2_hat, y_r_ddot=None
+        self,
+        *,
+        x1,
+        x2,
+        y_r,
+        y_r_dot,
+        e_h,
+        e_h_dot,
+        theta1_hat,
+        theta2_hat,
+        y_r_ddot=None,
+        bias_acceleration=None,
     ):
         """The law at one sample, arrays over axes: x1, y_r, e_h in m; x2, y_r', e_h' in m/s;
-        y_r'' in m/s^2 (used by ppc-ff only); theta_hat dimensionless estimates of |W|^2.
-        Returns a PpcSample (force in N)."""
+        y_r'' and the bias estimate in m/s^2 (used by the feed-forward variants only; no
+        estimate: none cancelled, for callers that read only the drives or derivatives);
+        theta_hat dimensionless estimates of |W|^2. Returns a PpcSample (force in N)."""
         c = self.config
         if self.variant == "rbfnn-only":
             z1, lam, psi = x1 - y_r, np.ones_like(x1), np.zeros_like(x1)
@@ -89,7 +110,7 @@ class PpcRbfnnLaw:
             + psi
         )
         alpha1 = -z1 * a1t**2 / (c.phi_low_1 * lam * np.sqrt(z1**2 * a1t**2 + c.eps1**2))
-        if self.variant == "ppc-ff":
+        if self.variant in FEEDFORWARD:
             alpha1 = alpha1 + y_r_dot
         z2 = x2 - alpha1
         s2 = self.net2.energy(np.array([x1, x2, y_r, y_r_dot, lam, theta1_hat]).T)
@@ -99,8 +120,10 @@ class PpcRbfnnLaw:
             + z2 * theta2_hat * s2 / (2.0 * c.l2)
         )
         u = -z2 * a2t**2 / (c.phi_low_2 * np.sqrt(z2**2 * a2t**2 + c.eps2**2))
-        if self.variant == "ppc-ff":
-            u = u + y_r_ddot * (c.feedforward_mass_kg or 1.0 / c.phi_low_2)
+        if self.variant in FEEDFORWARD:
+            u = u + y_r_ddot * feedforward_mass_kg(c)
+        if self.variant == "ppc-ff-bias" and bias_acceleration is not None:
+            u = u - bias_acceleration * feedforward_mass_kg(c)
         if self.variant == "ppc-only":  # no adaptation: zero, not 0 x a NaN outside the corridor
             drive1, drive2 = np.zeros_like(x1), np.zeros_like(x1)
         else:

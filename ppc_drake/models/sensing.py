@@ -28,24 +28,26 @@ def double_integrator_model(acceleration_std_m_s2, period_s):
     return A, np.array([[1.0, 0.0]]), acceleration_std_m_s2**2 * (G @ G.T)
 
 
-def steady_state_predicted_covariance(
-    noise_std_m,
-    acceleration_std_m_s2,
-    period_s,
-    *,
-    prediction_periods=0,
-    tolerance=1e-14,
-    max_iterations=100000,
-):
-    """Per axis, the steady-state covariance of x - x_hat (2x2: m^2, m^2/s, m^2/s^2).
+def biased_double_integrator_model(acceleration_std_m_s2, walk_m_s2_per_sqrt_s, period_s):
+    """Per axis (A, C, Q, B): x = [p, v, b] with b an unknown acceleration (the bias), x+ = A x +
+    B u + noise, y = C x (3x3, 1x3, 3x3, 3x1; u a known acceleration held over the period).
 
-    x_hat is the one-step prediction from the measurements before the sample (what the filter's
-    output holds), then propagated prediction_periods more. The discrete Riccati equation is
-    solved by iterating its recursion from P = Q to a relative change below tolerance:
-    P <- A P A' - A P C' (C P C' + r)^-1 C P A' + Q, r = noise_std_m^2.
+    p and v as in double_integrator_model, driven by u + b + a; b is a random walk whose change
+    over one period is N(0, walk^2 T) (its std over one second: walk_m_s2_per_sqrt_s).
     """
-    A, C, Q = double_integrator_model(acceleration_std_m_s2, period_s)
-    r = noise_std_m**2
+    T = period_s
+    A = np.array([[1.0, T, T**2 / 2.0], [0.0, 1.0, T], [0.0, 0.0, 1.0]])
+    G = np.array([[T**2 / 2.0], [T], [0.0]])
+    Q = acceleration_std_m_s2**2 * (G @ G.T)
+    Q[2, 2] = walk_m_s2_per_sqrt_s**2 * T
+    return A, np.array([[1.0, 0.0, 0.0]]), Q, G
+
+
+def predicted_covariance(A, C, Q, r, *, tolerance=1e-14, max_iterations=100000):
+    """The steady-state one-step-prediction covariance P of a Kalman filter for x+ = A x + w
+    (E[w w'] = Q), y = C x + noise (variance r, scalar): the discrete Riccati recursion
+    P <- A P A' - A P C' (C P C' + r)^-1 C P A' + Q iterated from P = Q to a relative change
+    below tolerance."""
     P = Q.copy()
     for _ in range(max_iterations):
         S = C @ P @ C.T + r
@@ -54,16 +56,45 @@ def steady_state_predicted_covariance(
         done = np.max(np.abs(P_next - P)) <= tolerance * np.max(np.abs(P_next))
         P = P_next
         if done:
-            break
-    else:
-        raise RuntimeError("steady_state_predicted_covariance: Riccati recursion did not converge")
+            return P
+    raise RuntimeError("predicted_covariance: Riccati recursion did not converge")
+
+
+def steady_state_predicted_covariance(
+    noise_std_m, acceleration_std_m_s2, period_s, *, prediction_periods=0
+):
+    """Per axis, the steady-state covariance of x - x_hat (2x2: m^2, m^2/s, m^2/s^2).
+
+    x_hat is the one-step prediction from the measurements before the sample (what the filter's
+    output holds), then propagated prediction_periods more (predicted_covariance, r =
+    noise_std_m^2).
+    """
+    A, C, Q = double_integrator_model(acceleration_std_m_s2, period_s)
+    P = predicted_covariance(A, C, Q, noise_std_m**2)
     for _ in range(prediction_periods):
         P = A @ P @ A.T + Q
     return P
 
 
+def predictor_gain(A, C, Q, r):
+    """The steady predictor-form Kalman gain L = A P C' (C P C' + r)^-1 of x+ = A x + w,
+    y = C x + noise (predicted_covariance's P; shape (len(A), 1))."""
+    P = predicted_covariance(A, C, Q, r)
+    return A @ P @ C.T / (C @ P @ C.T + r)
+
+
 def steady_state_gain(noise_std_m, acceleration_std_m_s2, period_s):
     """Per axis, the predictor-form gain L = A P C' (C P C' + r)^-1 (2x1: 1, 1/s)."""
-    A, C, _ = double_integrator_model(acceleration_std_m_s2, period_s)
-    P = steady_state_predicted_covariance(noise_std_m, acceleration_std_m_s2, period_s)
-    return A @ P @ C.T / (C @ P @ C.T + noise_std_m**2)
+    A, C, Q = double_integrator_model(acceleration_std_m_s2, period_s)
+    return predictor_gain(A, C, Q, noise_std_m**2)
+
+
+def random_walk_gain(walk_m_s2_per_sqrt_s, acceleration_std_m_s2, period_s):
+    """The steady Kalman gain K (dimensionless) of a bias b measured once per period as
+    y = b + a: b+ = b + N(0, walk^2 T), a ~ N(0, acceleration_std^2); b_hat+ = b_hat +
+    K (y - b_hat), with P = (q + sqrt(q^2 + 4 q r)) / 2 the scalar Riccati root, K = P/(P + r)."""
+    q, r = walk_m_s2_per_sqrt_s**2 * period_s, acceleration_std_m_s2**2
+    if r == 0.0:
+        return 1.0
+    P = (q + np.sqrt(q**2 + 4.0 * q * r)) / 2.0
+    return float(P / (P + r))

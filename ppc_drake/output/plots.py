@@ -15,9 +15,10 @@ _STYLE = {
     "ppc-only": dict(color="tab:green", label="PPC only"),
     "rbfnn-only": dict(color="tab:purple", label="RBFNN only"),
     "ppc-ff": dict(color="tab:red", label="PPC-FF (ours)"),
+    "ppc-ff-bias": dict(color="tab:cyan", label="PPC-FF-bias (ours)"),
 }
 # Plug-in controllers (docs/plugins.md), by their names: colours no built-in uses.
-_PLUGIN_COLORS = ("tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
+_PLUGIN_COLORS = ("tab:brown", "tab:pink", "tab:olive", "tab:gray", "gold")
 
 
 def style(name):

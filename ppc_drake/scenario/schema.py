@@ -85,6 +85,25 @@ class Camera:
 
 
 @dc.dataclass
+class BiasEstimate:
+    """ppc-ff-bias's estimate of the unknown slowly varying acceleration (docs/ppc-ff.md): per
+    axis the filter adds a bias state b to its double integrator, x'' = u / m_ff + b + a.
+
+    With a camera it is the camera's Kalman filter augmented by b; without one, a filter of b
+    alone on the true velocity's increments. Both take the force command through ppc-ff's mass
+    m_ff. The values are chosen per preset from its physics (the preset says how); the
+    defaults are paper-orbit's.
+    """
+
+    # The white part a the filter assumes, N(0, std^2), constant over each sample: the unknown
+    # disturbance force over the mass (m/s^2).
+    acceleration_std_m_s2: float = 3.3e-4
+    # b is a random walk: its std over one second (m/s^2 per sqrt(s)); it sets how fast the
+    # estimate follows a changing bias, against how much white noise it lets through.
+    walk_m_s2_per_sqrt_s: float = 5e-3
+
+
+@dc.dataclass
 class Bound:
     """The corridor e_h(t) = a exp(-t/T) + b (m), the same on every axis."""
 
@@ -188,6 +207,8 @@ class Scenario:
     # The structures the truss must clear; needs a truss.
     site: Site | None = None
     bound: Bound = dc.field(default_factory=Bound)
+    # ppc-ff-bias's bias filter; the other controllers ignore it.
+    bias_estimate: BiasEstimate = dc.field(default_factory=BiasEstimate)
     ppc: PpcRbfnn = dc.field(default_factory=PpcRbfnn)
     pid: Pid = dc.field(default_factory=Pid)
     # The gains of a plug-in controller (docs/plugins.md), by the names it reads; the built-in

@@ -102,6 +102,11 @@ def _validate_actuators_and_camera(s, n_axes):
             _positive(c.model_mass_kg, "camera.model_mass_kg")
 
 
+def _validate_bias_estimate(b):
+    _positive(b.acceleration_std_m_s2, "bias_estimate.acceleration_std_m_s2")
+    _positive(b.walk_m_s2_per_sqrt_s, "bias_estimate.walk_m_s2_per_sqrt_s")
+
+
 def _validate_path(s, n_axes):
     path = s.path
     _check(len(path.waypoints_m) >= 2, "path.waypoints_m", "needs at least 2 waypoints")
@@ -377,6 +382,7 @@ def validate(s):
     _positive(s.bound.b, "bound.b")
     _validate_ppc(s.ppc)
     _validate_pid(s.pid)
+    _validate_bias_estimate(s.bias_estimate)
     for name, value in s.controller_gains.items():  # the plug-in itself says which it knows
         _finite(value, f"controller_gains.{name}")
     _validate_simulator(s.simulator_config)

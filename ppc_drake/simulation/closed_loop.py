@@ -7,8 +7,9 @@ from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
 
-from ppc_drake.models.ppc_law import PPC_FAMILY
+from ppc_drake.models.ppc_law import PPC_FAMILY, feedforward_mass_kg
 from ppc_drake.simulation.controllers import CONTROLLERS, resolve_controller
+from ppc_drake.systems.bias_filter import TrueStateBiasFilter
 from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
 from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
@@ -24,8 +25,9 @@ from ppc_drake.systems.truss_plant import TowedTrussPlant
 from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 __all__ = ["CONTROLLERS", "DIAGRAM_CONTROLLERS", "ClosedLoop", "build_closed_loop"]
-# The distinct Diagrams: the ablations and ppc-ff have the PPC's structure.
-DIAGRAM_CONTROLLERS = ("ppc", "pid")
+# The distinct Diagrams: the ablations and ppc-ff have the PPC's structure; ppc-ff-bias adds
+# its bias estimate.
+DIAGRAM_CONTROLLERS = ("ppc", "ppc-ff-bias", "pid")
 
 # The loggers every loop has: name -> (system, output port).
 LOGGED = {
@@ -115,16 +117,48 @@ def _add_actuation(builder, systems, scenario, n_axes):
 
 
 def _add_sensing(builder, systems, scenario, n_axes):
-    """The controller sees the camera's Kalman estimate, or the true state."""
+    """The controller sees the camera's Kalman estimate, or the true state; ppc-ff-bias also
+    an estimate of the bias it cancels, from the camera's filter or from the true state."""
     control, plant = systems["controller"], systems["plant"]
     measured = plant.GetOutputPort("state")
+    wants_bias = control.HasInputPort("bias_acceleration")
+    bias_mass_kg = feedforward_mass_kg(scenario.ppc) if wants_bias else None
+    # The bias filters take the command as the force delivered, as the camera's filter does
+    # (camera.model_mass_kg): while an actuator saturates, its shortfall reads as bias.
+    # Feeding them the actuator's known model instead (the fans' limit, or limit and lag) was
+    # tried on the table and kept a 40-60 mm limit cycle (docs/ppc-ff.md).
+    delivered = control.GetOutputPort("force")
+    if wants_bias and scenario.camera is None:
+        bias = systems["bias_filter"] = builder.AddSystem(
+            TrueStateBiasFilter(
+                scenario.bias_estimate, n_axes, scenario.control_period_s, bias_mass_kg
+            )
+        )
+        builder.Connect(measured, bias.GetInputPort("state"))
+        builder.Connect(delivered, bias.GetInputPort("force_command"))
+        builder.Connect(
+            bias.GetOutputPort("bias_acceleration"), control.GetInputPort("bias_acceleration")
+        )
     if scenario.camera is not None:
         camera = systems["camera"] = builder.AddSystem(CameraSensor(scenario.camera, n_axes))
         estimator = systems["estimator"] = builder.AddSystem(
-            VelocityEstimator(scenario.camera, n_axes)
+            VelocityEstimator(
+                scenario.camera,
+                n_axes,
+                bias_estimate=scenario.bias_estimate if wants_bias else None,
+                model_mass_kg=bias_mass_kg,
+            )
         )
-        if scenario.camera.model_mass_kg is not None:
-            builder.Connect(control.GetOutputPort("force"), estimator.GetInputPort("force_command"))
+        if estimator.HasInputPort("force_command"):
+            builder.Connect(
+                delivered if wants_bias else control.GetOutputPort("force"),
+                estimator.GetInputPort("force_command"),
+            )
+        if wants_bias:
+            builder.Connect(
+                estimator.GetOutputPort("bias_acceleration"),
+                control.GetInputPort("bias_acceleration"),
+            )
         builder.Connect(plant.GetOutputPort("state"), camera.GetInputPort("state"))
         builder.Connect(
             camera.GetOutputPort("measured_position"), estimator.GetInputPort("measured_position")
@@ -140,6 +174,11 @@ def _add_loggers(builder, systems, scenario, controller):
         logged["theta_hat"] = ("controller", "theta_hat")
     if "estimator" in systems:
         logged["estimated_state"] = ("estimator", "estimated_state")
+    if controller == "ppc-ff-bias":
+        logged["bias_acceleration"] = (
+            "bias_filter" if "bias_filter" in systems else "estimator",
+            "bias_acceleration",
+        )
     if "actuator" in systems:
         logged["applied_force"] = ("actuator", "force")
     if scenario.truss is not None:

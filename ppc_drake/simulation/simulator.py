@@ -58,12 +58,16 @@ def make_simulator(scenario, loop):
         # The frames held before the first one is latched are the initial position, not 0: a
         # frame of 0 would tell the filter the tug jumped by its whole distance from the origin.
         loop.systems["camera"].set_frames_before_first(context, plant_config.initial_position_m)
-    if "estimator" in loop.systems:
-        # As if initialised from the first frames: the estimate starts at the true initial state.
-        estimator = loop.systems["estimator"]
-        estimator.GetMyMutableContextFromRoot(context).SetDiscreteState(
-            np.concatenate([plant_config.initial_position_m, plant_config.initial_velocity_m_s])
-        )
+    for name in ("estimator", "bias_filter"):
+        if name in loop.systems:
+            # As if initialised from the first frames: the estimate starts at the true initial
+            # state (and no bias).
+            estimator = loop.systems[name]
+            estimator.GetMyMutableContextFromRoot(context).SetDiscreteState(
+                estimator.initial_estimate(
+                    plant_config.initial_position_m, plant_config.initial_velocity_m_s
+                )
+            )
     if loop.controller.is_plugin:
         try:
             loop.systems["controller"].latch_initial_force(context)

@@ -13,16 +13,17 @@ class PpcRbfnnController(Diagram):
 
     Ports:
         in  `state` [x1 (n, m), x2 (n, m/s)],
-            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
+            `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)];
+            ppc-ff-bias also `bias_acceleration` (n, m/s^2)
         out `force` (n, N), held over each control period; `theta_hat` (2n)
     State: the sampler's held force and drives (discrete); theta_hat (continuous).
     Assumptions and limitations: those of the guarantee (docs/model.md §11); checked per run
         by simulation/assumptions.py.
 
-    variant: "ppc" (the paper's law), "ppc-only" or "rbfnn-only" (its ablations), or "ppc-ff"
-    (with feed-forward); see models/ppc_law.PpcRbfnnLaw. ppc_config.adaptive_drive chooses how
-    the adaptive laws are driven: "held" (the drives of each sample) or "continuous" (from the
-    live state, ContinuousAdaptiveLaw).
+    variant: "ppc" (the paper's law), "ppc-only" or "rbfnn-only" (its ablations), "ppc-ff"
+    (with feed-forward) or "ppc-ff-bias" (and a bias cancelled); see models/ppc_law.PpcRbfnnLaw.
+    ppc_config.adaptive_drive chooses how the adaptive laws are driven: "held" (the drives of
+    each sample) or "continuous" (from the live state, ContinuousAdaptiveLaw).
     """
 
     def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
@@ -40,6 +41,8 @@ class PpcRbfnnController(Diagram):
         )
         builder.ExportInput(sampler.GetInputPort("state"), "state")
         builder.ExportInput(sampler.GetInputPort("reference"), "reference")
+        if sampler.HasInputPort("bias_acceleration"):
+            builder.ExportInput(sampler.GetInputPort("bias_acceleration"), "bias_acceleration")
         if ppc_config.adaptive_drive == "continuous":
             adaptive = builder.AddNamedSystem(
                 "adaptive_law",

@@ -12,7 +12,8 @@ class PpcRbfnnSampler(LeafSystem):
 
     Ports:
         in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n, m, m/s,
-            m/s^2), `theta_hat` [theta1_hat, theta2_hat] (2n)
+            m/s^2), `theta_hat` [theta1_hat, theta2_hat] (2n); ppc-ff-bias also
+            `bias_acceleration` (n, m/s^2), the estimate it cancels
         out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws
     State (discrete): the force and the drives, so the force is a zero-order hold and no output
         feeds through to an input.
@@ -31,6 +32,11 @@ class PpcRbfnnSampler(LeafSystem):
         self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
         self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
         self._theta_port = self.DeclareVectorInputPort("theta_hat", 2 * n_axes)
+        self._bias_port = (
+            self.DeclareVectorInputPort("bias_acceleration", n_axes)
+            if variant == "ppc-ff-bias"
+            else None
+        )
         self._force_index = self.DeclareDiscreteState(n_axes)
         self._drive_index = self.DeclareDiscreteState(2 * n_axes)
         # The periodic grid starts at 0, like the loggers', so that both fire at bit-identical
@@ -56,6 +62,7 @@ class PpcRbfnnSampler(LeafSystem):
             theta1_hat=theta[:n],
             theta2_hat=theta[n:],
             y_r_ddot=ref[2 * n :],
+            bias_acceleration=None if self._bias_port is None else self._bias_port.Eval(context),
         )
         drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
         if not np.isfinite(sample.force_n.sum() + drive.sum()):

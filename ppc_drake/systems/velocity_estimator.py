@@ -4,9 +4,13 @@ filter (docs/model.md §7.2)."""
 import numpy as np
 from pydrake.systems.estimators import DiscreteTimeSteadyStateKalmanFilter
 from pydrake.systems.framework import Diagram, DiagramBuilder
-from pydrake.systems.primitives import LinearSystem, Multiplexer
+from pydrake.systems.primitives import Demultiplexer, LinearSystem, Multiplexer
 
-from ppc_drake.models.sensing import double_integrator_model
+from ppc_drake.models.sensing import (
+    biased_double_integrator_model,
+    double_integrator_model,
+    predictor_gain,
+)
 
 
 def _per_axis_to_stacked(M, n_axes):
@@ -19,7 +23,8 @@ class VelocityEstimator(Diagram):
 
     Ports:
         in  `measured_position` (n, m); with camera.model_mass_kg also `force_command` (n, N)
-        out `estimated_state` [position (n, m), velocity (n, m/s)], the plant's `state` layout
+        out `estimated_state` [position (n, m), velocity (n, m/s)], the plant's `state` layout;
+            with a bias estimate also `bias_acceleration` (n, m/s^2)
     State: the estimate (discrete, at the camera period).
     Assumptions and limitations: a white-noise-acceleration double integrator per axis; the
         unmodelled thrust (without a model mass), disturbance and CW coupling are process noise.
@@ -41,36 +46,52 @@ class VelocityEstimator(Diagram):
     estimate starts at 0.
     """
 
-    def __init__(self, camera_config, n_axes):
-        """camera_config.model_mass_kg: if given, a second input `force_command` (n, N) enters the
-        model as the known acceleration force / model_mass_kg; otherwise thrust is process noise."""
+    def __init__(self, camera_config, n_axes, *, bias_estimate=None, model_mass_kg=None):
+        """camera_config.model_mass_kg (or model_mass_kg, which overrides it): if given, a second
+        input `force_command` (n, N) enters the model as the known acceleration force / mass;
+        otherwise thrust is process noise. bias_estimate (a scenario BiasEstimate, ppc-ff-bias):
+        the model gains a bias acceleration per axis (models/sensing.
+        biased_double_integrator_model), a third output `bias_acceleration` (n, m/s^2) holds its
+        estimate, and the white acceleration is bias_estimate's; it needs a mass."""
         super().__init__()
         c = camera_config
-        noise_std_m, acceleration_std_m_s2, period_s = (
-            c.noise_std_m,
-            c.acceleration_std_m_s2,
-            c.period_s,
-        )
-        prediction_periods, model_mass_kg = c.prediction_periods, c.model_mass_kg
-        if noise_std_m <= 0 or acceleration_std_m_s2 < 0 or period_s <= 0 or prediction_periods < 0:
+        noise_std_m, period_s, prediction_periods = c.noise_std_m, c.period_s, c.prediction_periods
+        model_mass_kg = model_mass_kg if model_mass_kg is not None else c.model_mass_kg
+        if (
+            noise_std_m <= 0
+            or c.acceleration_std_m_s2 < 0
+            or period_s <= 0
+            or prediction_periods < 0
+        ):
             raise ValueError(
                 "estimator: need noise_std_m > 0, acceleration_std_m_s2 >= 0, "
                 "period_s > 0, prediction_periods >= 0"
             )
-        A1, C1, Q1 = double_integrator_model(acceleration_std_m_s2, period_s)
+        if bias_estimate is None:
+            A1, C1, Q1 = double_integrator_model(c.acceleration_std_m_s2, period_s)
+            B1 = np.array([[period_s**2 / 2.0], [period_s]])
+        elif model_mass_kg is None:
+            raise ValueError("estimator: a bias estimate needs the force command and its mass")
+        else:
+            A1, C1, Q1, B1 = biased_double_integrator_model(
+                bias_estimate.acceleration_std_m_s2, bias_estimate.walk_m_s2_per_sqrt_s, period_s
+            )
+        self._size = len(A1) * n_axes
         A = _per_axis_to_stacked(A1, n_axes)
         C = _per_axis_to_stacked(C1, n_axes)
         W = _per_axis_to_stacked(Q1, n_axes)
-        V = noise_std_m**2 * np.eye(n_axes)
-        L = DiscreteTimeSteadyStateKalmanFilter(A, C, W, V)
+        if bias_estimate is None:
+            L = DiscreteTimeSteadyStateKalmanFilter(A, C, W, noise_std_m**2 * np.eye(n_axes))
+        else:
+            # Not Drake's filter here: its Riccati solver aborts the process (a C++ assertion,
+            # no exception) when rounding leaves this rank-deficient Q a hair indefinite, as a
+            # small walk does. The axes are independent: one axis's gain, stacked.
+            L = _per_axis_to_stacked(predictor_gain(A1, C1, Q1, noise_std_m**2), n_axes)
         ahead = np.linalg.matrix_power(A, prediction_periods)
-        inputs, feedthrough = L, np.zeros((2 * n_axes, n_axes))
+        inputs, feedthrough = L, np.zeros((self._size, n_axes))
         if model_mass_kg is not None:
             # x+ = A x + Bu u: the command held over the period, as an acceleration u / m.
-            Bu = (
-                _per_axis_to_stacked(np.array([[period_s**2 / 2.0], [period_s]]), n_axes)
-                / model_mass_kg
-            )
+            Bu = _per_axis_to_stacked(B1, n_axes) / model_mass_kg
             inputs = np.hstack([L, Bu])
             # The prediction ahead assumes the latest command is held: sum_j A^j Bu.
             ahead_u = (
@@ -90,6 +111,18 @@ class VelocityEstimator(Diagram):
             builder.Connect(split.get_output_port(), kalman.get_input_port())
             builder.ExportInput(split.get_input_port(0), "measured_position")
             builder.ExportInput(split.get_input_port(1), "force_command")
-        builder.ExportOutput(kalman.get_output_port(), "estimated_state")
+        if bias_estimate is None:
+            builder.ExportOutput(kalman.get_output_port(), "estimated_state")
+        else:
+            parts = builder.AddNamedSystem("outputs", Demultiplexer([2 * n_axes, n_axes]))
+            builder.Connect(kalman.get_output_port(), parts.get_input_port())
+            builder.ExportOutput(parts.get_output_port(0), "estimated_state")
+            builder.ExportOutput(parts.get_output_port(1), "bias_acceleration")
         builder.BuildInto(self)
         self.set_name("velocity_estimator")
+
+    def initial_estimate(self, position_m, velocity_m_s):
+        """The filter's state for an estimate that starts at the given state (and no bias)."""
+        x = np.zeros(self._size)
+        x[: 2 * len(position_m)] = np.concatenate([position_m, velocity_m_s])
+        return x

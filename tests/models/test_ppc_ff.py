@@ -56,3 +56,26 @@ def test_ppc_ff_without_path_motion_is_the_paper_law():
     assert_allclose(
         ff.evaluate(**args, y_r_ddot=np.zeros(3)).force_n, paper.evaluate(**args).force_n, rtol=0
     )
+
+
+def test_ppc_ff_bias_is_ppc_ff_minus_the_bias_through_the_feedforward_mass():
+    """u_bias = u_ff - m_ff b_hat, and the transformation and the drives are ppc-ff's."""
+    config = load_scenario("towing").resolved_ppc()  # m_ff 657 kg, not the bound 1 / phi_low_2
+    ff, biased = PpcRbfnnLaw(config, "ppc-ff"), PpcRbfnnLaw(config, "ppc-ff-bias")
+    args = dict(
+        x1=np.array([0.3, -1.2, 0.05]),
+        x2=np.array([0.04, -0.01, 0.02]),
+        y_r=np.array([0.1, -1.0, 0.0]),
+        y_r_dot=np.array([0.05, 0.02, -0.03]),
+        y_r_ddot=np.array([2e-4, -4e-4, 1e-4]),
+        e_h=0.8,
+        e_h_dot=-1e-3,
+        theta1_hat=np.full(3, 0.07),
+        theta2_hat=np.full(3, 0.03),
+    )
+    b_hat = np.array([3e-5, -1e-4, 0.0])
+    a, b = ff.evaluate(**args), biased.evaluate(**args, bias_acceleration=b_hat)
+    assert config.feedforward_mass_kg == 657.0
+    assert_allclose(b.force_n, a.force_n - 657.0 * b_hat, rtol=1e-13)
+    for name in ("z1", "z2", "theta1_drive", "theta2_drive"):
+        assert_allclose(getattr(b, name), getattr(a, name), rtol=0)

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
+from ppc_drake.models.clohessy_wiltshire import clohessy_wiltshire_matrices
 from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.scenario import AXIS_NAMES, load_scenario
 from ppc_drake.simulation.closed_loop import build_closed_loop
@@ -253,3 +254,39 @@ def test_one_built_loop_serves_many_runs():
         reused, fresh = simulate(scenario, "ppc", loop=loop), simulate(scenario, "ppc")
         for name in fresh.series:
             assert np.array_equal(reused.series[name], fresh.series[name]), (seed, name)
+
+
+def test_ppc_ff_bias_finds_the_table_slope(run):
+    """On the table the constant unknown force is the slope's, -g sin(slope) per axis; the
+    drag adds -drag v / m (up to 7 % of it on the 0.011 m/s circle). The camera's augmented
+    filter finds it within 10 %, and the loop uses its estimate (ports wired, series logged)."""
+    scenario, result = run("air-bearing", "ppc-ff-bias", ("duration_s=400",))
+    assert result.status == "ok"
+    t, b_hat = result.series["t"], result.series["bias_acceleration"]
+    slope = -9.80665 * np.sin(scenario.table.slope_rad)
+    late = b_hat[t >= 200.0].mean(axis=0)
+    assert_allclose(late, slope, rtol=0.1)
+
+
+def test_ppc_ff_bias_without_a_camera_estimates_from_the_true_state(run):
+    """paper-orbit has no camera: the bias filter reads the true state. With the mass at 200 kg
+    and the feed-forward's 300 kg, the command u accelerates the plant by u / m where the
+    filter's model expects u / m_ff; the orbit adds the CW accelerations, which no controller
+    models. The bias is the sum (models/clohessy_wiltshire), plus the white disturbance: over
+    10 s windows (the disturbance averages out) the estimate is that, within 5 %."""
+    scenario, result = run("paper-orbit", "ppc-ff-bias", ("orbit.mass_kg=200", "duration_s=300"))
+    loop = build_closed_loop(scenario, "ppc-ff-bias")
+    assert "bias_filter" in loop.systems and "estimator" not in loop.systems
+    t = result.series["t"]
+    late = (t >= 100.0) & (t < 300.0)
+    A, _ = clohessy_wiltshire_matrices(scenario.orbit.mean_motion_rad_s(), 200.0)
+    cw = (result.series["state"] @ A.T)[late, 3:6]
+    truth = cw + (1 / 200 - 1 / 300) * result.series["force"][late]
+    b_hat = result.series["bias_acceleration"][late]
+
+    def windows(x):
+        return x[: len(x) // 100 * 100].reshape(-1, 100, 3).mean(axis=1)
+
+    scale = np.max(np.abs(windows(truth)))
+    assert scale > 5e-3  # the path's 0.039 m/s^2 over 200 kg: a bias worth finding
+    assert np.max(np.abs(windows(b_hat) - windows(truth))) < 0.05 * scale

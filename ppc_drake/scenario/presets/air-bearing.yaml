@@ -46,3 +46,12 @@ ppc:
   K22: 1.0e-3
   eps1: 1.0e-5
   eps2: 1.0e-6
+# ppc-ff-bias's bias state in the camera's filter (docs/ppc-ff.md). White: the filter's own
+# 1e-4 (camera above; 6.7e-6, the disturbance alone, lets the velocity estimate lag into a limit
+# cycle). Walk: what turns with the 570 s circle (w = 0.011 rad/s): the drag on its 0.011 m/s,
+# rate 0.2 x 0.011 x w / 300 = 8e-8 m/s^3, and the feed-forward's mass error over 250-300 kg on
+# its 1.2e-4 m/s^2, 2.6e-7 m/s^3; a walk whose spread over 1/w = 91 s matches their sum is
+# 3.4e-7 sqrt(91) = 3e-6. The slope's constant force needs no walk at all.
+bias_estimate:
+  acceleration_std_m_s2: 1.0e-4
+  walk_m_s2_per_sqrt_s: 3.0e-6

@@ -46,3 +46,10 @@ simulator_config:
   max_step_size: 0.1
   accuracy: 1.0e-4
   use_error_control: true
+# ppc-ff-bias's bias state in the camera's filter (docs/ppc-ff.md). White: the filter's own 3e-5.
+# Walk: the biases here are the CW pull the law does not know (3 n^2 x = 8e-7 m/s^2 at 0.2 m
+# radial) and the path's 1.3e-6 m/s^2 through the mass, both turning with the 3000 s sweep
+# (w = 2.1e-3 rad/s): rate below 5e-9 m/s^3, spread over 1/w = 480 s: 1e-7.
+bias_estimate:
+  acceleration_std_m_s2: 3.0e-5
+  walk_m_s2_per_sqrt_s: 1.0e-7

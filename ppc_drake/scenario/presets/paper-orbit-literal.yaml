@@ -24,3 +24,10 @@ simulator_config:
   max_step_size: 0.1
   accuracy: 1.0e-4
   use_error_control: true
+# ppc-ff-bias's bias filter on the true state (docs/ppc-ff.md). White: the disturbance, 0.1 N over
+# 300 kg. Walk: the feed-forward's mass error, the one slowly varying bias here: over the campaign's
+# 200-300 kg against its 300 kg it leaves up to 0.5 |y_r''| = 0.020 m/s^2, turning at w = pi/50:
+# rate 1.2e-3 m/s^3; a walk whose spread over 1/w = 16 s matches it is 1.2e-3 sqrt(16) = 5e-3.
+bias_estimate:
+  acceleration_std_m_s2: 3.3e-4
+  walk_m_s2_per_sqrt_s: 5.0e-3

@@ -91,3 +91,11 @@ simulator_config:
   max_step_size: 0.1
   accuracy: 1.0e-4
   use_error_control: true
+# ppc-ff-bias's bias state in the camera's filter (docs/ppc-ff.md). White: the filter's own 1e-3.
+# Walk: the feed-forward's mass error (657 kg against 360-1200: up to 0.83 |y_r''|, about
+# 3.3e-4 m/s^2 on the slide) changing over the path's 100 s blends, 3.3e-6 m/s^3, spread over
+# 100 s: 3.3e-5; the truss's CW pull (3e-5 m/s^2) changes slower. Its modes (0.05-0.5 Hz) are
+# faster than this walk: the filter reads them as white.
+bias_estimate:
+  acceleration_std_m_s2: 1.0e-3
+  walk_m_s2_per_sqrt_s: 3.3e-5
