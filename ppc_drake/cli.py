@@ -558,7 +558,7 @@ def _parser():
         "--controller",
         metavar="CONTROLLER",
         help=f"{CONTROLLER_HELP}; both (the default): ppc and pid; all: the built-in ones; a "
-        "towing spread defaults to ppc, ppc-ff and pid",
+        "towing spread defaults to ppc, ppc-ff, ppc-ff-bias and pid",
     )
     sim.add_argument("--seed", type=int, help="random_seed of the disturbance")
     sim.add_argument("--duration", type=float, help="duration_s of the run")

@@ -8,6 +8,7 @@ import typing
 from importlib import resources
 from pathlib import Path
 
+import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from ppc_drake.scenario.schema import Scenario, ScenarioError
@@ -15,7 +16,8 @@ from ppc_drake.scenario.validation import validate
 
 
 def package_file(folder, name):
-    """A YAML file shipped with the package: folder is "presets", "tuned" or "campaigns"."""
+    """A YAML file shipped with the package: folder is "presets", "tuned", "tune" or
+    "campaigns"."""
     return resources.files("ppc_drake.scenario") / folder / name
 
 
@@ -93,8 +95,13 @@ def _set_to_yaml(assignment):
 
 
 def assignment(key, value):
-    """The KEY=VALUE text that sets `key` to `value` (a float to its last bit)."""
-    return f"{key}={float(value)!r}" if isinstance(value, float) else f"{key}={value}"
+    """The KEY=VALUE text that sets `key` to `value` (a float, or each of a vector's, to its
+    last bit)."""
+    if isinstance(value, float):
+        return f"{key}={value!r}"
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return f"{key}=[{', '.join(repr(float(v)) for v in value)}]"
+    return f"{key}={value}"
 
 
 def field_value(scenario, key):

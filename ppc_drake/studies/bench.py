@@ -30,9 +30,12 @@ TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
 TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
 TARGET_PEER_RATIO = 1.0  # peer wall time / ppc-drake wall time, at least
 TARGET_RTF_SENSED = 200.0  # presets with actuators, camera noise and estimator in the loop
-# The controllers timed per preset: the two Diagrams, except where the paper's law cannot fly
-# the preset (towing: it stalls at the corridor, README) and ppc-ff is the one flown.
-BENCH_CONTROLLERS = {"towing": ("ppc-ff", "pid")}
+# The controllers timed per preset: the two Diagrams and ppc-ff-bias (its bias filter is the
+# one extra system), except where the paper's law cannot fly the preset (towing: it stalls at
+# the corridor, README) and ppc-ff is the one flown.
+BENCH_CONTROLLERS = {"towing": ("ppc-ff", "ppc-ff-bias", "pid")}
+# The controllers whose one update the bench times: the paper's two laws.
+UNIT_COST_CONTROLLERS = ("ppc", "pid")
 
 
 def bench_controllers(name):
@@ -169,7 +172,7 @@ def unit_costs(scenario):
     """Microseconds of one controller update (all axes, through Drake's event path, with the
     inputs it reads recomputed) and of one plant derivative evaluation."""
     costs = {}
-    for controller in DIAGRAM_CONTROLLERS:
+    for controller in UNIT_COST_CONTROLLERS:
         loop = build_closed_loop(scenario, controller)
         simulator = make_simulator(scenario, loop)
         simulator.Initialize()

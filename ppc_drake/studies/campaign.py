@@ -16,7 +16,14 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common import RandomGenerator
-from pydrake.common.schema import Deterministic, Gaussian, Uniform, UniformDiscrete
+from pydrake.common.schema import (
+    Deterministic,
+    Gaussian,
+    GaussianVectorX,
+    Uniform,
+    UniformDiscrete,
+    UniformVectorX,
+)
 
 from ppc_drake.output.files import write_csv, write_json, write_text
 from ppc_drake.output.plots import plot_campaign
@@ -40,12 +47,16 @@ from ppc_drake.simulation.run_status import (
     INCOMPLETE,
     INVALID,
     NOT_KEPT,
+    OK,
     status_counts,
 )
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.executors import Executor, map_tasks
 
-Distribution = float | Deterministic | Gaussian | Uniform | UniformDiscrete
+Distribution = (
+    float | Deterministic | Gaussian | Uniform | UniformDiscrete | UniformVectorX | GaussianVectorX
+)
+VECTOR_DISTRIBUTIONS = (UniformVectorX, GaussianVectorX)
 ENVELOPE_STEP_S = 1.0  # resolution of the stored |e| series behind the envelope figure
 
 
@@ -56,7 +67,9 @@ class CampaignConfig:
     # Laid over the preset like a `simulate --config` file, e.g. {duration_s: 500}.
     scenario: Scenario = dc.field(default_factory=Scenario)
     # Dotted scenario key -> a value or a distribution (!Gaussian {mean, stddev},
-    # !Uniform {min, max}, !UniformDiscrete {values}, !Deterministic {value}).
+    # !Uniform {min, max}, !UniformDiscrete {values}, !Deterministic {value}); a list field
+    # (e.g. table.slope_rad) takes !UniformVector {min: [..], max: [..]} or
+    # !GaussianVector {mu: [..], sigma: [..]}, one entry per element.
     dispersions: dict[str, Distribution] = dc.field(default_factory=dict)
 
 
@@ -183,7 +196,15 @@ class Campaign:
                 value = field_value(self.base, key)
             except ScenarioError as err:
                 raise ScenarioError(f"--config dispersions: {err}") from None
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
+            distribution = self.config.dispersions[key]
+            if isinstance(distribution, VECTOR_DISTRIBUTIONS):
+                drawn = distribution.Sample(RandomGenerator(0))
+                if not isinstance(value, list) or len(value) != len(drawn):
+                    raise ScenarioError(
+                        f"--config dispersions: {key!r} needs a list of {len(drawn)} numbers "
+                        f"for its {type(distribution).__name__} (got {value!r})"
+                    )
+            elif isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise ScenarioError(
                     f"--config dispersions: {key!r} is not a number (got {type(value).__name__})"
                 )
@@ -446,12 +467,22 @@ def summarize(campaign):
                 "runs": int(errors.size),
             },
             "mean_wall_time_s": float(np.mean(walls)) if walls else None,
+            # The actuators' delivered impulse (sum over axes of the integral of |force|, N s)
+            # over the runs that completed: what the controller spends on the same job.
+            "median_delivered_impulse_n_s": _median(
+                r["delivered_impulse_n_s"] for r in mine if r["status"] == OK
+            ),
             # How many runs broke each of the guarantee's assumptions (assumptions.py).
             "assumptions_broken": _count_words(
                 r.get("assumptions_broken", "") for r in mine if r["status"] != INVALID
             ),
         }
     return summary
+
+
+def _median(texts):
+    values = [float(t) for t in texts if t not in ("", None)]
+    return float(np.median(values)) if values else None
 
 
 def _count_words(texts):

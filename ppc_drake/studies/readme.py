@@ -219,6 +219,7 @@ def towing(summary):
             if s["median_steady_max_abs_error_m"]
             else "none"
         )
+        propellant = s.get("median_propellant_kg")
         rows.append(
             (
                 name,
@@ -229,6 +230,7 @@ def towing(summary):
                 s["failed"],
                 clearance,
                 steady,
+                f"{1000 * propellant:.0f} g" if propellant is not None else "-",
             )
         )
     return table(
@@ -241,9 +243,15 @@ def towing(summary):
             "failed",
             "worst clearance (runs that flew to the end)",
             "median steady max|e|",
+            "median propellant (same runs)",
         ),
         rows,
     )
+
+
+def bias(report):
+    """ppc-ff-bias against the tuned PID and ppc-ff (report.json "bias")."""
+    return _records(report["bias"], "scenario, campaign")
 
 
 def plugin_example(report):
@@ -259,6 +267,7 @@ RENDERERS = {
     "adaptive-drive": ("report.json", adaptive_drive),
     "assumptions": ("report.json", assumptions),
     "plugin-example": ("report.json", plugin_example),
+    "bias": ("report.json", bias),
     "bench": ("bench.json", bench),
     "towing": ("towing/summary.json", towing),
 }

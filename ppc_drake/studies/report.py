@@ -54,6 +54,19 @@ TUNED_FILES = [
     package_file("tuned", "paper-orbit-ppc-ff.yaml"),
     package_file("tuned", "paper-orbit-pid.yaml"),
 ]
+# ppc-ff-bias and the PID, each with its own tuned gains (docs/ppc-ff.md), per scenario.
+BIAS_TUNED_FILES = {
+    "paper-orbit": [
+        package_file("tuned", "paper-orbit-ppc-ff-bias.yaml"),
+        package_file("tuned", "paper-orbit-pid.yaml"),
+    ],
+    "air-bearing": [
+        package_file("tuned", "air-bearing-ppc-ff-bias.yaml"),
+        package_file("tuned", "air-bearing-pid.yaml"),
+    ],
+    # The PPC family flies the preset's gains here; only the PID's are tuned.
+    "orbit-pwm": [package_file("tuned", "orbit-pwm-pid.yaml")],
+}
 
 
 def _runs(name, controllers, log, *, truss=None):
@@ -115,11 +128,11 @@ def _worst_mm(metrics):
     return max(steady) if steady else float("inf")  # a run that did not fly its steady window
 
 
-def _campaign(folder, config, controllers, runs, executor, log):
+def _campaign(folder, config, controllers, runs, executor, log, scenario_name="paper-orbit"):
     """Run (or resume) one of the report's campaigns and summarise it. The report owns these
     folders: one made by other code or settings is replaced, and the log says so."""
     campaign = Campaign(
-        folder, scenario_name="paper-orbit", runs=runs, controllers=controllers, config=config
+        folder, scenario_name=scenario_name, runs=runs, controllers=controllers, config=config
     )
 
     def announce(replaced):
@@ -134,7 +147,9 @@ def _dispersion_words(config):
     """The campaign's dispersions in words, from its file (e.g. "orbit.mass_kg 200–300")."""
     words = []
     for key, d in sorted(config.dispersions.items()):
-        if hasattr(d, "min"):
+        if hasattr(d, "min") and np.ndim(d.min):
+            words.append(f"{key} {min(d.min):g}–{max(d.max):g} per axis")
+        elif hasattr(d, "min"):
             words.append(f"{key} {d.min:g}–{d.max:g}")
         elif hasattr(d, "stddev"):
             words.append(f"{key} {d.mean:g} ± {d.stddev:g} (1 sigma)")
@@ -189,6 +204,8 @@ def provenance():
 
     scenarios = {name: load_scenario(name) for name in REPORTED_SCENARIOS}
     scenarios["paper-orbit (tuned overlays)"] = load_scenario("paper-orbit", TUNED_FILES)
+    for name, files in BIAS_TUNED_FILES.items():
+        scenarios[f"{name} (ppc-ff-bias tuned overlays)"] = load_scenario(name, files)
     return {
         "commit": git("rev-parse", "HEAD"),
         "uncommitted_changes": bool(git("status", "--porcelain", "--", ".")),
@@ -435,6 +452,56 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
     ]
 
 
+BIAS_HEADER = (
+    "scenario, campaign",
+    "controller (gains)",
+    "kept the corridor",
+    "steady max |e|, worst axis: median / max (mm)",
+    "median impulse (N s)",
+    "target",
+    "result",
+)
+
+
+def _kept(entry):
+    return entry["breached"] + entry["stalled"] + entry["failed"] == 0 and entry["complete"]
+
+
+def _bias_rows(campaigns):
+    """Beyond the paper, part two: ppc-ff-bias against the tuned PID and ppc-ff, per scenario.
+    `campaigns`: {label: (summary, {controller: gains words}, target)}, target (controller,
+    rival, words, compare max too) or None."""
+    rows = []
+    for label, (summary, gains, target) in campaigns.items():
+        c = summary["controllers"]
+        for name, words in gains.items():
+            e = c[name]
+            steady = e["steady_max_abs_error_m"]
+            impulse = e["median_delivered_impulse_n_s"]
+            result, goal = "-", "-"
+            if target is not None and target[0] == name:
+                _, rival, goal, with_max = target
+                r = c[rival]["steady_max_abs_error_m"]
+                ok = _kept(e) and steady is not None and r is not None
+                ok = (
+                    ok and steady["p50"] <= r["p50"] and (not with_max or steady["max"] <= r["max"])
+                )
+                result = "met" if ok else "**missed**"
+            rows.append(
+                (
+                    f"{label}, {summary['runs']} runs",
+                    f"{name} ({words})",
+                    f"{e['breached']} breached, {e['stalled']} stalled, {e['failed']} failed of "
+                    f"{e['simulated']}",
+                    f"{1000 * steady['p50']:.2f} / {1000 * steady['max']:.2f}" if steady else "-",
+                    f"{impulse:.0f}" if impulse is not None else "-",
+                    goal,
+                    result,
+                )
+            )
+    return rows
+
+
 def _plugin_rows(example, runs_by_preset, summary, campaign_runs):
     """The example plug-in beside the PID on every preset (seed 0), and in the campaign."""
 
@@ -489,7 +556,7 @@ PLUGIN_HEADER = (
 )
 
 
-def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows):
+def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows):
     """The report's Markdown page."""
     lines = [
         "# ppc-drake report: the paper's claims, measured",
@@ -510,6 +577,19 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_row
         "```",
         format_summary(tuned),
         "```",
+        "",
+        "## Beyond the paper, part two: ppc-ff-bias against a tuned PID",
+        "",
+        "`ppc-ff-bias` is ppc-ff that cancels an estimated bias acceleration through the same "
+        "feed-forward mass; the estimate is a bias state in the camera's Kalman filter, or a "
+        "filter on the true velocity where the controller reads the true state "
+        "(`docs/ppc-ff.md`). Gains: tuned by the same seeded search for it and for the PID "
+        "(budget 20, seeds 0-2; air-bearing ranges in `ppc_drake/scenario/tune/`, overlays in "
+        "`ppc_drake/scenario/tuned/`, search histories in `report/tune/`), or the preset's "
+        "where marked: on orbit-pwm only the "
+        "PID is tuned. Dispersions: `ppc_drake/scenario/campaigns/`.",
+        "",
+        *table_lines(BIAS_HEADER, bias_rows),
         "",
         "## Your own controller: the example plug-in",
         "",
@@ -571,6 +651,67 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_row
     return "\n".join(lines)
 
 
+def _bias_campaigns(out, orbit_tuned, campaign_runs, executor, log):
+    """The campaigns of ppc-ff-bias's table: {label: (summary, {controller: gains}, target)}
+    (_bias_rows); orbit_tuned: the summary of the paper-orbit campaign with tuned gains."""
+
+    def config(name, overlays=()):
+        return load_campaign_config(
+            package_file("campaigns", f"{name}.yaml"), load_scenario(name, overlays)
+        )
+
+    def fly(folder, name, controllers, runs, overlays=()):
+        log(f"  campaign {folder}, {runs} runs x {len(controllers)} controllers")
+        return _campaign(
+            out / folder, config(name, overlays), controllers, runs, executor, log, name
+        )
+
+    table_tuned = fly(
+        "campaign-air-bearing-tuned",
+        "air-bearing",
+        ["ppc-ff-bias", "pid"],
+        campaign_runs,
+        BIAS_TUNED_FILES["air-bearing"],
+    )
+    table = fly("campaign-air-bearing", "air-bearing", ["ppc-ff"], campaign_runs)
+    orbit_bias = fly(
+        "campaign-paper-orbit-bias",
+        "paper-orbit",
+        ["ppc-ff-bias"],
+        campaign_runs,
+        BIAS_TUNED_FILES["paper-orbit"],
+    )
+    pwm = fly(
+        "campaign-orbit-pwm",
+        "orbit-pwm",
+        ["ppc-ff-bias", "ppc-ff", "pid"],
+        campaign_runs,
+        BIAS_TUNED_FILES["orbit-pwm"],
+    )
+    at_most = "no breach; median and max at most {}'s"
+    return {
+        "air-bearing (tuned)": (
+            table_tuned,
+            {"ppc-ff-bias": "tuned", "pid": "tuned"},
+            ("ppc-ff-bias", "pid", at_most.format("the tuned PID"), True),
+        ),
+        "air-bearing": (table, {"ppc-ff": "preset"}, None),
+        "paper-orbit (tuned)": (
+            {
+                **orbit_bias,
+                "controllers": {**orbit_tuned["controllers"], **orbit_bias["controllers"]},
+            },
+            {"ppc-ff-bias": "tuned", "ppc-ff": "tuned", "pid": "tuned"},
+            ("ppc-ff-bias", "ppc-ff", at_most.format("ppc-ff"), True),
+        ),
+        "orbit-pwm": (
+            pwm,
+            {"ppc-ff-bias": "preset", "ppc-ff": "preset", "pid": "tuned"},
+            ("ppc-ff-bias", "ppc-ff", at_most.format("ppc-ff"), True),
+        ),
+    }
+
+
 def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures."""
     try:
@@ -615,6 +756,7 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         executor,
         log,
     )
+    bias_campaigns = _bias_campaigns(out, tuned, campaign_runs, executor, log)
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", executor, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
@@ -640,9 +782,10 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     plugin_rows = _plugin_rows(
         example, {**by_preset, "towing (truss 0)": towing_m}, summary, campaign_runs
     )
+    bias_rows = _bias_rows(bias_campaigns)
     write_text(
         out / "README.md",
-        _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows),
+        _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows),
     )
     write_json(
         out / "report.json",
@@ -660,6 +803,8 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
             "campaign": summary,
             "campaign_tuned": tuned,
             "plugin_example": [dict(zip(PLUGIN_HEADER, r)) for r in plugin_rows],
+            "bias": [dict(zip(BIAS_HEADER, r)) for r in bias_rows],
+            "bias_campaigns": {label: c[0] for label, c in bias_campaigns.items()},
         },
     )
     return out / "README.md"

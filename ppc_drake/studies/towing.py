@@ -28,7 +28,7 @@ from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.executors import Executor, map_tasks
 
 # The paper's law is flown to show it cannot fly the transfer (README); ppc-ff and PID can.
-TOWING_CONTROLLERS = ("ppc", "ppc-ff", "pid")
+TOWING_CONTROLLERS = ("ppc", "ppc-ff", "ppc-ff-bias", "pid")
 
 # Standard deviations of the Gaussian disturbance added to the thrust limit in the a-priori
 # deflection bound. The disturbance is unbounded, so this is a 4-sigma bound: 4 sigma is exceeded
@@ -273,6 +273,10 @@ def summarize_study(rows):
             "flew_whole_transfer": len(whole),
             "min_clearance_m": min(r["min_clearance_m"] for r in whole) if whole else None,
             "median_steady_max_abs_error_m": float(np.median(steady)) if steady else None,
+            # Over the runs that flew the whole transfer: what the same job cost.
+            "median_propellant_kg": float(np.median([r["propellant_kg"] for r in whole]))
+            if whole and all(r.get("propellant_kg") is not None for r in whole)
+            else None,
             "map_holds": all(r["map_holds"] for r in ok) if ok else None,
         }
     return summary

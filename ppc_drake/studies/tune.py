@@ -59,7 +59,7 @@ DEFAULT_RANGES = {
         "ppc.eps2": GainRange(1e-3, 0.1),
     },
 }
-DEFAULT_RANGES["ppc-ff"] = DEFAULT_RANGES["ppc"]
+DEFAULT_RANGES["ppc-ff"] = DEFAULT_RANGES["ppc-ff-bias"] = DEFAULT_RANGES["ppc"]
 DEFAULT_RANGES["pid"] = {
     "pid.kp": GainRange(0.05, 5.0),
     "pid.ki": GainRange(1e-4, 0.3),

@@ -45,5 +45,5 @@ def test_diagram_without_dot_says_the_svg_was_skipped(tmp_path, capsys, monkeypa
     from ppc_drake.cli import main
 
     assert main(["diagram", "paper-orbit", "--out", str(tmp_path)]) == 0
-    assert sorted(p.suffix for p in tmp_path.iterdir()) == [".dot", ".dot"]
+    assert sorted(p.suffix for p in tmp_path.iterdir()) == [".dot"] * len(DIAGRAM_CONTROLLERS)
     assert "no .svg" in capsys.readouterr().err

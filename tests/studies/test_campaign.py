@@ -366,3 +366,43 @@ def test_a_finished_campaign_without_its_series_keeps_its_figure(tmp_path, campa
     assert main(argv) == 0
     assert (out / "envelopes.png").read_bytes() == figure
     assert "envelopes.png kept" in capsys.readouterr().err
+
+
+def test_a_list_field_takes_a_vector_dispersion_and_each_run_reruns(tmp_path):
+    """The table's per-axis slope drawn from !UniformVector: each run's scenario holds the drawn
+    vector to its last bit, within the range, different per run; a size that is not the
+    field's is refused before anything is written."""
+    from ppc_drake.scenario import load_scenario
+    from ppc_drake.studies.campaign import Campaign, load_campaign_config
+
+    spec = tmp_path / "table.yaml"
+    spec.write_text(
+        "dispersions:\n  table.slope_rad: !UniformVector {min: [-2.0e-5, 1.0e-5], "
+        "max: [-1.0e-5, 2.0e-5]}\n"
+    )
+    config = load_campaign_config(spec, load_scenario("air-bearing"))
+    campaign = Campaign(
+        tmp_path / "out", scenario_name="air-bearing", runs=3, controllers=["pid"], config=config
+    )
+    campaign.check_dispersion_keys()
+    slopes = []
+    for task in campaign.tasks():
+        scenario = load_scenario(
+            task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
+        )
+        slopes.append(scenario.table.slope_rad)
+        (drawn,) = [a for a in task.assignments if a.startswith("table.slope_rad=")]
+        assert drawn == f"table.slope_rad=[{slopes[-1][0]!r}, {slopes[-1][1]!r}]"
+    assert all(-2e-5 <= x <= -1e-5 and 1e-5 <= y <= 2e-5 for x, y in slopes)
+    assert len({tuple(s) for s in slopes}) == 3
+
+    spec.write_text(
+        "dispersions:\n  table.slope_rad: !UniformVector {min: [0, 0, 0], max: [1, 1, 1]}\n"
+    )
+    config = load_campaign_config(spec, load_scenario("air-bearing"))
+    campaign = Campaign(
+        tmp_path / "bad", scenario_name="air-bearing", runs=1, controllers=["pid"], config=config
+    )
+    with pytest.raises(ValueError, match="needs a list of 3 numbers"):
+        campaign.check_dispersion_keys()
+    assert not (tmp_path / "bad").exists()
