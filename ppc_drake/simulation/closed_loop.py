@@ -150,10 +150,7 @@ def _add_sensing(builder, systems, scenario, n_axes):
             )
         )
         if estimator.HasInputPort("force_command"):
-            builder.Connect(
-                delivered if wants_bias else control.GetOutputPort("force"),
-                estimator.GetInputPort("force_command"),
-            )
+            builder.Connect(delivered, estimator.GetInputPort("force_command"))
         if wants_bias:
             builder.Connect(
                 estimator.GetOutputPort("bias_acceleration"),

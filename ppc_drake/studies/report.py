@@ -67,6 +67,9 @@ BIAS_TUNED_FILES = {
     # The PPC family flies the preset's gains here; only the PID's are tuned.
     "orbit-pwm": [package_file("tuned", "orbit-pwm-pid.yaml")],
 }
+# orbit-pwm's runs (4000 s of PWM) take about 20 s each on this 2-core machine: 100 runs of
+# three controllers would add 50 minutes to the report (issue #15 is about that speed).
+ORBIT_PWM_RUNS = 30
 
 
 def _runs(name, controllers, log, *, truss=None):
@@ -457,7 +460,7 @@ BIAS_HEADER = (
     "controller (gains)",
     "kept the corridor",
     "steady max |e|, worst axis: median / max (mm)",
-    "median impulse (N s)",
+    "median impulse of the ok runs (N s)",
     "target",
     "result",
 )
@@ -482,7 +485,9 @@ def _bias_rows(campaigns):
             if target is not None and target[0] == name:
                 _, rival, goal, with_max = target
                 r = c[rival]["steady_max_abs_error_m"]
-                ok = _kept(e) and steady is not None and r is not None
+                # Against a rival's partial campaign nothing is met: its percentiles are not
+                # those of the same runs.
+                ok = _kept(e) and c[rival]["complete"] and steady is not None and r is not None
                 ok = (
                     ok and steady["p50"] <= r["p50"] and (not with_max or steady["max"] <= r["max"])
                 )
@@ -584,10 +589,11 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_row
         "feed-forward mass; the estimate is a bias state in the camera's Kalman filter, or a "
         "filter on the true velocity where the controller reads the true state "
         "(`docs/ppc-ff.md`). Gains: tuned by the same seeded search for it and for the PID "
-        "(budget 20, seeds 0-2; air-bearing ranges in `ppc_drake/scenario/tune/`, overlays in "
-        "`ppc_drake/scenario/tuned/`, search histories in `report/tune/`), or the preset's "
-        "where marked: on orbit-pwm only the "
-        "PID is tuned. Dispersions: `ppc_drake/scenario/campaigns/`.",
+        "(each overlay in `ppc_drake/scenario/tuned/` names the command that made it; "
+        "air-bearing ranges in `ppc_drake/scenario/tune/`, search histories in "
+        "`report/tune/`), or the preset's where marked: on orbit-pwm only the PID is tuned. "
+        f"Dispersions: `ppc_drake/scenario/campaigns/`. orbit-pwm flies {ORBIT_PWM_RUNS} runs: "
+        "its 4000 s PWM runs take about 20 s each here.",
         "",
         *table_lines(BIAS_HEADER, bias_rows),
         "",
@@ -685,7 +691,7 @@ def _bias_campaigns(out, orbit_tuned, campaign_runs, executor, log):
         "campaign-orbit-pwm",
         "orbit-pwm",
         ["ppc-ff-bias", "ppc-ff", "pid"],
-        campaign_runs,
+        min(campaign_runs, ORBIT_PWM_RUNS),
         BIAS_TUNED_FILES["orbit-pwm"],
     )
     at_most = "no breach; median and max at most {}'s"

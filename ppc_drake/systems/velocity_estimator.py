@@ -14,7 +14,8 @@ from ppc_drake.models.sensing import (
 
 
 def _per_axis_to_stacked(M, n_axes):
-    """A per-axis 2x2 (or 2x1, 1x2) matrix in the layout [positions (n), velocities (n)]."""
+    """A per-axis matrix (k x k, k x 1 or 1 x k, k = 2 or 3 states) in the stacked layout
+    [positions (n), velocities (n)(, biases (n))]."""
     return np.kron(M, np.eye(n_axes))
 
 
@@ -22,17 +23,19 @@ class VelocityEstimator(Diagram):
     """Kalman estimate of [positions, velocities] (2n: m, m/s) from `measured_position` (n, m).
 
     Ports:
-        in  `measured_position` (n, m); with camera.model_mass_kg also `force_command` (n, N)
+        in  `measured_position` (n, m); with a model mass (camera.model_mass_kg, or
+            model_mass_kg, which a bias estimate needs) also `force_command` (n, N)
         out `estimated_state` [position (n, m), velocity (n, m/s)], the plant's `state` layout;
             with a bias estimate also `bias_acceleration` (n, m/s^2)
-    State: the estimate (discrete, at the camera period).
+    State: the estimate (discrete, at the camera period): [p, v], or [p, v, b] with a bias.
     Assumptions and limitations: a white-noise-acceleration double integrator per axis; the
         unmodelled thrust (without a model mass), disturbance and CW coupling are process noise.
 
     Per axis a double integrator driven by white acceleration (acceleration_std_m_s2: a tuning
     choice that covers the unmodelled thrust and disturbance), measured with noise_std_m, at
     the camera period.
-    The gain is Drake's DiscreteTimeSteadyStateKalmanFilter; the filter
+    The gain is Drake's DiscreteTimeSteadyStateKalmanFilter (with a bias estimate, models/
+    sensing.predictor_gain: see __init__); the filter
     x_hat+ = (A - L C) x_hat + L y is a discrete LinearSystem (C++). Not Drake's
     LuenbergerObserver: on a discrete-time model it segfaults in pydrake 1.51 as soon as the
     Diagram also has continuous state (the plant), reproduced with Drake primitives only.
@@ -43,7 +46,7 @@ class VelocityEstimator(Diagram):
     compensate; the error covariance is then models/sensing.steady_state_predicted_covariance
     (..., d). A controller sampling at the same instants reads the value held before them, so
     prediction_periods = m + 1 gives it the estimate of the state at its own sample. The
-    estimate starts at 0.
+    estimate starts at 0; the simulator sets it to initial_estimate(...).
     """
 
     def __init__(self, camera_config, n_axes, *, bias_estimate=None, model_mass_kg=None):

@@ -30,6 +30,8 @@ def test_met_only_when_every_run_kept_the_corridor_and_both_percentiles_are_at_m
     for status in ("breached", "stalled", "failed"):
         assert _result(_entry(1e-3, 2e-3, **{status: 1}), _entry(1.5e-3, 2e-3)) == "**missed**"
     assert _result(_entry(1e-3, 2e-3, complete=False), _entry(1.5e-3, 2e-3)) == "**missed**"
+    # Nor against a rival whose campaign is partial.
+    assert _result(_entry(1e-3, 2e-3), _entry(1.5e-3, 2e-3, complete=False)) == "**missed**"
 
 
 def test_the_row_shows_the_counts_the_percentiles_and_the_impulse():
