@@ -23,9 +23,12 @@ class TrueStateBiasFilter(LeafSystem):
     with a the period's white acceleration; b_hat+ = b_hat + K (y - b_hat), K the steady gain
     of models/sensing.random_walk_gain. The same model as the camera's augmented filter
     (VelocityEstimator with a bias estimate) with p and v known: only b is left to estimate.
-    Not Drake's LinearSystem, whose updates start at t = 0: there the command read is the one
-    just computed for [0, T), which has not acted yet, and it would enter b_hat as a bias of
-    -u_0 / m; this system's first update is at t = T.
+    At t = 0 the command read is the one just computed for [0, T), which has not acted yet: that
+    update only records v_0. The updates are on the controller's grid (k T from 0), so that they
+    are simultaneous with its samples and read the command held before them: a grid offset by
+    one period (T + k T) lands a rounding error away from k T in some samples, which then read
+    the new command instead (a test with a ramped command found a bias of 0.4 R T / m).
+    Not Drake's LinearSystem, which has no such first sample.
     """
 
     def __init__(self, bias_estimate, n_axes, period_s, model_mass_kg):
@@ -42,7 +45,8 @@ class TrueStateBiasFilter(LeafSystem):
         self._state_port = self.DeclareVectorInputPort("state", 2 * n)
         self._force_port = self.DeclareVectorInputPort("force_command", n)
         self._index = self.DeclareDiscreteState(2 * n)
-        self.DeclarePeriodicDiscreteUpdateEvent(period_s, period_s, self._update)
+        self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._update)
+        self._first_sample_before_s = 0.5 * period_s
         self.DeclareVectorOutputPort(
             "bias_acceleration",
             n,
@@ -54,8 +58,12 @@ class TrueStateBiasFilter(LeafSystem):
         self.set_name("bias_filter")
 
     def _update(self, context, discrete_state):
-        w = np.concatenate([self._state_port.Eval(context), self._force_port.Eval(context)])
         x = context.get_discrete_state(self._index).value()
+        state = self._state_port.Eval(context)
+        if context.get_time() < self._first_sample_before_s:
+            discrete_state.set_value(self._index, np.concatenate([state[self._n :], x[self._n :]]))
+            return
+        w = np.concatenate([state, self._force_port.Eval(context)])
         discrete_state.set_value(self._index, self._A @ x + self._B @ w)
 
     def initial_estimate(self, position_m, velocity_m_s):

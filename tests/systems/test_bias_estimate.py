@@ -14,7 +14,6 @@ from pydrake.systems.primitives import (
     Gain,
     LinearSystem,
     LogVectorOutput,
-    MatrixGain,
     RandomSource,
 )
 
@@ -26,10 +25,12 @@ from ppc_drake.models.sensing import (
 )
 from ppc_drake.scenario.schema import BiasEstimate, Camera
 from ppc_drake.systems.bias_filter import TrueStateBiasFilter
+from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 T, MASS, N = 0.1, 300.0, 2
-COMMAND_N = np.array([0.01, 0.02])  # known to the filter
+COMMAND_N = np.array([0.01, 0.02])  # known to the filter at t = 0, then a held ramp:
+RAMP_N_S = np.array([0.02, -0.02])  # a command read one sample early or late is off by R T / m
 UNKNOWN_N = np.array([0.03, -0.01])  # the bias it must find: UNKNOWN_N / MASS
 ACCEL_STD, NOISE_STD = 2e-5, 1e-3
 ASSUMED = BiasEstimate(acceleration_std_m_s2=ACCEL_STD, walk_m_s2_per_sqrt_s=1e-6)
@@ -48,21 +49,24 @@ def _lyapunov(F, W, iterations=200000):
 
 
 def _fly(make_estimator, seed=3):
-    """A discrete double integrator per axis, x+ = A x + B (command + unknown)/m + G a, with
-    its estimator; returns (times, bias estimates) from the logger."""
+    """A double integrator per axis, x'' = (command + unknown)/m + a, integrated in continuous
+    time like the product's plants, with its estimator; the command and the white a are held
+    over each period (a controller's discrete state, a RandomSource). Returns (times, bias
+    estimates) from the logger."""
     builder = DiagramBuilder()
-    A1 = np.array([[1.0, T], [0.0, 1.0]])
-    B1 = np.array([[T**2 / 2.0], [T]])
+    A1 = np.array([[0.0, 1.0], [0.0, 0.0]])
+    B1 = np.array([[0.0], [1.0]])
     plant = builder.AddSystem(
         LinearSystem(
-            np.kron(A1, np.eye(N)),
-            np.kron(B1, np.eye(N)),
-            np.eye(2 * N),
-            np.zeros((2 * N, N)),
-            T,
+            np.kron(A1, np.eye(N)), np.kron(B1, np.eye(N)), np.eye(2 * N), np.zeros((2 * N, N))
         )
     )
-    command = builder.AddSystem(ConstantVectorSource(COMMAND_N))
+    # The command held over each period, as a controller's discrete state: u+ = u + R T.
+    rate = builder.AddSystem(ConstantVectorSource(RAMP_N_S))
+    command = builder.AddSystem(
+        LinearSystem(np.eye(N), T * np.eye(N), np.eye(N), np.zeros((N, N)), T)
+    )
+    builder.Connect(rate.get_output_port(), command.get_input_port())
     unknown = builder.AddSystem(ConstantVectorSource(UNKNOWN_N))
     white = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, N, T))
     white_force = builder.AddSystem(Gain(MASS * ACCEL_STD, N))
@@ -78,28 +82,27 @@ def _fly(make_estimator, seed=3):
     logger = LogVectorOutput(bias_port, builder, T)
     diagram = builder.Build()
     simulator = Simulator(diagram)
-    diagram.SetRandomContext(simulator.get_mutable_context(), RandomGenerator(seed))
+    context = simulator.get_mutable_context()
+    diagram.SetRandomContext(context, RandomGenerator(seed))
+    command.GetMyMutableContextFromRoot(context).SetDiscreteState(COMMAND_N)
     simulator.AdvanceTo(DURATION)
     log = logger.FindLog(simulator.get_context())
     return log.sample_times(), log.data().T
 
 
+CAMERA = Camera(noise_std_m=NOISE_STD, period_s=T, acceleration_std_m_s2=ACCEL_STD)
+
+
 def _camera_filter(builder, plant, command):
-    position = builder.AddSystem(MatrixGain(np.hstack([np.eye(N), np.zeros((N, N))])))
-    noise = builder.AddSystem(RandomSource(RandomDistribution.kGaussian, N, T))
-    noise_m = builder.AddSystem(Gain(NOISE_STD, N))
-    measured = builder.AddSystem(Adder(2, N))
-    builder.Connect(plant.get_output_port(), position.get_input_port())
-    builder.Connect(noise.get_output_port(), noise_m.get_input_port())
-    builder.Connect(position.get_output_port(), measured.get_input_port(0))
-    builder.Connect(noise_m.get_output_port(), measured.get_input_port(1))
-    camera = Camera(
-        noise_std_m=NOISE_STD, period_s=T, acceleration_std_m_s2=ACCEL_STD, prediction_periods=0
-    )
+    """The product's camera (frames taken at k T, held) and its filter with a bias state."""
+    camera = builder.AddSystem(CameraSensor(CAMERA, N))
     estimator = builder.AddSystem(
-        VelocityEstimator(camera, N, bias_estimate=ASSUMED, model_mass_kg=MASS)
+        VelocityEstimator(CAMERA, N, bias_estimate=ASSUMED, model_mass_kg=MASS)
     )
-    builder.Connect(measured.get_output_port(), estimator.GetInputPort("measured_position"))
+    builder.Connect(plant.get_output_port(), camera.GetInputPort("state"))
+    builder.Connect(
+        camera.GetOutputPort("measured_position"), estimator.GetInputPort("measured_position")
+    )
     builder.Connect(command.get_output_port(), estimator.GetInputPort("force_command"))
     return estimator.GetOutputPort("bias_acceleration")
 
@@ -117,10 +120,9 @@ def _check_against(t, b_hat, variance, tau_samples):
     n_eff = len(error) / (2.0 * tau_samples)  # samples per correlation time, conservatively
     sigma = np.sqrt(variance)
     assert np.all(np.abs(error.mean(axis=0)) < 4.0 * sigma / np.sqrt(n_eff))
-    assert np.all(np.abs(error.var(axis=0) / variance - 1.0) < 0.3)
-    # A filter that ignored the command would converge to (command + unknown) / m instead.
-    ignored = (COMMAND_N + UNKNOWN_N) / MASS - UNKNOWN_N / MASS
-    assert np.all(np.abs(error.mean(axis=0)) < 0.05 * np.abs(ignored))
+    assert np.all(np.abs(error.var(axis=0) / variance - 1.0) < 0.2)
+    # A command read one sample off would bias the estimate by R T / m; one ignored, by u / m.
+    assert np.all(4.0 * sigma / np.sqrt(n_eff) < 0.25 * np.abs(RAMP_N_S) * T / MASS)
 
 
 def test_camera_filter_finds_a_constant_force_within_its_covariance():

@@ -1,7 +1,8 @@
-# `ppc-drake tune paper-orbit --controller ppc-ff-bias --budget 20` (search seed 0, seeds 0-2): candidate 1,
-# worst steady max|e| over the seeds 0.000666 m (the preset's gains: 0.00136 m).
+# `ppc-drake tune paper-orbit --controller ppc-ff-bias --budget 20` (search seed 0, seeds 0-2): candidate 15,
+# worst steady max|e| over the seeds 0.000113 m (the preset's gains: 0.00124 m). The same candidate
+# as ppc-ff's tuning (the same seeded draws): gains that command about 330 N every other sample.
 ppc:
-  K11: 4.334726365239159
-  K21: 0.6927928919783604
-  eps1: 0.0012076665792328147
-  eps2: 0.0010790840445381387
+  K11: 2.8205861344130274
+  K21: 7.828499645386404
+  eps1: 0.002892573598871277
+  eps2: 0.0012706987483227135
