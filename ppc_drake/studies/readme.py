@@ -259,6 +259,52 @@ def plugin_example(report):
     return _records(report["plugin_example"], "scenario")
 
 
+# ppc-ff-bias's walk at a tenth, the rule's value and ten times it (the folders the README's
+# commands write; the rule's towing spread is the towing study itself).
+WALKS = (("0.1x", "walk/{}-0.1x"), ("1x (the rule)", None), ("10x", "walk/{}-10x"))
+WALK_FILES = (
+    "towing/summary.json",
+    "walk/towing-0.1x/summary.json",
+    "walk/towing-10x/summary.json",
+    *(f"walk/air-bearing-{x}/metrics.json" for x in ("0.1x", "1x", "10x")),
+)
+
+
+def walk(files):
+    """ppc-ff-bias with its bias walk varied: the towing spread and the tuned table, seed 0."""
+    rows = []
+    for label, folder in WALKS:
+        where = folder.format("towing") if folder else "towing"
+        s = files[f"{where}/summary.json"]["controllers"]["ppc-ff-bias"]
+        propellant = s.get("median_propellant_kg")
+        rows.append(
+            (
+                "towing spread",
+                label,
+                f"{s['ok']} of {s['trusses']} ok, {s['breached']} breached, "
+                f"{s['stalled']} stalled, {s['failed']} failed",
+                _mm(s["median_steady_max_abs_error_m"])
+                + " (median of the runs that flew the hold)",
+                f"{1000 * propellant:.0f} g (median, whole transfers)"
+                if propellant is not None
+                else "-",
+            )
+        )
+    for label, x in (("0.1x", "0.1x"), ("1x (the rule)", "1x"), ("10x", "10x")):
+        m = files[f"walk/air-bearing-{x}/metrics.json"]["runs"]["ppc-ff-bias"]
+        steady = m["steady_max_abs_error_m"]
+        rows.append(
+            (
+                "air-bearing, tuned, seed 0",
+                label,
+                outcome(m),
+                " / ".join(_mm(v) for v in steady) if steady else "none",
+                f"{m['delivered_impulse_n_s']:.0f} N s",
+            )
+        )
+    return table(("scenario", "walk", "outcome", "steady max|e| (mm)", "spent"), rows)
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -270,6 +316,7 @@ RENDERERS = {
     "bias": ("report.json", bias),
     "bench": ("bench.json", bench),
     "towing": ("towing/summary.json", towing),
+    "walk": (WALK_FILES, walk),
 }
 
 
@@ -283,9 +330,13 @@ def render(text, report_dir):
             raise ValueError(
                 f"README: unknown generated block {name!r}; known: {', '.join(RENDERERS)}"
             )
-        filename, renderer = RENDERERS[name]
-        if filename not in cache:
-            cache[filename] = json.loads((Path(report_dir) / filename).read_text())
-        return match.group(1) + renderer(cache[filename]) + "\n" + match.group(4)
+        filenames, renderer = RENDERERS[name]
+        for filename in (filenames,) if isinstance(filenames, str) else filenames:
+            if filename not in cache:
+                cache[filename] = json.loads((Path(report_dir) / filename).read_text())
+        if isinstance(filenames, str):
+            return match.group(1) + renderer(cache[filenames]) + "\n" + match.group(4)
+        files = {f: cache[f] for f in filenames}
+        return match.group(1) + renderer(files) + "\n" + match.group(4)
 
     return BLOCK.sub(block, text)

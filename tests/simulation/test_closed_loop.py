@@ -290,3 +290,29 @@ def test_ppc_ff_bias_without_a_camera_estimates_from_the_true_state(run):
     scale = np.max(np.abs(windows(truth)))
     assert scale > 5e-3  # the path's 0.039 m/s^2 over 200 kg: a bias worth finding
     assert np.max(np.abs(windows(b_hat) - windows(truth))) < 0.05 * scale
+
+
+def test_ppc_ff_bias_removes_the_standing_error_the_slope_leaves_ppc_ff(run):
+    """Without integral action ppc-ff holds off the slope's force with a standing error (about
+    1 mm here); cancelling the estimate removes it. A cancellation of the wrong sign would
+    double the force the feedback must hold off, and the standing error with it."""
+    means = {}
+    for controller in ("ppc-ff", "ppc-ff-bias"):
+        _, result = run("air-bearing", controller, ("duration_s=400",))
+        t, e = result.series["t"], result.series["error"]
+        means[controller] = np.abs(e[t >= 200.0].mean(axis=0))
+    assert np.all(means["ppc-ff"] > 5e-4)
+    assert np.all(means["ppc-ff-bias"] < 0.1 * means["ppc-ff"])
+
+
+def test_the_camera_filter_takes_the_command_through_the_feedforward_mass():
+    """towing: the camera's own model mass is unset and ppc-ff's m_ff is 657 kg (not the
+    1200 kg bound): the augmented filter's command columns are B / 657."""
+    scenario = load_scenario("towing")
+    loop = build_closed_loop(scenario, "ppc-ff-bias")
+    kalman = loop.systems["estimator"].GetSubsystemByName("kalman_filter")
+    n, T = 3, scenario.camera.period_s
+    B_command = kalman.B()[:, n:]
+    B1 = np.array([[T**2 / 2.0], [T], [0.0]])
+    assert scenario.camera.model_mass_kg is None and scenario.ppc.feedforward_mass_kg == 657.0
+    assert_allclose(B_command, np.kron(B1, np.eye(n)) / 657.0, rtol=1e-14)
