@@ -3,7 +3,7 @@
 preset: paper-orbit
 controllers: [ppc-ff, pid]
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: fe31d9da6ff0c196, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 317dd879e3ed200a, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
@@ -42,6 +42,7 @@ scenario:
   truss_spread: null
   site: null
   bound: {a: 30.0, T: 100.0, b: 0.5}
+  bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
   ppc:
     K11: 2.8205861344130274
     K12: 0.0001

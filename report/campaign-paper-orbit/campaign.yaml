@@ -1,10 +1,10 @@
 # Everything this folder's rows depend on: reusing the folder with any of it different
 # is refused (the number of runs may grow; runs already done are kept).
 preset: paper-orbit
-controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, pid, examples/lqr_controller.py:make]
+controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, ppc-ff-bias, pid, examples/lqr_controller.py:make]
 plug-in lqr: {source_sha256: 1b83dd119f51e72e}
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: fe31d9da6ff0c196, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 317dd879e3ed200a, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
@@ -43,6 +43,7 @@ scenario:
   truss_spread: null
   site: null
   bound: {a: 30.0, T: 100.0, b: 0.5}
+  bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
   ppc:
     K11: 5.0
     K12: 0.0001
