@@ -219,7 +219,6 @@ def towing(summary):
             if s["median_steady_max_abs_error_m"]
             else "none"
         )
-        propellant = s.get("median_propellant_kg")
         rows.append(
             (
                 name,
@@ -230,7 +229,7 @@ def towing(summary):
                 s["failed"],
                 clearance,
                 steady,
-                f"{1000 * propellant:.0f} g" if propellant is not None else "-",
+                _grams(s.get("median_propellant_kg")),
             )
         )
     return table(
@@ -259,24 +258,29 @@ def plugin_example(report):
     return _records(report["plugin_example"], "scenario")
 
 
-# ppc-ff-bias's walk at a tenth, the rule's value and ten times it (the folders the README's
-# commands write; the rule's towing spread is the towing study itself).
-WALKS = (("0.1x", "walk/{}-0.1x"), ("1x (the rule)", None), ("10x", "walk/{}-10x"))
-WALK_FILES = (
-    "towing/summary.json",
-    "walk/towing-0.1x/summary.json",
-    "walk/towing-10x/summary.json",
-    *(f"walk/air-bearing-{x}/metrics.json" for x in ("0.1x", "1x", "10x")),
-)
+# ppc-ff-bias's walk at a tenth, the rule's value and ten times it: (label, folder suffix). The
+# folders are the ones the README's commands write; the rule's towing spread is the towing study.
+WALKS = (("0.1x", "0.1x"), ("1x (the rule)", "1x"), ("10x", "10x"))
+
+
+def _walk_file(scenario, suffix):
+    if scenario == "towing":
+        return "towing/summary.json" if suffix == "1x" else f"walk/towing-{suffix}/summary.json"
+    return f"walk/{scenario}-{suffix}/metrics.json"
+
+
+WALK_FILES = tuple(_walk_file(s, x) for s in ("towing", "air-bearing") for _, x in WALKS)
+
+
+def _grams(kg, words=""):
+    return f"{1000 * kg:.0f} g{words}" if kg is not None else "-"
 
 
 def walk(files):
     """ppc-ff-bias with its bias walk varied: the towing spread and the tuned table, seed 0."""
     rows = []
-    for label, folder in WALKS:
-        where = folder.format("towing") if folder else "towing"
-        s = files[f"{where}/summary.json"]["controllers"]["ppc-ff-bias"]
-        propellant = s.get("median_propellant_kg")
+    for label, x in WALKS:
+        s = files[_walk_file("towing", x)]["controllers"]["ppc-ff-bias"]
         rows.append(
             (
                 "towing spread",
@@ -285,13 +289,11 @@ def walk(files):
                 f"{s['stalled']} stalled, {s['failed']} failed",
                 _mm(s["median_steady_max_abs_error_m"])
                 + " (median of the runs that flew the hold)",
-                f"{1000 * propellant:.0f} g (median, whole transfers)"
-                if propellant is not None
-                else "-",
+                _grams(s.get("median_propellant_kg"), " (median, whole transfers)"),
             )
         )
-    for label, x in (("0.1x", "0.1x"), ("1x (the rule)", "1x"), ("10x", "10x")):
-        m = files[f"walk/air-bearing-{x}/metrics.json"]["runs"]["ppc-ff-bias"]
+    for label, x in WALKS:
+        m = files[_walk_file("air-bearing", x)]["runs"]["ppc-ff-bias"]
         steady = m["steady_max_abs_error_m"]
         rows.append(
             (
@@ -331,12 +333,11 @@ def render(text, report_dir):
                 f"README: unknown generated block {name!r}; known: {', '.join(RENDERERS)}"
             )
         filenames, renderer = RENDERERS[name]
-        for filename in (filenames,) if isinstance(filenames, str) else filenames:
+        single = isinstance(filenames, str)
+        for filename in (filenames,) if single else filenames:
             if filename not in cache:
                 cache[filename] = json.loads((Path(report_dir) / filename).read_text())
-        if isinstance(filenames, str):
-            return match.group(1) + renderer(cache[filenames]) + "\n" + match.group(4)
-        files = {f: cache[f] for f in filenames}
-        return match.group(1) + renderer(files) + "\n" + match.group(4)
+        data = cache[filenames] if single else {f: cache[f] for f in filenames}
+        return match.group(1) + renderer(data) + "\n" + match.group(4)
 
     return BLOCK.sub(block, text)
