@@ -81,8 +81,17 @@ def _check_writable(out_dir):
 
 
 def _executor(args):
-    """The --executor, --workers and --scheduler options as one Executor."""
-    return Executor(args.executor, args.workers, args.scheduler)
+    """The --executor, --workers, --scheduler and --batch options as one Executor."""
+    for option in ("workers", "batch"):
+        value = getattr(args, option, None)
+        if value is not None and value < 1:
+            raise BadInput(f"--{option}: must be >= 1, got {value}")
+    return Executor(
+        getattr(args, "executor", "process"),
+        args.workers,
+        getattr(args, "scheduler", None),
+        getattr(args, "batch", None),
+    )
 
 
 def _progress(controller):
@@ -393,8 +402,7 @@ def cmd_campaign(args):
     if args.runs < 1 or args.runs > 100000:
         raise BadInput(f"--runs: must be in 1..100000, got {args.runs}")
     controllers = _resolved(args.controllers, "--controllers")
-    if args.workers is not None and args.workers < 1:
-        raise BadInput(f"--workers: must be >= 1, got {args.workers}")
+    executor = _executor(args)  # exit 2 on a bad --workers or --batch, before anything runs
     out = Path(args.out or f"results/campaign-{args.scenario}")
     _check_writable(out)
 
@@ -426,7 +434,7 @@ def cmd_campaign(args):
             controllers=args.controllers,
             config=config,
         )
-        summary, _ = run_campaign(campaign, _executor(args), announce=announce)
+        summary, _ = run_campaign(campaign, executor, announce=announce)
     except ScenarioError as err:
         raise BadInput(str(err)) from None
     print(format_summary(summary))
@@ -463,7 +471,7 @@ def cmd_report(args):
         page = build_report(
             args.out,
             campaign_runs=args.campaign_runs,
-            executor=Executor(workers=args.workers),
+            executor=_executor(args),
             log=lambda line: print(line, file=sys.stderr),
         )
         print(page.read_text())
@@ -607,6 +615,13 @@ def _parser():
     camp.add_argument(
         "--scheduler", metavar="ADDRESS", help="a Dask scheduler (default: a local cluster)"
     )
+    camp.add_argument(
+        "--batch",
+        type=int,
+        metavar="N",
+        help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
+        "presets; default: chosen from the runs and workers; 1: every run alone)",
+    )
     camp.add_argument("--out", help="output folder (default results/campaign-<scenario>/)")
     camp.set_defaults(run=cmd_campaign)
 
@@ -627,6 +642,13 @@ def _parser():
     tune.add_argument("--executor", choices=EXECUTORS, default="process")
     tune.add_argument("--workers", type=int)
     tune.add_argument("--scheduler", metavar="ADDRESS")
+    tune.add_argument(
+        "--batch",
+        type=int,
+        metavar="N",
+        help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
+        "presets; default: chosen from the runs and workers; 1: every run alone)",
+    )
     tune.add_argument("--out", help="output folder (default results/tune-<scenario>-<controller>/)")
     tune.set_defaults(run=cmd_tune)
 
@@ -641,6 +663,13 @@ def _parser():
         help="runs of the paper-orbit campaign (resumed if the folder has some)",
     )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    rep.add_argument(
+        "--batch",
+        type=int,
+        metavar="N",
+        help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
+        "presets; default: chosen from the runs and workers; 1: every run alone)",
+    )
     rep.add_argument(
         "--check",
         action="store_true",

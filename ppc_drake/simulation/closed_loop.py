@@ -74,7 +74,9 @@ def _actuator(scenario, n_axes):
     return None
 
 
-def _controller(scenario, controller, n_axes):
+def make_controller(scenario, controller, n_axes, runs=1):
+    """The controller's system for n_axes axes (those of `runs` runs side by side, for the
+    PPC family and the PID: simulation/batch.py); controller a resolved Controller."""
     if controller.is_plugin:
         return controller.make_system(scenario)
     controller = controller.name
@@ -85,6 +87,7 @@ def _controller(scenario, controller, n_axes):
             n_axes=n_axes,
             period_s=scenario.control_period_s,
             variant=controller,
+            runs=runs,
         )
     pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s)
     pid.set_name("pid_controller")
@@ -165,7 +168,8 @@ def _add_sensing(builder, systems, scenario, n_axes):
         builder.Connect(measured, control.GetInputPort("state"))
 
 
-def _add_loggers(builder, systems, scenario, controller):
+def add_loggers(builder, systems, scenario, controller):
+    """A LogVectorOutput at the control period for each series the loop has; {name: logger}."""
     logged = dict(LOGGED)
     if controller in PPC_FAMILY:
         logged["theta_hat"] = ("controller", "theta_hat")
@@ -212,7 +216,7 @@ def build_closed_loop(scenario, controller):
             stop_on_breach=controller.name in PPC_FAMILY and controller.name != "rbfnn-only",
         ),
     )
-    systems["controller"] = builder.AddSystem(_controller(scenario, controller, n))
+    systems["controller"] = builder.AddSystem(make_controller(scenario, controller, n))
     _add_actuation(builder, systems, scenario, n)
     _add_sensing(builder, systems, scenario, n)
     # The corridor is a physical fact: the error is always that of the true state.
@@ -228,7 +232,7 @@ def build_closed_loop(scenario, controller):
             systems["corridor"].GetOutputPort("corridor"), control.GetInputPort("corridor")
         )
     builder.Connect(systems["error"].get_output_port(), systems["corridor"].GetInputPort("error"))
-    loggers = _add_loggers(builder, systems, scenario, controller.name)
+    loggers = add_loggers(builder, systems, scenario, controller.name)
     diagram = builder.Build()
     diagram.set_name(f"closed_loop_{controller.name}")
     return ClosedLoop(diagram, controller, systems, loggers)

@@ -172,7 +172,7 @@ def advance_exactly(simulator, pwm_systems, boundary_time):
             return status
 
 
-def _advance(simulator, scenario, pwm, progress, *, errors=RuntimeError):
+def advance(simulator, scenario, pwm, progress, *, errors=RuntimeError):
     """Advance to the duration (through the progress checkpoints); (status, failure message).
     `errors`: the exceptions that end the run as failed (a plug-in's code may raise any)."""
     context = simulator.get_mutable_context()
@@ -267,7 +267,7 @@ def simulate(scenario, controller, *, loop=None, progress=None):
     )
 
     start = time.perf_counter()
-    status, failure = _advance(
+    status, failure = advance(
         simulator,
         scenario,
         pwm,

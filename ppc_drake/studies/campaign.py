@@ -39,6 +39,7 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.assumptions import table_entries
+from ppc_drake.simulation.batch import BATCH_MAX, batch_key, simulate_batch
 from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
 from ppc_drake.simulation.metrics import run_metrics, run_row
 from ppc_drake.simulation.run_status import (
@@ -50,7 +51,6 @@ from ppc_drake.simulation.run_status import (
     OK,
     status_counts,
 )
-from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.executors import Executor, map_tasks
 
 Distribution = (
@@ -114,24 +114,51 @@ class RunTask:
     envelope_path: str
 
 
+def _load(task):
+    return load_scenario(task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml)
+
+
 def run_task(task):
     """Simulate one run; return its CSV row (dict). Runs in a worker process."""
-    row = {"run": task.index, "controller": resolve_controller(task.controller).name}
-    try:
-        scenario = load_scenario(
-            task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
-        )
-    except ScenarioError as err:
-        # A draw outside the valid range (e.g. a negative mass) is a result of the campaign.
-        return {**row, "status": INVALID, "message": str(err)}
-    try:
-        result = simulate(scenario, task.controller)
-    except PluginError as err:  # a plug-in that cannot fly this draw: the run's result
-        return {**row, "seed": scenario.random_seed, "status": FAILED, "message": str(err)}
+    return run_tasks([task])[0]
+
+
+def run_tasks(tasks):
+    """Simulate the runs; their CSV rows (dicts), in order. Runs that share a batch key
+    (simulation/batch.py) fly as one batch. Runs in a worker process."""
+    rows, batches = [None] * len(tasks), {}
+    for i, task in enumerate(tasks):
+        row = {"run": task.index, "controller": resolve_controller(task.controller).name}
+        try:
+            scenario = _load(task)
+        except ScenarioError as err:
+            # A draw outside the valid range (e.g. a negative mass) is a result of the campaign.
+            rows[i] = {**row, "status": INVALID, "message": str(err)}
+            continue
+        key = batch_key(scenario, task.controller) if len(tasks) > 1 else None
+        batches.setdefault(key or i, []).append((i, scenario, row))
+    for members in batches.values():
+        controller = tasks[members[0][0]].controller
+        try:
+            results = simulate_batch([scenario for _, scenario, _ in members], controller)
+        except PluginError as err:  # a plug-in that cannot fly this draw: the run's result
+            (i, scenario, row), *_ = members
+            rows[i] = {**row, "seed": scenario.random_seed, "status": FAILED, "message": str(err)}
+            continue
+        for (i, scenario, row), result in zip(members, results):
+            rows[i] = _row(tasks[i], scenario, result, row)
+    return rows
+
+
+def _row(task, scenario, result, row):
+    """The CSV row of one simulated run; writes its envelope series."""
     m = run_metrics(result, scenario)
-    row.update(
-        {"seed": scenario.random_seed, **run_row(m), **_assumption_measures(m["assumptions"])}
-    )
+    row = {
+        **row,
+        "seed": scenario.random_seed,
+        **run_row(m),
+        **_assumption_measures(m["assumptions"]),
+    }
     # None unless the whole steady window was flown; a CSV writes None as an empty cell.
     for axis, value in zip(scenario.axis_names(), m["steady_max_abs_error_m"] or []):
         row[f"steady_max_abs_error_{axis}_m"] = value
@@ -144,6 +171,39 @@ def run_task(task):
         np.column_stack([s["t"][keep], np.abs(s["error"][keep]).max(axis=1), s["bound"][keep, 0]]),
     )
     return row
+
+
+def map_runs(tasks, on_result, executor=Executor()):
+    """map_tasks over RunTasks, the runs that can share a batch (simulation/batch.py) grouped
+    into batches of executor.batch runs (None: as many as keep every worker busy, at most
+    BATCH_MAX; 1: no batches); on_result(task, row) is called for each run."""
+    groups = batch_groups(tasks, executor)
+
+    def record(group, rows):
+        for task, row in zip(group, rows):
+            on_result(task, row)
+
+    map_tasks(groups, record, run_tasks, executor=executor, weight=len)
+
+
+def batch_groups(tasks, executor=Executor()):
+    """The tasks in groups (tuples) that each fly as one batch or one run, in task order."""
+    if executor.batch == 1:
+        return [(task,) for task in tasks]
+    keys = {}
+    for task in tasks:
+        try:
+            key = batch_key(_load(task), task.controller)
+        except ScenarioError:
+            key = None  # an invalid draw: its row is written without a simulation
+        keys.setdefault(key or id(task), []).append(task)
+    workers = executor.workers or os.cpu_count()
+    groups = []
+    for members in keys.values():
+        size = executor.batch or min(BATCH_MAX, math.ceil(len(members) / workers))
+        groups += [tuple(members[i : i + size]) for i in range(0, len(members), size)]
+    order = {id(task): i for i, task in enumerate(tasks)}
+    return sorted(groups, key=lambda group: order[id(group[0])])
 
 
 ASSUMPTION_COLUMNS = (
@@ -397,7 +457,7 @@ def execute(campaign, executor=Executor(), log=None):
         )
 
     if tasks:
-        map_tasks(tasks, record, run_task, executor=executor)
+        map_runs(tasks, record, executor)
 
 
 def _progress_printer(total):

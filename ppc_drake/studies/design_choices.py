@@ -19,8 +19,8 @@ from ppc_drake.output.files import write_csv
 from ppc_drake.output.markdown import table_lines
 from ppc_drake.scenario import assignment, dump_scenario, load_scenario
 from ppc_drake.simulation.run_status import status_counts
-from ppc_drake.studies.campaign import RunTask, run_task
-from ppc_drake.studies.executors import Executor, map_tasks
+from ppc_drake.studies.campaign import RunTask, map_runs
+from ppc_drake.studies.executors import Executor
 from ppc_drake.studies.verdicts import ablation_verdict, outcome
 
 # How close to the bound the boxes reach (|e| = reach e_h), the Gaussian width (normalised
@@ -123,7 +123,7 @@ def run_studies(csv_path, executor=Executor(), log=print):
             if len(rows) % 25 == 0 or len(rows) == len(tasks):
                 log(f"  design choices: {len(rows)}/{len(tasks)} runs")
 
-        map_tasks([t for t, _ in tasks], record, run_task, executor=executor)
+        map_runs([t for t, _ in tasks], record, executor)
     write_csv(csv_path, [{k: rows[i].get(k, "") for k in ROW_KEYS} for i in sorted(rows)], ROW_KEYS)
     return read_rows(csv_path)
 

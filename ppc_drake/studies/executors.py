@@ -11,12 +11,14 @@ EXECUTORS = ("process", "dask")
 
 @dc.dataclass(frozen=True)
 class Executor:
-    """How to run a study's tasks: kind "process" or "dask", workers (default: all cores), and
-    a Dask scheduler address (default: a local cluster)."""
+    """How to run a study's tasks: kind "process" or "dask", workers (default: all cores), a
+    Dask scheduler address (default: a local cluster), and the runs per batch of the batched
+    engine (simulation/batch.py; None: chosen per study, studies/campaign.map_runs; 1: none)."""
 
     kind: str = "process"
     workers: int | None = None
     scheduler: str | None = None
+    batch: int | None = None
 
 
 class WorkerDied(RuntimeError):
@@ -30,7 +32,7 @@ class WorkerDied(RuntimeError):
         )
 
 
-def _map_processes(tasks, on_result, function, workers):
+def _map_processes(tasks, on_result, function, workers, weight):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
@@ -39,18 +41,30 @@ def _map_processes(tasks, on_result, function, workers):
     # Diagram holding a Python system (drake #22515), so a long-lived worker would grow
     # with every run. (max_tasks_per_child would do this, but it deadlocks in Python 3.11.)
     workers = workers or os.cpu_count()
-    batch = workers * RUNS_PER_WORKER
-    for first in range(0, len(tasks), batch):
+    for chunk in _chunks(tasks, workers * RUNS_PER_WORKER, weight):
         with ProcessPoolExecutor(
             max_workers=workers, mp_context=multiprocessing.get_context("spawn")
         ) as pool:
-            futures = {pool.submit(function, t): t for t in tasks[first : first + batch]}
+            futures = {pool.submit(function, t): t for t in chunk}
             for future in as_completed(futures):
                 try:
                     row = future.result()
                 except BrokenProcessPool:
                     raise WorkerDied(futures[future]) from None
                 on_result(futures[future], row)
+
+
+def _chunks(tasks, runs, weight):
+    """The tasks in consecutive chunks of about `runs` runs each (a task is weight(task) runs)."""
+    chunk, size = [], 0
+    for task in tasks:
+        chunk.append(task)
+        size += weight(task)
+        if size >= runs:
+            yield chunk
+            chunk, size = [], 0
+    if chunk:
+        yield chunk
 
 
 def _map_dask(tasks, on_result, function, workers, scheduler):
@@ -73,15 +87,16 @@ def _map_dask(tasks, on_result, function, workers, scheduler):
         cluster.close()
 
 
-def map_tasks(tasks, on_result, function, *, executor=Executor()):
+def map_tasks(tasks, on_result, function, *, executor=Executor(), weight=lambda task: 1):
     """Run function(task) for every task in parallel (function: a picklable module-level function
-    of one task), calling on_result(task, row) in the parent as each finishes.
+    of one task), calling on_result(task, row) in the parent as each finishes; weight(task) is
+    how many runs a task holds (a worker process is replaced after RUNS_PER_WORKER runs).
 
     Results are a function of the task alone, so they do not depend on the executor, the number
     of workers or the order of completion.
     """
     if executor.kind == "process":
-        _map_processes(tasks, on_result, function, executor.workers)
+        _map_processes(tasks, on_result, function, executor.workers, weight)
     elif executor.kind == "dask":
         _map_dask(tasks, on_result, function, executor.workers, executor.scheduler)
     else:

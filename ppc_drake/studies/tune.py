@@ -24,8 +24,8 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.run_status import OK
-from ppc_drake.studies.campaign import Distribution, RunTask, draw_dispersions, run_task
-from ppc_drake.studies.executors import Executor, map_tasks
+from ppc_drake.studies.campaign import Distribution, RunTask, draw_dispersions, map_runs
+from ppc_drake.studies.executors import Executor
 
 
 @dc.dataclass
@@ -154,7 +154,7 @@ def run_search(
         if len(rows) % max(1, len(tasks) // 10) == 0 or len(rows) == len(tasks):
             log(f"  {len(rows)}/{len(tasks)} runs")
 
-    map_tasks(tasks, record, run_task, executor=executor)
+    map_runs(tasks, record, executor)
     history = []
     for index, values in gains:
         per_seed = [rows[index * len(config.seeds) + j] for j in range(len(config.seeds))]

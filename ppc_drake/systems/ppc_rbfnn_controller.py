@@ -22,11 +22,12 @@ class PpcRbfnnController(Diagram):
 
     variant: "ppc" (the paper's law), "ppc-only" or "rbfnn-only" (its ablations), "ppc-ff"
     (with feed-forward) or "ppc-ff-bias" (and a bias cancelled); see models/ppc_law.PpcRbfnnLaw.
+    With `runs` runs side by side (simulation/batch.py), n counts the axes of all of them.
     ppc_config.adaptive_drive chooses how the adaptive laws are driven: "held" (the drives of
     each sample) or "continuous" (from the live state, ContinuousAdaptiveLaw).
     """
 
-    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
+    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc", runs=1):
         super().__init__()
         builder = DiagramBuilder()
         sampler = builder.AddNamedSystem(
@@ -37,6 +38,7 @@ class PpcRbfnnController(Diagram):
                 n_axes=n_axes,
                 period_s=period_s,
                 variant=variant,
+                runs=runs,
             ),
         )
         builder.ExportInput(sampler.GetInputPort("state"), "state")

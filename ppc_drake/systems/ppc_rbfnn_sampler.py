@@ -16,19 +16,23 @@ class PpcRbfnnSampler(LeafSystem):
             `bias_acceleration` (n, m/s^2), the estimate it cancels
         out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws
     State (discrete): the force and the drives, so the force is a zero-order hold and no output
-        feeds through to an input.
+        feeds through to an input; per run, the time of its first sample outside the corridor
+        (-1 while there is none).
     Assumptions and limitations: the law is defined only strictly inside the corridor; a sample
         outside it ends the run (the corridor monitor normally stops it first, at the crossing).
+        With `runs` runs side by side (simulation/batch.py, the n axes run after run), such a
+        run's force and drives are held at 0 from then on, and the simulation ends when every
+        run has ended.
 
     The drives r1/(2 l1)(z1 lam)^2 S1'S1 and r2/(2 l2) z2^2 S2'S2 depend only on the sample, as
     in a digital controller; the adaptive laws then integrate them in continuous time.
     """
 
-    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc"):
+    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc", runs=1):
         super().__init__()
         self._law = PpcRbfnnLaw(ppc_config, variant)
         self._bound = bound_config
-        self._n = n_axes
+        self._n, self._runs = n_axes, runs
         self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
         self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
         self._theta_port = self.DeclareVectorInputPort("theta_hat", 2 * n_axes)
@@ -39,6 +43,7 @@ class PpcRbfnnSampler(LeafSystem):
         )
         self._force_index = self.DeclareDiscreteState(n_axes)
         self._drive_index = self.DeclareDiscreteState(2 * n_axes)
+        self._undefined_index = self.DeclareDiscreteState(-np.ones(runs))
         # The periodic grid starts at 0, like the loggers', so that both fire at bit-identical
         # times; the initialization event makes the force right at t = 0 (loggers publish before
         # the t = 0 periodic update), which then repeats the same sample.
@@ -46,6 +51,10 @@ class PpcRbfnnSampler(LeafSystem):
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
         self.DeclareStateOutputPort("force", self._force_index)
         self.DeclareStateOutputPort("theta_drive", self._drive_index)
+
+    def undefined_times(self, context):
+        """Each run's first sample time outside the corridor (s), -1 where there is none."""
+        return context.get_discrete_state(self._undefined_index).get_value().copy()
 
     def _sample(self, context, discrete_state):
         n, t, bound = self._n, context.get_time(), self._bound
@@ -64,11 +73,18 @@ class PpcRbfnnSampler(LeafSystem):
             y_r_ddot=ref[2 * n :],
             bias_acceleration=None if self._bias_port is None else self._bias_port.Eval(context),
         )
-        drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
-        if not np.isfinite(sample.force_n.sum() + drive.sum()):
+        force, drives = sample.force_n, (sample.theta1_drive, sample.theta2_drive)
+        undefined = self.undefined_times(context)
+        per_run = np.column_stack([a.reshape(self._runs, -1) for a in (force, *drives)])
+        undefined[(undefined < 0) & ~np.isfinite(per_run).all(axis=1)] = t
+        if (undefined >= 0).all():
             return EventStatus.ReachedTermination(
                 self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor"
             )
-        discrete_state.set_value(self._force_index, sample.force_n)
-        discrete_state.set_value(self._drive_index, drive)
+        ended = np.repeat(undefined >= 0, n // self._runs)
+        discrete_state.set_value(self._force_index, np.where(ended, 0.0, force))
+        discrete_state.set_value(
+            self._drive_index, np.where(np.tile(ended, 2), 0.0, np.concatenate(drives))
+        )
+        discrete_state.set_value(self._undefined_index, undefined)
         return EventStatus.Succeeded()
