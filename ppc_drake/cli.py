@@ -620,7 +620,7 @@ def _parser():
         type=int,
         metavar="N",
         help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
-        "presets; default: chosen from the runs and workers; 1: every run alone)",
+        "presets; default 25; 1: every run alone)",
     )
     camp.add_argument("--out", help="output folder (default results/campaign-<scenario>/)")
     camp.set_defaults(run=cmd_campaign)
@@ -647,7 +647,7 @@ def _parser():
         type=int,
         metavar="N",
         help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
-        "presets; default: chosen from the runs and workers; 1: every run alone)",
+        "presets; default 25; 1: every run alone)",
     )
     tune.add_argument("--out", help="output folder (default results/tune-<scenario>-<controller>/)")
     tune.set_defaults(run=cmd_tune)
@@ -668,7 +668,7 @@ def _parser():
         type=int,
         metavar="N",
         help="runs per batch of the batched engine, for the runs it can fly (paper-orbit's "
-        "presets; default: chosen from the runs and workers; 1: every run alone)",
+        "presets; default 25; 1: every run alone)",
     )
     rep.add_argument(
         "--check",

@@ -40,9 +40,11 @@ from ppc_drake.systems.tracking_error import TrackingError
 # The controllers the engine flies: ppc-ff-bias's filter and the plug-ins are per run.
 BATCH_CONTROLLERS = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff", "pid")
 AXES = 3
-# The largest batch a study makes on its own (Executor.batch overrides it). bench measures
-# the per-run cost against the batch size (docs/batch.md).
-BATCH_MAX = 50
+# The runs per batch of a study (Executor.batch, --batch, overrides it). A constant, not a
+# function of the workers: a run's result depends on its company (the integrator's steps are
+# the batch's), and studies/campaign.batch_groups fixes that company by run index alone.
+# bench measures the per-run cost against the batch size (docs/batch.md).
+BATCH_SIZE = 25
 
 
 def batch_key(scenario, controller):

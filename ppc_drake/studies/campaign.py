@@ -2,8 +2,9 @@
 
 A run is (index, controller). Its noise seed is the scenario's random_seed + index, and its
 dispersions are drawn from a RandomGenerator seeded with the same number, so any run can be
-rerun alone (`ppc-drake simulate --config <out>/runs/<index>.yaml`) with the same result,
-whatever the executor or the number of workers.
+rerun alone (`ppc-drake simulate --config <out>/runs/<index>.yaml`): with the same result, or,
+for a run the batched engine flew beside others (simulation/batch.py), the same to the
+integrator's accuracy. Its row is the same whatever the executor or the number of workers.
 """
 
 import csv
@@ -39,7 +40,7 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.assumptions import table_entries
-from ppc_drake.simulation.batch import BATCH_MAX, batch_key, simulate_batch
+from ppc_drake.simulation.batch import BATCH_SIZE, batch_key, simulate_batch
 from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
 from ppc_drake.simulation.metrics import run_metrics, run_row
 from ppc_drake.simulation.run_status import (
@@ -174,36 +175,35 @@ def _row(task, scenario, result, row):
 
 
 def map_runs(tasks, on_result, executor=Executor()):
-    """map_tasks over RunTasks, the runs that can share a batch (simulation/batch.py) grouped
-    into batches of executor.batch runs (None: as many as keep every worker busy, at most
-    BATCH_MAX; 1: no batches); on_result(task, row) is called for each run."""
-    groups = batch_groups(tasks, executor)
+    """map_tasks over RunTasks, those that can share a batch grouped into batches
+    (batch_groups); on_result(task, row) is called for each run."""
 
     def record(group, rows):
         for task, row in zip(group, rows):
             on_result(task, row)
 
-    map_tasks(groups, record, run_tasks, executor=executor, weight=len)
+    map_tasks(batch_groups(tasks, executor.batch), record, run_tasks, executor=executor, weight=len)
 
 
-def batch_groups(tasks, executor=Executor()):
-    """The tasks in groups (tuples) that each fly as one batch or one run, in task order."""
-    if executor.batch == 1:
-        return [(task,) for task in tasks]
-    keys = {}
+def batch_groups(tasks, size=None):
+    """The tasks in groups (tuples), each flown as one batch or one run, in task order.
+
+    A batch holds the runs of one block of `size` consecutive run indices (None: BATCH_SIZE)
+    that share a batch key (simulation/batch.py). The blocks are fixed by the indices alone,
+    so a run flies in the same company whatever the executor, the number of workers, or
+    which runs a resumed study still has to do: its row does not depend on them.
+    """
+    size = size or BATCH_SIZE
+    groups = {}
     for task in tasks:
-        try:
-            key = batch_key(_load(task), task.controller)
-        except ScenarioError:
-            key = None  # an invalid draw: its row is written without a simulation
-        keys.setdefault(key or id(task), []).append(task)
-    workers = executor.workers or os.cpu_count()
-    groups = []
-    for members in keys.values():
-        size = executor.batch or min(BATCH_MAX, math.ceil(len(members) / workers))
-        groups += [tuple(members[i : i + size]) for i in range(0, len(members), size)]
-    order = {id(task): i for i, task in enumerate(tasks)}
-    return sorted(groups, key=lambda group: order[id(group[0])])
+        key = None
+        if size > 1:
+            try:
+                key = batch_key(_load(task), task.controller)
+            except ScenarioError:
+                pass  # an invalid draw: its row is written without a simulation
+        groups.setdefault((task.index // size, key) if key else id(task), []).append(task)
+    return [tuple(group) for group in groups.values()]
 
 
 ASSUMPTION_COLUMNS = (

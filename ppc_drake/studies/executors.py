@@ -13,7 +13,7 @@ EXECUTORS = ("process", "dask")
 class Executor:
     """How to run a study's tasks: kind "process" or "dask", workers (default: all cores), a
     Dask scheduler address (default: a local cluster), and the runs per batch of the batched
-    engine (simulation/batch.py; None: chosen per study, studies/campaign.map_runs; 1: none)."""
+    engine (simulation/batch.py; None: its BATCH_SIZE; 1: every run alone)."""
 
     kind: str = "process"
     workers: int | None = None
