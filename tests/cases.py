@@ -45,3 +45,8 @@ TOWING_PATH = TransferPath(
     waypoints_m=[[-12.0, -45.0, 4.0], [0.0, -36.0, 0.0], [0.0, 0.0, 0.0]],
     times_s=[0.0, 300.0, 900.0],
 )
+
+# A batched run against its single run (simulation/batch.py): the paper-orbit preset's integrator
+# (RK3, accuracy 1e-4) matches a 1e-10 reference to 6e-6 m (its comment), and two solutions at
+# that accuracy agree to twice it.
+STATE_TOL_M = 1.2e-5

@@ -174,15 +174,19 @@ def _row(task, scenario, result, row):
     return row
 
 
-def map_runs(tasks, on_result, executor=Executor()):
+def map_runs(tasks, on_result, executor=Executor(), *, wanted=None):
     """map_tasks over RunTasks, those that can share a batch grouped into batches
-    (batch_groups); on_result(task, row) is called for each run."""
+    (batch_groups); on_result(task, row) is called for each run that is wanted(task) (default:
+    all). Only the batches that hold a wanted run fly, whole."""
+    wanted = wanted or (lambda task: True)
+    groups = [g for g in batch_groups(tasks, executor.batch) if any(map(wanted, g))]
 
     def record(group, rows):
         for task, row in zip(group, rows):
-            on_result(task, row)
+            if wanted(task):
+                on_result(task, row)
 
-    map_tasks(batch_groups(tasks, executor.batch), record, run_tasks, executor=executor, weight=len)
+    map_tasks(groups, record, run_tasks, executor=executor, weight=len)
 
 
 def batch_groups(tasks, size=None):
@@ -269,9 +273,10 @@ class Campaign:
                     f"--config dispersions: {key!r} is not a number (got {type(value).__name__})"
                 )
 
-    def tasks(self):
-        """Every (run, controller) not yet in results.csv, in a fixed order."""
-        done = {(int(r["run"]), r["controller"]) for r in self.read_rows()}
+    def tasks(self, pending_only=True):
+        """Every (run, controller) not yet in results.csv (or, pending_only False, every one),
+        in a fixed order."""
+        done = self.done() if pending_only else set()
         for index in range(self.runs):
             seed = self.base.random_seed + index
             drawn = draw_dispersions(self.config, seed)
@@ -288,6 +293,10 @@ class Campaign:
                         spec,
                         str(self.out / "series" / f"{index}-{name}.npy"),
                     )
+
+    def done(self):
+        """The (run, controller name) pairs already in results.csv."""
+        return {(int(r["run"]), r["controller"]) for r in self.read_rows()}
 
     def manifest(self):
         """What the rows of this folder depend on, section by section: the preset, the
@@ -438,6 +447,7 @@ def _differing_sections(old, new):
 def execute(campaign, executor=Executor(), log=None):
     """Run the campaign's pending tasks; rows are appended as they finish."""
     tasks = list(campaign.tasks())
+    pending = {(t.index, t.controller) for t in tasks}
     total = campaign.runs * len(campaign.controllers)
     count = {"done": total - len(tasks), "breaches": 0, "stalls": 0}
     start = time.perf_counter()
@@ -457,7 +467,15 @@ def execute(campaign, executor=Executor(), log=None):
         )
 
     if tasks:
-        map_runs(tasks, record, executor)
+        # A batch's company is that of its whole block: a block a kill left half-written flies
+        # again whole, and only its missing rows are written, so that they are the rows an
+        # uninterrupted campaign writes.
+        map_runs(
+            list(campaign.tasks(pending_only=False)),
+            record,
+            executor,
+            wanted=lambda t: (t.index, t.controller) in pending,
+        )
 
 
 def _progress_printer(total):

@@ -12,6 +12,7 @@ import pytest
 
 from ppc_drake.cli import main
 from ppc_drake.studies.campaign import wilson_interval
+from tests.cases import STATE_TOL_M
 
 CAMPAIGN_FILE = """\
 scenario:
@@ -88,7 +89,11 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     import json
 
     metrics = json.loads((alone / "metrics.json").read_text())["runs"]["ppc"]
-    assert float(row["steady_max_abs_error_m"]) == max(metrics["steady_max_abs_error_m"])
+    # The four runs flew as one batch (simulation/batch.py): alone, the same to the integrator's
+    # accuracy (tests/simulation/test_batch.py derives the tolerance).
+    assert float(row["steady_max_abs_error_m"]) == pytest.approx(
+        max(metrics["steady_max_abs_error_m"]), abs=STATE_TOL_M
+    )
     # Rerunning the same command skips finished runs: nothing is repeated.
     before = (out / "results.csv").read_text()
     assert main(argv) == 0
@@ -314,6 +319,22 @@ def test_a_campaign_folder_reused_with_anything_different_is_refused(
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and f"made with other {differs}" in err, err
     assert {p.name: p.read_bytes() for p in out.rglob("*") if p.is_file()} == before
+
+
+def test_a_half_written_batch_flies_again_whole_and_writes_the_same_rows(tmp_path, campaign_file):
+    """A kill while a batch's rows are being appended leaves part of them: the resumed
+    campaign flies that batch again with its whole company and writes the missing rows as an
+    uninterrupted campaign wrote them (alone, a run differs in its last digits)."""
+    out = tmp_path / "c"
+    argv = ["campaign", "--runs", "4", "--controllers", "ppc", "--config", str(campaign_file)]
+    argv += ["--out", str(out), "--workers", "1"]
+    assert main(argv) == 0
+    csv_path = out / "results.csv"
+    clean = _rows(csv_path)
+    lines = csv_path.read_text().splitlines(keepends=True)
+    csv_path.write_text("".join(lines[:3]))  # the header and two of the batch's four rows
+    assert main(argv) == 0
+    assert _rows(csv_path) == clean
 
 
 def test_a_campaign_folder_grows_with_more_runs_of_the_same_campaign(tmp_path, campaign_file):

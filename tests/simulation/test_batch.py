@@ -1,0 +1,220 @@
+"""The batched engine against its truth, the single run: same statuses, breaches and numbers
+to the integrator's accuracy; a run that breaches ends alone; a batch that fails is split."""
+
+import dataclasses as dc
+import math
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantVectorSource, Integrator, Sine
+
+from ppc_drake.scenario import load_scenario
+from ppc_drake.scenario.schema import Bound
+from ppc_drake.simulation import batch
+from ppc_drake.simulation.batch import batch_key, build_batch, simulate_batch
+from ppc_drake.simulation.metrics import run_metrics
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.campaign import RunTask, batch_groups, run_task, run_tasks
+from ppc_drake.systems.corridor_monitor import CorridorMonitor
+from tests.cases import STATE_TOL_M
+
+# Drake isolates a witness's zero to accuracy x 1 s (1e-4 s here): two isolations of one crossing
+# agree to twice that.
+BREACH_TOL_S = 2e-4
+# The force is the law of the tracking error, which is about 0.05 m in steady flight: states that
+# agree to STATE_TOL_M give forces, and so impulses, that agree to about this fraction.
+IMPULSE_RTOL = STATE_TOL_M / 0.05
+
+
+def _scenarios(disturbances, duration_s=40.0, preset="paper-orbit"):
+    masses = [300.0, 230.0, 270.0, 210.0]
+    return [
+        load_scenario(
+            preset,
+            (),
+            (
+                f"random_seed={7 + i}",
+                f"orbit.mass_kg={masses[i % 4]}",
+                f"orbit.disturbance_std_n={d}",
+                f"duration_s={duration_s}",
+            ),
+        )
+        for i, d in enumerate(disturbances)
+    ]
+
+
+def _compare(batched, single, scenario):
+    assert batched.status == single.status
+    if single.breach:
+        assert batched.breach["axis"] == single.breach["axis"]
+        assert batched.breach["t_s"] == pytest.approx(single.breach["t_s"], abs=BREACH_TOL_S)
+    else:
+        assert batched.breach is None
+    # The batch logs no sample at the instant a run ended between samples: compare the common.
+    n = min(len(batched.series["t"]), len(single.series["t"]))
+    assert n >= len(single.series["t"]) - 1
+    np.testing.assert_array_equal(batched.series["t"][:n], single.series["t"][:n])
+    np.testing.assert_allclose(
+        batched.series["state"][:n, :3], single.series["state"][:n, :3], rtol=0, atol=STATE_TOL_M
+    )
+    mb, ms = run_metrics(batched, scenario), run_metrics(single, scenario)
+    if ms["steady_max_abs_error_m"] is None:
+        assert mb["steady_max_abs_error_m"] is None
+    else:
+        np.testing.assert_allclose(
+            mb["steady_max_abs_error_m"], ms["steady_max_abs_error_m"], rtol=0, atol=STATE_TOL_M
+        )
+    if not single.breach:
+        assert mb["commanded_impulse_n_s"] == pytest.approx(
+            ms["commanded_impulse_n_s"], rel=IMPULSE_RTOL
+        )
+
+
+def test_a_batch_of_one_is_its_single_run_to_the_bit():
+    (scenario,) = _scenarios([0.1])
+    loop = build_batch([scenario], "ppc")
+    (batched,) = batch._fly([scenario], loop)
+    single = simulate(scenario, "ppc")
+    for name in single.series:
+        np.testing.assert_array_equal(batched.series[name], single.series[name], err_msg=name)
+
+
+@pytest.mark.parametrize("controller, breaking_n", [("ppc", 5000.0), ("pid", 2e4)])
+def test_batched_runs_are_their_single_runs_and_a_breach_ends_only_its_run(controller, breaking_n):
+    # A white disturbance of thousands of newtons on 210 kg drives the last run out of the
+    # corridor; the others, dispersed in mass, disturbance and seed, keep it.
+    scenarios = _scenarios([0.1, 0.2, 0.05, breaking_n])
+    batched = simulate_batch(scenarios, controller)
+    singles = [simulate(s, controller) for s in scenarios]
+    assert [r.status for r in singles] == ["ok", "ok", "ok", "breached"]
+    for b, s, scenario in zip(batched, singles, scenarios):
+        _compare(b, s, scenario)
+    if controller == "ppc":  # the PPC stops at its breach; the PID flies on past it
+        assert batched[3].sim_time_s == pytest.approx(singles[3].sim_time_s, abs=BREACH_TOL_S)
+        assert batched[3].sim_time_s < 35.0
+
+
+def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypatch):
+    scenarios = _scenarios([0.1, 0.2, 0.05, 0.15], duration_s=10.0)
+    bad_seed = scenarios[2].random_seed
+    flown = []
+    real_fly = batch._fly
+
+    def fly(members, loop):
+        flown.append([s.random_seed for s in members])
+        if any(s.random_seed == bad_seed for s in members):
+            return None  # as a stalled batch
+        return real_fly(members, loop)
+
+    monkeypatch.setattr(batch, "_fly", fly)
+    results = simulate_batch(scenarios, "ppc")
+    seeds = [s.random_seed for s in scenarios]
+    assert flown == [seeds, seeds[:2], seeds[2:]]  # then seeds[2] and seeds[3] alone
+    for r, s in zip(results, scenarios):
+        _compare(r, simulate(s, "ppc"), s)
+
+
+def test_only_what_a_campaign_disperses_may_differ_within_a_batch():
+    a, b = _scenarios([0.1, 0.2])
+    assert batch_key(a, "ppc") == batch_key(b, "ppc") is not None
+    assert batch_key(a, "ppc") != batch_key(a, "pid")
+    (c,) = _scenarios([0.1], duration_s=50.0)
+    assert batch_key(c, "ppc") != batch_key(a, "ppc")
+    for preset in ("air-bearing", "orbit-pwm", "towing"):
+        assert batch_key(load_scenario(preset), "ppc") is None
+    assert batch_key(a, "ppc-ff-bias") is None
+    with pytest.raises(ValueError, match="differ"):
+        build_batch([a, c], "ppc")
+
+
+def _error_sines(amplitudes, omega):
+    """A Diagram feeding the monitor e_k = A_k sin(omega t), one axis per run."""
+    builder = DiagramBuilder()
+    sine = builder.AddSystem(
+        Sine(np.asarray(amplitudes), np.full(len(amplitudes), omega), np.zeros(len(amplitudes)))
+    )
+    bound = Bound(a=3.0, T=10.0, b=0.5)
+    monitor = builder.AddSystem(CorridorMonitor(bound, 1, False, runs=len(amplitudes)))
+    builder.Connect(sine.get_output_port(0), monitor.get_input_port())
+    # A continuous state, so that the integrator takes steps (of at most its maximum) in which
+    # the witness looks for sign changes; without one the simulator leaps to the boundary.
+    clock = builder.AddSystem(Integrator(1))
+    builder.Connect(
+        builder.AddSystem(ConstantVectorSource([1.0])).get_output_port(), clock.get_input_port()
+    )
+    return builder.Build(), monitor, bound
+
+
+def _first_crossing(amplitude, omega, bound, t_max):
+    """The first t with |A sin(omega t)| = e_h(t), by a fine scan and bisection (numpy)."""
+    t = np.linspace(0.0, t_max, 200001)
+    margin = bound.a * np.exp(-t / bound.T) + bound.b - np.abs(amplitude * np.sin(omega * t))
+    i = int(np.flatnonzero(margin <= 0)[0])
+    lo, hi = t[i - 1], t[i]
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        e_h = bound.a * math.exp(-mid / bound.T) + bound.b
+        lo, hi = (mid, hi) if e_h > abs(amplitude * math.sin(omega * mid)) else (lo, mid)
+    return lo
+
+
+def test_the_monitor_records_each_runs_first_crossing_and_keeps_watching_the_others():
+    amplitudes, omega = [0.2, 1.0, 2.0], 0.7  # run 0 never reaches the bound (>= 0.5 m)
+    diagram, monitor, bound = _error_sines(amplitudes, omega)
+    simulator = Simulator(diagram)
+    simulator.get_mutable_context().SetAccuracy(1e-8)
+    # Steps shorter than any excursion past the bound, as a plant's would be.
+    simulator.get_mutable_integrator().set_maximum_step_size(0.05)
+    simulator.AdvanceTo(30.0)
+    context = monitor.GetMyContextFromRoot(simulator.get_context())
+    assert monitor.breach_record(context, 0).breached == 0.0
+    for run in (1, 2):
+        record = monitor.breach_record(context, run)
+        assert record.breached == 1.0
+        # Run 2 crosses first; run 1 later, which a witness over all runs still sees.
+        assert record.t_s == pytest.approx(
+            _first_crossing(amplitudes[run], omega, bound, 30.0), abs=1e-6
+        )
+    assert monitor.breach_record(context, 2).t_s < monitor.breach_record(context, 1).t_s
+
+
+def _tasks(tmp_path, disturbances, controller="ppc"):
+    return [
+        RunTask(
+            "paper-orbit",
+            "duration_s: 20.0\n",
+            (f"random_seed={i}", f"orbit.disturbance_std_n={d}"),
+            i,
+            controller,
+            str(tmp_path / f"{i}-{controller}.npy"),
+        )
+        for i, d in enumerate(disturbances)
+    ]
+
+
+def test_batches_are_blocks_of_run_indices_sharing_a_key(tmp_path):
+    tasks = _tasks(tmp_path, [0.1] * 7)
+    assert [[t.index for t in g] for g in batch_groups(tasks, 3)] == [[0, 1, 2], [3, 4, 5], [6]]
+    # The same blocks whatever is still to do (a resumed campaign).
+    assert [[t.index for t in g] for g in batch_groups(tasks[4:], 3)] == [[4, 5], [6]]
+    assert all(len(g) == 1 for g in batch_groups(tasks, 1))
+    # A run that cannot be batched (an invalid draw here) flies alone.
+    tasks[1] = dc.replace(tasks[1], assignments=("random_seed=1", "orbit.mass_kg=-1"))
+    assert [[t.index for t in g] for g in batch_groups(tasks[:3], 3)] == [[0, 2], [1]]
+
+
+def test_a_batched_campaign_row_is_its_single_runs_row(tmp_path):
+    tasks = _tasks(tmp_path, [0.1, 0.2, 5e4])
+    rows = run_tasks(tasks)
+    for task, row in zip(tasks, rows):
+        alone = run_task(task)
+        assert row["status"] == alone["status"]
+        assert row["breach_axis"] == alone["breach_axis"]
+        for key in ("steady_max_abs_error_m", "breach_t_s"):
+            if alone[key] is None:
+                assert row[key] is None
+            else:
+                assert row[key] == pytest.approx(alone[key], abs=STATE_TOL_M)
+    assert [r["status"] for r in rows] == ["ok", "ok", "breached"]
