@@ -5,8 +5,10 @@ in the same process minutes apart: ppc-drake / floor (a Drake loop of C++ system
 peer / ppc-drake (a plain numpy fixed-step script of the same law and plant).
 """
 
+import resource
 import subprocess
 import sys
+import tempfile
 import time
 
 import numpy as np
@@ -21,15 +23,18 @@ from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed
 from ppc_drake.output.files import write_json
 from ppc_drake.output.provenance import machine
 from ppc_drake.scenario import load_scenario, preset_names
+from ppc_drake.simulation.batch import BATCH_SIZE
 from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
 from ppc_drake.simulation.controllers import resolve_controllers
-from ppc_drake.simulation.run_status import FAILED, OK
+from ppc_drake.simulation.run_status import FAILED, OK, status_counts
 from ppc_drake.simulation.simulator import make_simulator, simulate
 
 TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
 TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
 TARGET_PEER_RATIO = 1.0  # peer wall time / ppc-drake wall time, at least
 TARGET_RTF_SENSED = 200.0  # presets with actuators, camera noise and estimator in the loop
+TARGET_CAMPAIGN_SPEEDUP = 10.0  # batched / one-run-per-task campaign throughput, at least
+TARGET_CAMPAIGN_FLOOR_RATIO = 3.0  # batched campaign CPU per run / floor run CPU, at most
 # The controllers timed per preset: the two Diagrams and ppc-ff-bias (its bias filter is the
 # one extra system), except where the paper's law cannot fly the preset (towing: it stalls at
 # the corridor, README) and ppc-ff is the one flown.
@@ -236,6 +241,46 @@ def peak_memory_mib(duration_s, runs):
     }
 
 
+def campaign_throughput(runs, duration_s, controller="ppc"):
+    """The report's paper-orbit campaign (campaigns/paper-orbit.yaml) of `runs` runs, flown by
+    the process executor one run per task and then in batches (simulation/batch.py): runs per
+    minute of each, their ratio, and the CPU seconds per run of the workers."""
+    from ppc_drake.scenario.loading import package_file
+    from ppc_drake.studies.campaign import Campaign, execute, load_campaign_config
+    from ppc_drake.studies.executors import Executor
+
+    scenario = load_scenario("paper-orbit", assignments=[f"duration_s={duration_s}"])
+    config = load_campaign_config(package_file("campaigns", "paper-orbit.yaml"), scenario)
+    out = {"runs": runs, "duration_s": duration_s, "controller": controller}
+    for label, batch in (("one_run_per_task", 1), ("batched", None)):
+        with tempfile.TemporaryDirectory() as folder:
+            campaign = Campaign(
+                folder,
+                scenario_name="paper-orbit",
+                runs=runs,
+                controllers=[controller],
+                config=config,
+            )
+            campaign.prepare()
+            # The workers are spawned and ended per chunk: their CPU is the children's.
+            cpu = resource.getrusage(resource.RUSAGE_CHILDREN)
+            start = time.perf_counter()
+            execute(campaign, Executor(batch=batch), log=lambda *args: None)
+            wall = time.perf_counter() - start
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            rows = campaign.read_rows()
+        out[label] = {
+            "batch": batch or BATCH_SIZE,
+            "wall_s": wall,
+            "runs_per_minute": 60.0 * runs / wall,
+            "worker_cpu_s_per_run": (after.ru_utime + after.ru_stime - cpu.ru_utime - cpu.ru_stime)
+            / runs,
+            "statuses": status_counts(r["status"] for r in rows),
+        }
+    out["speedup"] = out["batched"]["runs_per_minute"] / out["one_run_per_task"]["runs_per_minute"]
+    return out
+
+
 def run_bench(quick=False, log=print, *, plugins=()):
     """Measure everything; return the JSON-ready report. `plugins`: specs of plug-in
     controllers (docs/plugins.md) timed on every preset beside the built-in ones."""
@@ -255,6 +300,12 @@ def run_bench(quick=False, log=print, *, plugins=()):
     log(f"  floor: {report['floor']['wall_s']:.3f} s")
     report["peer"] = _best_of(1, lambda: numpy_peer(scenario))
     log(f"  peer: {report['peer']['wall_s']:.3f} s")
+    report["campaign"] = campaign_throughput(20 if quick else 100, duration)
+    c = report["campaign"]
+    log(
+        f"  campaign: {c['one_run_per_task']['runs_per_minute']:.1f} runs/min one per task, "
+        f"{c['batched']['runs_per_minute']:.1f} batched ({c['speedup']:.1f}x)"
+    )
     report["unit_costs_us"] = unit_costs(scenario)
     report["memory"] = {
         "one_run": peak_memory_mib(duration, 1),
@@ -264,6 +315,8 @@ def run_bench(quick=False, log=print, *, plugins=()):
     report["ratios"] = {
         "ppc_over_floor": ppc["wall_s"] / report["floor"]["wall_s"],
         "peer_over_ppc": report["peer"]["wall_s"] / ppc["wall_s"],
+        "campaign_cpu_per_run_over_floor": report["campaign"]["batched"]["worker_cpu_s_per_run"]
+        / report["floor"]["cpu_s"],
     }
     mem = report["memory"]["campaign"]
     report["targets"] = {
@@ -274,6 +327,11 @@ def run_bench(quick=False, log=print, *, plugins=()):
         >= TARGET_PEER_RATIO,
         "campaign memory flat (last/first <= 1.1)": mem["after_last_mib"]
         <= 1.1 * mem["after_first_mib"],
+        f"paper-orbit campaign batched >= {TARGET_CAMPAIGN_SPEEDUP:g}x the runs per minute of "
+        "one run per task": report["campaign"]["speedup"] >= TARGET_CAMPAIGN_SPEEDUP,
+        f"paper-orbit campaign CPU per run <= {TARGET_CAMPAIGN_FLOOR_RATIO:g}x the floor run's": (
+            report["ratios"]["campaign_cpu_per_run_over_floor"] <= TARGET_CAMPAIGN_FLOOR_RATIO
+        ),
     }
     for name in preset_names():
         if load_scenario(name).camera is not None:
@@ -315,10 +373,19 @@ def format_report(report):
         f"{m['campaign']['runs']} runs {m['campaign']['after_first_mib']:.0f} -> "
         f"{m['campaign']['after_last_mib']:.0f} MiB"
     )
+    c = report["campaign"]
+    for label in ("one_run_per_task", "batched"):
+        k = c[label]
+        lines.append(
+            f"campaign paper-orbit/{c['controller']}, {c['runs']} runs, {label.replace('_', ' ')} "
+            f"(batch {k['batch']}): {k['runs_per_minute']:.1f} runs/min, "
+            f"{k['worker_cpu_s_per_run']:.3f} CPU s per run"
+        )
     r = report["ratios"]
     lines.append(
         f"ratios: ppc-drake/floor {r['ppc_over_floor']:.1f}, "
-        f"peer/ppc-drake {r['peer_over_ppc']:.2f}"
+        f"peer/ppc-drake {r['peer_over_ppc']:.2f}, campaign speedup {c['speedup']:.1f}, "
+        f"campaign CPU per run/floor {r['campaign_cpu_per_run_over_floor']:.2f}"
     )
     for target, ok in report["targets"].items():
         lines.append(f"  [{'met' if ok else 'MISSED'}] {target}")

@@ -195,7 +195,16 @@ def bench(data):
         f"after one {mem['one_run']['duration_s']:g} s run; "
         f"{mem['campaign']['after_first_mib']:.0f} → "
         f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
-        "Diagram.\n\nTargets:\n\n"
+        "Diagram."
+    )
+    c = data["campaign"]
+    one, batched = c["one_run_per_task"], c["batched"]
+    ratios += (
+        f"\n\nThe paper-orbit campaign ({c['runs']} {c['controller']} runs, "
+        f"{c['duration_s']:g} s each, all cores): {one['runs_per_minute']:.0f} runs per minute "
+        f"one run per task, {batched['runs_per_minute']:.0f} in batches of {batched['batch']} "
+        f"({c['speedup']:.1f}x); CPU per batched run {batched['worker_cpu_s_per_run']:.3f} s, "
+        f"{r['campaign_cpu_per_run_over_floor']:.2f}x the floor run's.\n\nTargets:\n\n"
     )
     return (
         head
