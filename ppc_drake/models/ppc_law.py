@@ -44,6 +44,12 @@ def adaptive_law_leakage(config, n_axes):
     )
 
 
+def adaptive_law_rate(theta_hat, drive, sigma, cubic):
+    """theta_hat' = drive - sigma theta_hat - cubic theta_hat^3 (1/s), elementwise: for numpy
+    arrays, or for symbolic ones (the C++ system of systems/adaptive_law.py)."""
+    return drive - sigma * theta_hat - cubic * theta_hat**3
+
+
 def feedforward_mass_kg(config):
     """m_ff (kg): the mass the feed-forward variants push the path's and the bias's
     accelerations through."""

@@ -17,6 +17,8 @@ it too, so that tables compare like with like.
   lam T < 1 (and unstable past 2). Held while max(lam1, lam2) T < 1 at every sample checked.
 """
 
+import warnings
+
 import numpy as np
 
 from ppc_drake.models.ppc_law import PPC_FAMILY, PpcRbfnnLaw
@@ -121,44 +123,47 @@ def hold_rates(series, scenario, controller, *, ppc, samples=HOLD_SAMPLES):
     law = PpcRbfnnLaw(ppc, controller)
     t = series["t"]
     pick = np.unique(np.linspace(0, len(t) - 1, min(samples, len(t))).astype(int))
-    x = _measured(series)
-    mass_kg = plant_mass_kg(scenario)
-    ratio = np.full(len(pick), np.nan)
-    for i, k in enumerate(pick):
-        x1, x2 = x[k, :n], x[k, n : 2 * n]
-        ref, th = series["reference"][k], series["theta_hat"][k]
-        e_h = series["bound"][k, 0]
-        e_h_dot = prescribed_bound_rate(t[k], bound)
+    x = _measured(series)[pick]
+    x1, x2 = x[:, :n], x[:, n : 2 * n]
+    ref, th = series["reference"][pick], series["theta_hat"][pick]
+    e_h = series["bound"][pick, :1]
+    e_h_dot = prescribed_bound_rate(t[pick], bound)[:, None]
 
-        def law_at(x1, x2):
-            return law.evaluate(
-                x1=x1,
-                x2=x2,
-                y_r=ref[:n],
-                y_r_dot=ref[n : 2 * n],
-                e_h=e_h,
-                e_h_dot=e_h_dot,
-                theta1_hat=th[:n],
-                theta2_hat=th[n:],
-                y_r_ddot=ref[2 * n :],
-            )
+    def law_at(x1, x2):
+        """The law at every picked sample and axis at once (it is elementwise over axes)."""
 
-        # Central differences with steps of 1e-5 of the smallest |e| and |z2|: the square-root
-        # terms curve on the scale of the error itself, not of the corridor.
-        with np.errstate(all="ignore"):
-            z2 = law_at(x1, x2).z2
-        h1 = 1e-5 * max(float(np.abs(x1 - ref[:n]).min()), 1e-9 * e_h)
-        h2 = 1e-5 * max(float(np.abs(z2).min()) if np.all(np.isfinite(z2)) else 0.0, 1e-12)
-        with np.errstate(all="ignore"):
-            lam1 = np.abs(
-                (law_at(x1 + h1, x2).z2 - law_at(x1 - h1, x2).z2) / (2 * h1)
-            )  # d alpha1/dx1
-            lam2 = (
-                np.abs((law_at(x1, x2 + h2).force_n - law_at(x1, x2 - h2).force_n) / (2 * h2))
-                / mass_kg
-            )
-        ratio[i] = np.nanmax(np.concatenate([lam1, lam2])) * scenario.control_period_s
-    return t[pick], ratio
+        def flat(a):
+            return np.broadcast_to(a, x1.shape).ravel()
+
+        sample = law.evaluate(
+            x1=flat(x1),
+            x2=flat(x2),
+            y_r=flat(ref[:, :n]),
+            y_r_dot=flat(ref[:, n : 2 * n]),
+            e_h=flat(e_h),
+            e_h_dot=flat(e_h_dot),
+            theta1_hat=flat(th[:, :n]),
+            theta2_hat=flat(th[:, n:]),
+            y_r_ddot=flat(ref[:, 2 * n :]),
+        )
+        return sample.z2.reshape(x1.shape), sample.force_n.reshape(x1.shape)
+
+    # Central differences with steps of 1e-5 of the smallest |e| and |z2| of each sample: the
+    # square-root terms curve on the scale of the error itself, not of the corridor.
+    with np.errstate(all="ignore"):
+        z2 = law_at(x1, x2)[0]
+    h1 = 1e-5 * np.maximum(np.abs(x1 - ref[:, :n]).min(axis=1, keepdims=True), 1e-9 * e_h)
+    finite = np.isfinite(z2).all(axis=1, keepdims=True)
+    smallest = np.where(finite, np.abs(np.where(finite, z2, 0.0)).min(axis=1, keepdims=True), 0.0)
+    h2 = 1e-5 * np.maximum(smallest, 1e-12)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # a sample whose rates are all NaN
+        lam1 = np.abs((law_at(x1 + h1, x2)[0] - law_at(x1 - h1, x2)[0]) / (2 * h1))
+        lam2 = np.abs((law_at(x1, x2 + h2)[1] - law_at(x1, x2 - h2)[1]) / (2 * h2)) / plant_mass_kg(
+            scenario
+        )
+        ratio = np.nanmax(np.concatenate([lam1, lam2], axis=1), axis=1)
+    return t[pick], ratio * scenario.control_period_s
 
 
 def hold(series, scenario, controller, *, ppc):

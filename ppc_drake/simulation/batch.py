@@ -22,7 +22,6 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Gain, Multiplexer, RandomSource
 
 from ppc_drake.models.ppc_law import PPC_FAMILY
-from ppc_drake.scenario import dump_scenario
 from ppc_drake.simulation import run_status
 from ppc_drake.simulation.closed_loop import (
     ClosedLoop,
@@ -65,7 +64,7 @@ def batch_key(scenario, controller):
         random_seed=0,
         orbit=dc.replace(scenario.orbit, mass_kg=1.0, disturbance_std_n=0.0),
     )
-    return f"{controller}\n{dump_scenario(shared)}"
+    return f"{controller}\n{shared!r}"  # a dataclass's repr: every field, floats to the bit
 
 
 def _tiled(reference, runs):

@@ -9,6 +9,7 @@ integrator's accuracy. Its row is the same whatever the executor or the number o
 
 import csv
 import dataclasses as dc
+import functools
 import math
 import os
 import sys
@@ -32,6 +33,7 @@ from ppc_drake.output.provenance import versions
 from ppc_drake.scenario import (
     Scenario,
     ScenarioError,
+    apply_assignments,
     assignment,
     dump_scenario,
     field_value,
@@ -115,8 +117,17 @@ class RunTask:
     envelope_path: str
 
 
+@functools.lru_cache(maxsize=8)
+def _base_scenario(scenario_name, scenario_yaml):
+    # A study's runs share it; parsing it is most of the cost of loading a run's scenario.
+    return load_scenario(scenario_name, overlay_text=scenario_yaml)
+
+
 def _load(task):
-    return load_scenario(task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml)
+    """A task's scenario: load_scenario(name, (), assignments, overlay_text=scenario_yaml)."""
+    return apply_assignments(
+        _base_scenario(task.scenario_name, task.scenario_yaml), task.assignments
+    )
 
 
 def run_task(task):
@@ -419,10 +430,7 @@ class Campaign:
             os.fsync(f.fileno())
         run_file = self.out / "runs" / f"{task.index}.yaml"
         if row.get("status") != INVALID and not run_file.exists():
-            scenario = load_scenario(
-                task.scenario_name, (), task.assignments, overlay_text=task.scenario_yaml
-            )
-            write_text(run_file, dump_scenario(scenario))
+            write_text(run_file, dump_scenario(_load(task)))
 
 
 def _sections(text):

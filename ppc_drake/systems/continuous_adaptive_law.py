@@ -6,7 +6,7 @@ ppc.adaptive_drive = continuous, docs/model.md §4.2.
 import numpy as np
 from pydrake.systems.framework import LeafSystem
 
-from ppc_drake.models.ppc_law import PpcRbfnnLaw, adaptive_law_leakage
+from ppc_drake.models.ppc_law import PpcRbfnnLaw, adaptive_law_leakage, adaptive_law_rate
 from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
 
 
@@ -62,5 +62,5 @@ class ContinuousAdaptiveLaw(LeafSystem):
         )
         drive = np.concatenate([sample.theta1_drive, sample.theta2_drive])
         derivatives.get_mutable_vector().SetFromVector(
-            drive - self._sigma * theta - self._cubic * theta**3
+            adaptive_law_rate(theta, drive, self._sigma, self._cubic)
         )

@@ -53,7 +53,9 @@ class PpcRbfnnController(Diagram):
             builder.ConnectInput("state", adaptive.GetInputPort("state"))
             builder.ConnectInput("reference", adaptive.GetInputPort("reference"))
         else:
-            adaptive = builder.AddNamedSystem("adaptive_law", held_adaptive_law(ppc_config, n_axes))
+            adaptive = builder.AddNamedSystem(
+                "adaptive_law", held_adaptive_law(ppc_config, n_axes, runs)
+            )
             builder.Connect(sampler.GetOutputPort("theta_drive"), adaptive.get_input_port())
         builder.Connect(adaptive.get_output_port(), sampler.GetInputPort("theta_hat"))
         builder.ExportOutput(sampler.GetOutputPort("force"), "force")
