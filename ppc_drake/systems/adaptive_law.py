@@ -27,7 +27,12 @@ def held_adaptive_law(ppc_config, n_axes, runs=1):
         return _NumpyAdaptiveLaw(sigma, cubic)
     theta = MakeVectorVariable(2 * n_axes, "theta_hat")
     drive = MakeVectorVariable(2 * n_axes, "drive")
-    dynamics = adaptive_law_rate(theta, drive, sigma, cubic)
+    # Element by element with Python floats: numpy's ufuncs over symbolic objects raise spurious
+    # floating-point warnings.
+    dynamics = [
+        adaptive_law_rate(theta[i], drive[i], float(sigma[i]), float(cubic[i]))
+        for i in range(2 * n_axes)
+    ]
     return SymbolicVectorSystem(state=theta, input=drive, dynamics=dynamics, output=theta)
 
 
