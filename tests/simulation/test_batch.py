@@ -89,6 +89,9 @@ def test_batched_runs_are_their_single_runs_and_a_breach_ends_only_its_run(contr
     batched = simulate_batch(scenarios, controller)
     singles = [simulate(s, controller) for s in scenarios]
     assert [r.status for r in singles] == ["ok", "ok", "ok", "breached"]
+    # One flight of the whole batch (a split would fly the breaching run alone): the breached
+    # run was frozen, not left to fail the batch.
+    assert len({r.integrator_steps for r in batched}) == 1
     for b, s, scenario in zip(batched, singles, scenarios):
         _compare(b, s, scenario)
     if controller == "ppc":  # the PPC stops at its breach; the PID flies on past it

@@ -126,9 +126,9 @@ def _campaign_args(out, campaign_file, workers):
     ]
 
 
-def _campaign_cli(out, campaign_file):
+def _campaign_cli(out, campaign_file, *extra):
     """The same campaign, single-worker, as a separate process's command line."""
-    return [sys.executable, "-m", "ppc_drake.cli", *_campaign_args(out, campaign_file, 1)]
+    return [sys.executable, "-m", "ppc_drake.cli", *_campaign_args(out, campaign_file, 1), *extra]
 
 
 def _signal_after_rows(argv, csv_path, rows, signum):
@@ -275,7 +275,9 @@ def test_an_out_of_range_draw_is_an_invalid_run_not_an_abort(tmp_path, capsys):
 def test_interrupted_campaign_says_so_and_resumes(tmp_path, campaign_file):
     """Ctrl-C (SIGINT to the process group): exit 130, no traceback, and the rerun completes."""
     out = tmp_path / "int"
-    argv = _campaign_cli(out, campaign_file)
+    # One run per task, so that the signal lands with runs still to do (a batch writes its
+    # rows at once).
+    argv = _campaign_cli(out, campaign_file, "--batch", "1")
     proc = _signal_after_rows(argv, out / "results.csv", 2, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     csv_path = out / "results.csv"
