@@ -52,6 +52,11 @@ class PpcRbfnnSampler(LeafSystem):
         self.DeclareStateOutputPort("force", self._force_index)
         self.DeclareStateOutputPort("theta_drive", self._drive_index)
 
+    def _undefined(self, t):
+        return EventStatus.ReachedTermination(
+            self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor"
+        )
+
     def undefined_times(self, context):
         """Each run's first sample time outside the corridor (s), -1 where there is none."""
         return context.get_discrete_state(self._undefined_index).get_value().copy()
@@ -73,18 +78,22 @@ class PpcRbfnnSampler(LeafSystem):
             y_r_ddot=ref[2 * n :],
             bias_acceleration=None if self._bias_port is None else self._bias_port.Eval(context),
         )
-        force, drives = sample.force_n, (sample.theta1_drive, sample.theta2_drive)
-        undefined = self.undefined_times(context)
-        per_run = np.column_stack([a.reshape(self._runs, -1) for a in (force, *drives)])
-        undefined[(undefined < 0) & ~np.isfinite(per_run).all(axis=1)] = t
-        if (undefined >= 0).all():
-            return EventStatus.ReachedTermination(
-                self, f"PPC law undefined at t={t:.6g} s: sampled error outside the corridor"
-            )
-        ended = np.repeat(undefined >= 0, n // self._runs)
-        discrete_state.set_value(self._force_index, np.where(ended, 0.0, force))
-        discrete_state.set_value(
-            self._drive_index, np.where(np.tile(ended, 2), 0.0, np.concatenate(drives))
-        )
-        discrete_state.set_value(self._undefined_index, undefined)
+        force, drive = sample.force_n, np.concatenate([sample.theta1_drive, sample.theta2_drive])
+        if self._runs == 1:  # one run: a few numpy calls per sample are a tenth of its cost
+            if not np.isfinite(force.sum() + drive.sum()):
+                return self._undefined(t)
+        else:
+            undefined = self.undefined_times(context)
+            # [theta1 drives, theta2 drives] of n axes each: (2, runs, axes per run).
+            finite = np.isfinite(force).reshape(self._runs, -1).all(axis=1) & np.isfinite(
+                drive
+            ).reshape(2, self._runs, -1).all(axis=(0, 2))
+            undefined[(undefined < 0) & ~finite] = t
+            if (undefined >= 0).all():
+                return self._undefined(t)
+            ended = np.repeat(undefined >= 0, n // self._runs)
+            force, drive = np.where(ended, 0.0, force), np.where(np.tile(ended, 2), 0.0, drive)
+            discrete_state.set_value(self._undefined_index, undefined)
+        discrete_state.set_value(self._force_index, force)
+        discrete_state.set_value(self._drive_index, drive)
         return EventStatus.Succeeded()
