@@ -26,6 +26,9 @@ BREACH_TOL_S = 2e-4
 # The force is the law of the tracking error, which is about 0.05 m in steady flight: states that
 # agree to STATE_TOL_M give forces, and so impulses, that agree to about this fraction.
 IMPULSE_RTOL = STATE_TOL_M / 0.05
+# theta_hat integrates drives that are the law's, so it agrees like the force does; its values
+# here are of order 0.1-1.
+THETA_TOL = IMPULSE_RTOL
 
 
 def _scenarios(disturbances, duration_s=40.0, preset="paper-orbit"):
@@ -52,12 +55,25 @@ def _compare(batched, single, scenario):
         assert batched.breach["t_s"] == pytest.approx(single.breach["t_s"], abs=BREACH_TOL_S)
     else:
         assert batched.breach is None
-    # The batch logs no sample at the instant a run ended between samples: compare the common.
-    n = min(len(batched.series["t"]), len(single.series["t"]))
-    assert n >= len(single.series["t"]) - 1
-    np.testing.assert_array_equal(batched.series["t"][:n], single.series["t"][:n])
+    assert batched.sim_time_s == pytest.approx(single.sim_time_s, abs=BREACH_TOL_S)
+    t_b, t_s = batched.series["t"], single.series["t"]
+    assert t_b[-1] <= batched.sim_time_s
+    if single.stopped_early:  # a single run logs one more sample, at the instant it stopped
+        assert len(t_b) in (len(t_s), len(t_s) - 1)
+    else:
+        assert len(t_b) == len(t_s)
+    n = len(t_b)
+    np.testing.assert_array_equal(t_b, t_s[:n])
+    for name, tol in (("state", STATE_TOL_M), ("error", STATE_TOL_M), ("theta_hat", THETA_TOL)):
+        if name in single.series:
+            np.testing.assert_allclose(
+                batched.series[name], single.series[name][:n], rtol=0, atol=tol, err_msg=name
+            )
+    # Each run's path columns against the path itself (all runs share it, so a run's columns
+    # taken from the wrong place would not show against the single run).
+    y_r, y_r_dot, y_r_ddot = scenario.planned_path_at(t_b[:, None])
     np.testing.assert_allclose(
-        batched.series["state"][:n, :3], single.series["state"][:n, :3], rtol=0, atol=STATE_TOL_M
+        batched.series["reference"], np.hstack([y_r, y_r_dot, y_r_ddot]), rtol=0, atol=1e-12
     )
     mb, ms = run_metrics(batched, scenario), run_metrics(single, scenario)
     if ms["steady_max_abs_error_m"] is None:
@@ -97,6 +113,16 @@ def test_batched_runs_are_their_single_runs_and_a_breach_ends_only_its_run(contr
     if controller == "ppc":  # the PPC stops at its breach; the PID flies on past it
         assert batched[3].sim_time_s == pytest.approx(singles[3].sim_time_s, abs=BREACH_TOL_S)
         assert batched[3].sim_time_s < 35.0
+
+
+def test_a_batch_whose_every_run_breaches_ends_at_the_last_breach():
+    scenarios = _scenarios([5000.0, 20000.0])
+    batched = simulate_batch(scenarios, "ppc")
+    singles = [simulate(s, "ppc") for s in scenarios]
+    assert [r.status for r in singles] == ["breached", "breached"]
+    assert len({r.integrator_steps for r in batched}) == 1  # one flight, no split
+    for b, s, scenario in zip(batched, singles, scenarios):
+        _compare(b, s, scenario)
 
 
 def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypatch):
@@ -219,5 +245,6 @@ def test_a_batched_campaign_row_is_its_single_runs_row(tmp_path):
             if alone[key] is None:
                 assert row[key] is None
             else:
-                assert row[key] == pytest.approx(alone[key], abs=STATE_TOL_M)
+                tol = BREACH_TOL_S if key == "breach_t_s" else STATE_TOL_M
+                assert row[key] == pytest.approx(alone[key], abs=tol)
     assert [r["status"] for r in rows] == ["ok", "ok", "breached"]
