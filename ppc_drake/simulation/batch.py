@@ -43,17 +43,21 @@ AXES = 3
 # The runs per batch of a study (Executor.batch, --batch, overrides it). A constant, not a
 # function of the workers: a run's result depends on its company (the integrator's steps are
 # the batch's), and studies/campaign.batch_groups fixes that company by run index alone.
-# bench measures the per-run cost against the batch size (docs/batch.md).
+# 25 was the cheapest per run of 10, 25, 50 and 100 (docs/batch.md); bench compares it with
+# one run per task.
 BATCH_SIZE = 25
 
 
 def batch_key(scenario, controller):
     """The text shared by every run that may fly in one batch with this one, or None if it
     cannot be batched: the CW orbit with ideal forces, the true state and the sinusoid path
-    (the paper-orbit presets), a built-in controller other than ppc-ff-bias."""
+    (the paper-orbit presets), held adaptive-law drives, a built-in controller other than
+    ppc-ff-bias."""
     if resolve_controller(controller).name not in BATCH_CONTROLLERS:
         return None
     if scenario.orbit is None or scenario.path is not None:
+        return None
+    if scenario.ppc.adaptive_drive != "held":  # ContinuousAdaptiveLaw freezes no run
         return None
     if any(
         getattr(scenario, f) is not None
@@ -140,16 +144,23 @@ def _noise_source(scenario):
 def _seeded_noise(scenario, controller):
     """seed -> the context a single run's disturbance source gets from its Diagram's
     SetRandomContext(context, RandomGenerator(seed)): the Diagram's other systems draw from
-    the generator too, so it is taken from a single run's own Diagram."""
-    single = build_closed_loop(scenario, controller).diagram
+    the generator too, so it is taken from a single run's own Diagram (one per batch key:
+    pydrake never frees a Diagram that holds a Python system)."""
+    key = batch_key(scenario, controller)
+    if key not in _SEEDING:
+        single = build_closed_loop(scenario, controller).diagram
+        _SEEDING[key] = (single, single.CreateDefaultContext())
+    single, context = _SEEDING[key]
     source = single.GetSubsystemByName("disturbance_noise")
-    context = single.CreateDefaultContext()
 
     def seeded(seed):
         single.SetRandomContext(context, RandomGenerator(seed))
         return source.GetMyContextFromRoot(context)
 
     return seeded
+
+
+_SEEDING = {}
 
 
 def _make_simulator(scenarios, loop):
@@ -231,7 +242,9 @@ def _fly(scenarios, loop):
         record = corridor.breach_record(corridor_context, k)
         ends = [t_batch]
         breach = None
-        if record.breached:
+        # A crossing recorded after the law refused a sample is the frozen run drifting: the
+        # run had ended, as it does alone, at that sample.
+        if record.breached and not (0 <= undefined[k] < record.t_s):
             breach = {
                 "t_s": float(record.t_s),
                 "axis": axes[int(record.axis)],
@@ -279,7 +292,7 @@ def _fly(scenarios, loop):
                 stopped_early=t_end < base.duration_s,
                 status_message=message,
                 status=ended,
-                # The batch's wall time shared out, and its integrator's counts.
+                # Batch-wide: the batch's wall time shared out, and its integrator's counts.
                 wall_time_s=wall / runs,
                 sim_time_s=float(t_end),
                 integrator_steps=integrator.get_num_steps_taken(),

@@ -261,6 +261,7 @@ def campaign_throughput(runs, duration_s, controller="ppc"):
                 controllers=[controller],
                 config=config,
             )
+            campaign.batch = batch or BATCH_SIZE
             campaign.prepare()
             # The workers are spawned and ended per chunk: their CPU is the children's.
             cpu = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -135,9 +135,11 @@ def run_task(task):
     return run_tasks([task])[0]
 
 
-def run_tasks(tasks):
+def run_tasks(tasks, keep=None):
     """Simulate the runs; their CSV rows (dicts), in order. Runs that share a batch key
-    (simulation/batch.py) fly as one batch. Runs in a worker process."""
+    (simulation/batch.py) fly as one batch. keep[i] False: run i flies (for its batch's sake)
+    but writes no series and returns no row (None). Runs in a worker process."""
+    keep = keep or [True] * len(tasks)
     rows, batches = [None] * len(tasks), {}
     for i, task in enumerate(tasks):
         row = {"run": task.index, "controller": resolve_controller(task.controller).name}
@@ -154,12 +156,14 @@ def run_tasks(tasks):
         try:
             results = simulate_batch([scenario for _, scenario, _ in members], controller)
         except PluginError as err:  # a plug-in that cannot fly this draw: the run's result
-            (i, scenario, row), *_ = members
-            rows[i] = {**row, "seed": scenario.random_seed, "status": FAILED, "message": str(err)}
+            for i, scenario, row in members:
+                rows[i] = {**row, "seed": scenario.random_seed, "status": FAILED}
+                rows[i]["message"] = str(err)
             continue
         for (i, scenario, row), result in zip(members, results):
-            rows[i] = _row(tasks[i], scenario, result, row)
-    return rows
+            if keep[i]:
+                rows[i] = _row(tasks[i], scenario, result, row)
+    return [row if k else None for row, k in zip(rows, keep)]
 
 
 def _row(task, scenario, result, row):
@@ -190,14 +194,41 @@ def map_runs(tasks, on_result, executor=Executor(), *, wanted=None):
     (batch_groups); on_result(task, row) is called for each run that is wanted(task) (default:
     all). Only the batches that hold a wanted run fly, whole."""
     wanted = wanted or (lambda task: True)
-    groups = [g for g in batch_groups(tasks, executor.batch) if any(map(wanted, g))]
+    groups = [
+        RunGroup(group, tuple(map(wanted, group)))
+        for group in batch_groups(tasks, executor.batch)
+        if any(map(wanted, group))
+    ]
 
     def record(group, rows):
-        for task, row in zip(group, rows):
-            if wanted(task):
+        for task, row in zip(group.tasks, rows):
+            if row is not None:
                 on_result(task, row)
 
-    map_tasks(groups, record, run_tasks, executor=executor, weight=len)
+    map_tasks(groups, record, run_group, executor=executor, weight=lambda g: len(g.tasks))
+
+
+@dc.dataclass(frozen=True)
+class RunGroup:
+    """Runs that fly together in one worker (a batch, or one run); keep[i]: run i writes."""
+
+    tasks: tuple
+    keep: tuple
+
+    @property
+    def controller(self):
+        """The controller's spec (for messages)."""
+        return self.tasks[0].controller
+
+    @property
+    def index(self):
+        """The run indices (for messages)."""
+        return ", ".join(str(task.index) for task in self.tasks)
+
+
+def run_group(group):
+    """run_tasks of a RunGroup: what map_runs sends to a worker."""
+    return run_tasks(group.tasks, group.keep)
 
 
 def batch_groups(tasks, size=None):
@@ -262,6 +293,7 @@ class Campaign:
         self.base = config.scenario
         self.scenario_yaml = dump_scenario(config.scenario)
         self.csv_path = self.out / "results.csv"
+        self.batch = BATCH_SIZE  # run_campaign sets the executor's
 
     def check_dispersion_keys(self):
         """Refuse a dispersion of a field that is not a number of the scenario (a draw that is
@@ -329,6 +361,8 @@ class Campaign:
                     if c.is_plugin
                 ),
                 f"seeds: random_seed + run index, random_seed = {self.base.random_seed}",
+                # A batched run's numbers depend on its company (simulation/batch.py).
+                f"batch: {self.batch} runs per block of run indices",
                 f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
                 f"drake: {v['drake']}}}",
                 dispersions,
@@ -655,6 +689,7 @@ def run_campaign(campaign, executor=Executor(), *, replace_stale=False, announce
     elapsed_s, pending_at_start); None prints a progress line to stderr.
     """
     campaign.check_dispersion_keys()
+    campaign.batch = executor.batch or BATCH_SIZE
     replaced = campaign.prepare(replace_stale=replace_stale)
     if announce:
         announce(replaced)

@@ -16,13 +16,14 @@ class PpcRbfnnSampler(LeafSystem):
             `bias_acceleration` (n, m/s^2), the estimate it cancels
         out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws
     State (discrete): the force and the drives, so the force is a zero-order hold and no output
-        feeds through to an input; per run, the time of its first sample outside the corridor
-        (-1 while there is none).
+        feeds through to an input; in a batch, per run, the time of its first sample outside
+        the corridor (-1 while there is none).
     Assumptions and limitations: the law is defined only strictly inside the corridor; a sample
         outside it ends the run (the corridor monitor normally stops it first, at the crossing).
         With `runs` runs side by side (simulation/batch.py, the n axes run after run), such a
         run's force and drives are held at 0 from then on, and the simulation ends when every
-        run has ended.
+        run's law has been undefined (the corridor monitor ends it when every run has
+        breached).
 
     The drives r1/(2 l1)(z1 lam)^2 S1'S1 and r2/(2 l2) z2^2 S2'S2 depend only on the sample, as
     in a digital controller; the adaptive laws then integrate them in continuous time.

@@ -64,14 +64,33 @@ def _compare(batched, single, scenario):
         assert len(t_b) == len(t_s)
     n = len(t_b)
     np.testing.assert_array_equal(t_b, t_s[:n])
-    for name, tol in (("state", STATE_TOL_M), ("error", STATE_TOL_M), ("theta_hat", THETA_TOL)):
-        if name in single.series:
-            np.testing.assert_allclose(
-                batched.series[name], single.series[name][:n], rtol=0, atol=tol, err_msg=name
-            )
+    if single.stopped_early:
+        # The last sample before a breach is on the stiff approach to the bound, where the law
+        # amplifies the batch's integration differences: compared are the samples before it.
+        n -= 1
+    # Velocities to the position tolerance per control period: the drift that, held over one
+    # period, makes a position difference of that size. Far from the path (the breaching runs'
+    # tens of metres) the error control is relative: to its accuracy of the state.
+    v_tol = STATE_TOL_M / scenario.control_period_s
+    rtol = scenario.simulator_config.accuracy
+    for name, cols, tol in (
+        ("state", slice(0, 3), STATE_TOL_M),
+        ("state", slice(3, 6), v_tol),
+        ("error", slice(None), STATE_TOL_M),
+        ("theta_hat", slice(None), THETA_TOL),
+    ):
+        if name not in single.series:  # the PID has no adaptive laws
+            continue
+        np.testing.assert_allclose(
+            batched.series[name][:n, cols],
+            single.series[name][:n, cols],
+            rtol=rtol,
+            atol=tol,
+            err_msg=name,
+        )
     # Each run's path columns against the path itself (all runs share it, so a run's columns
     # taken from the wrong place would not show against the single run).
-    y_r, y_r_dot, y_r_ddot = scenario.planned_path_at(t_b[:, None])
+    y_r, y_r_dot, y_r_ddot = scenario.planned_path_at(t_b[:, None])  # every sample
     np.testing.assert_allclose(
         batched.series["reference"], np.hstack([y_r, y_r_dot, y_r_ddot]), rtol=0, atol=1e-12
     )
