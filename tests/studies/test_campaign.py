@@ -275,9 +275,9 @@ def test_an_out_of_range_draw_is_an_invalid_run_not_an_abort(tmp_path, capsys):
 def test_interrupted_campaign_says_so_and_resumes(tmp_path, campaign_file):
     """Ctrl-C (SIGINT to the process group): exit 130, no traceback, and the rerun completes."""
     out = tmp_path / "int"
-    # One run per task, so that the signal lands with runs still to do (a batch writes its
-    # rows at once).
-    argv = _campaign_cli(out, campaign_file, "--batch", "1")
+    # One run per task, and more of them, so that the signal lands with runs still to do (a
+    # batch writes its rows at once; 24 single runs can finish before the signal arrives).
+    argv = _campaign_cli(out, campaign_file, "--batch", "1", "--runs", "40")
     proc = _signal_after_rows(argv, out / "results.csv", 2, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
     csv_path = out / "results.csv"
@@ -285,7 +285,7 @@ def test_interrupted_campaign_says_so_and_resumes(tmp_path, campaign_file):
     assert "Traceback" not in err and "interrupted" in err
     assert subprocess.run(argv, capture_output=True, timeout=300).returncode == 0
     keys = [(r["run"], r["controller"]) for r in _rows(csv_path)]
-    assert len(keys) == len(set(keys)) == 24
+    assert len(keys) == len(set(keys)) == 80
 
 
 OTHER_DISPERSIONS = CAMPAIGN_FILE.replace("mean: 0.1, stddev: 0.02", "mean: 0.55, stddev: 0.02")
