@@ -3,7 +3,8 @@
 preset: air-bearing
 controllers: [ppc-ff-bias, pid]
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: 317dd879e3ed200a, drake: 1.51.1}
+batch: 25 runs per block of run indices
+code: {ppc_drake: 0.1.0, source: 4c345e6f6090158a, drake: 1.51.1}
 dispersions:
   table.drag_n_s_m: !Uniform
     min: 0.1

@@ -4,7 +4,8 @@ preset: paper-orbit
 controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, ppc-ff-bias, pid, examples/lqr_controller.py:make]
 plug-in lqr: {source_sha256: 1b83dd119f51e72e}
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: 317dd879e3ed200a, drake: 1.51.1}
+batch: 25 runs per block of run indices
+code: {ppc_drake: 0.1.0, source: 4c345e6f6090158a, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
