@@ -29,10 +29,11 @@ class PpcSample:
     z2: np.ndarray  # velocity error against the virtual control, x2 - alpha1 (m/s)
 
 
-# The law and its variants: the PPC family of controllers.
-PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff", "ppc-ff-bias")
+# The law and its variants: the PPC family of controllers. ppc-ff-cbf is ppc-ff's law with a
+# safety filter on its force (docs/mpc-cbf.md).
+PPC_FAMILY = ("ppc", "ppc-only", "rbfnn-only", "ppc-ff", "ppc-ff-bias", "ppc-ff-cbf")
 # The variants with the path's feed-forward (docs/ppc-ff.md).
-FEEDFORWARD = ("ppc-ff", "ppc-ff-bias")
+FEEDFORWARD = ("ppc-ff", "ppc-ff-bias", "ppc-ff-cbf")
 
 
 def adaptive_law_leakage(config, n_axes):

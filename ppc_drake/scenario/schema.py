@@ -12,9 +12,11 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from ppc_drake.models.actuators import ServoFans, ThrusterSet, force_limits_n
 from ppc_drake.models.clearance import Site
+from ppc_drake.models.mpc import Mpc
 from ppc_drake.models.paths import SinusoidReference, TransferPath, path_at, sinusoid_at
 from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.models.rbf import plan_boxes
+from ppc_drake.models.safety_filter import SafetyFilter
 from ppc_drake.models.truss import Truss, TrussSpread
 
 AXIS_NAMES = ("x", "y", "z")
@@ -211,6 +213,10 @@ class Scenario:
     bias_estimate: BiasEstimate = dc.field(default_factory=BiasEstimate)
     ppc: PpcRbfnn = dc.field(default_factory=PpcRbfnn)
     pid: Pid = dc.field(default_factory=Pid)
+    # The corridor MPC (`mpc`) and the barrier of the filtered controllers (`pid-cbf`,
+    # `ppc-ff-cbf`): docs/mpc-cbf.md. The other controllers ignore them.
+    mpc: Mpc = dc.field(default_factory=Mpc)
+    cbf: SafetyFilter = dc.field(default_factory=SafetyFilter)
     # The gains of a plug-in controller (docs/plugins.md), by the names it reads; the built-in
     # controllers ignore them. Fields like the others: --set, overlays, tune and dispersions.
     controller_gains: dict[str, float] = dc.field(default_factory=dict)

@@ -13,6 +13,7 @@ MAX_DURATION_S = 1e6
 MAX_SAMPLES = 2e6  # logged control samples in one run (200,000 s at 0.1 s)
 MIN_MAX_STEP_S = 1e-4
 MAX_RBF_NODES = 4096
+MAX_HORIZON_STEPS = 1000  # the program grows with the horizon: 1000 samples is 100 s at 0.1 s
 
 
 def _check(ok, field, message):
@@ -330,6 +331,29 @@ def _validate_pid(pid):
     _positive(pid.nominal_mass_kg, "pid.nominal_mass_kg")
 
 
+def _validate_mpc(mpc):
+    _check(
+        isinstance(mpc.horizon_steps, int) and 1 <= mpc.horizon_steps <= MAX_HORIZON_STEPS,
+        "mpc.horizon_steps",
+        f"must be a whole number from 1 to {MAX_HORIZON_STEPS}, got {mpc.horizon_steps}",
+    )
+    for field in ("position_weight", "velocity_weight", "fuel_weight", "margin_sigmas"):
+        _nonnegative(getattr(mpc, field), f"mpc.{field}")
+    # R > 0 keeps the program strictly convex in the moves and the Riccati equation solvable.
+    _positive(mpc.effort_weight, "mpc.effort_weight")
+    _positive(mpc.slack_weight, "mpc.slack_weight")
+    if mpc.mass_kg is not None:
+        _positive(mpc.mass_kg, "mpc.mass_kg")
+
+
+def _validate_cbf(cbf):
+    for field in ("rate_1_s", "mass_kg"):
+        if getattr(cbf, field) is not None:
+            _positive(getattr(cbf, field), f"cbf.{field}")
+    if cbf.margin_m_s2 is not None:
+        _nonnegative(cbf.margin_m_s2, "cbf.margin_m_s2")
+
+
 def _validate_simulator(sim):
     schemes = GetIntegrationSchemes()
     _check(
@@ -382,6 +406,8 @@ def validate(s):
     _positive(s.bound.b, "bound.b")
     _validate_ppc(s.ppc)
     _validate_pid(s.pid)
+    _validate_mpc(s.mpc)
+    _validate_cbf(s.cbf)
     _validate_bias_estimate(s.bias_estimate)
     for name, value in s.controller_gains.items():  # the plug-in itself says which it knows
         _finite(value, f"controller_gains.{name}")

@@ -3,16 +3,21 @@ controller, actuator and loggers, wired in one DiagramBuilder."""
 
 import dataclasses as dc
 
+import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
 
+from ppc_drake.models.mpc import corridor_margin_m
 from ppc_drake.models.ppc_law import PPC_FAMILY, feedforward_mass_kg
-from ppc_drake.simulation.controllers import CONTROLLERS, resolve_controller
+from ppc_drake.models.safety_filter import CorridorBarrier
+from ppc_drake.simulation.controllers import CONTROLLERS, FILTERED, resolve_controller
 from ppc_drake.systems.bias_filter import TrueStateBiasFilter
 from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
+from ppc_drake.systems.corridor_mpc import CorridorMpc
 from ppc_drake.systems.cw_plant import ClohessyWiltshirePlant
+from ppc_drake.systems.mpc_controller import MpcController
 from ppc_drake.systems.pid_controller import DiscretePid
 from ppc_drake.systems.ppc_rbfnn_controller import PpcRbfnnController
 from ppc_drake.systems.servo_fans import ServoFanActuator
@@ -26,8 +31,8 @@ from ppc_drake.systems.velocity_estimator import VelocityEstimator
 
 __all__ = ["CONTROLLERS", "DIAGRAM_CONTROLLERS", "ClosedLoop", "build_closed_loop"]
 # The distinct Diagrams: the ablations and ppc-ff have the PPC's structure; ppc-ff-bias adds
-# its bias estimate.
-DIAGRAM_CONTROLLERS = ("ppc", "ppc-ff-bias", "pid")
+# its bias estimate; a filtered controller has its nominal one's, plus the filter's record.
+DIAGRAM_CONTROLLERS = ("ppc", "ppc-ff-bias", "pid", "mpc")
 
 # The loggers every loop has: name -> (system, output port).
 LOGGED = {
@@ -74,12 +79,62 @@ def _actuator(scenario, n_axes):
     return None
 
 
+def _barrier(scenario, n_axes):
+    """The corridor's barrier filter (models/safety_filter.py) with the PID's nominal mass unless
+    the cbf group names one."""
+    mass = scenario.cbf.mass_kg or scenario.pid.nominal_mass_kg
+    return CorridorBarrier(
+        scenario.cbf,
+        bound=scenario.bound,
+        mass_kg=mass,
+        force_limits_n=scenario.force_limits_n(),
+        disturbance_std_n=scenario.plant().disturbance_std_n,
+    )
+
+
+def _planned_acceleration(scenario):
+    """times (s, on the control grid) -> y_r'' there (len, n: m/s^2), tabulated once over the run
+    and a horizon past its end (the MPC looks that far ahead)."""
+    T = scenario.control_period_s
+    count = int(round(scenario.duration_s / T)) + scenario.mpc.horizon_steps + 2
+    grid = T * np.arange(count)
+    if scenario.path is None:
+        table = scenario.planned_path_at(grid[:, None])[2]
+    else:
+        table = np.array([scenario.planned_path_at(t)[2] for t in grid])
+    last = count - 1
+    return lambda times: table[np.minimum(np.rint(np.asarray(times) / T).astype(int), last)]
+
+
+def _mpc(scenario, n_axes):
+    mass = scenario.mpc.mass_kg or scenario.pid.nominal_mass_kg
+    program = CorridorMpc(
+        scenario.mpc,
+        n_axes=n_axes,
+        period_s=scenario.control_period_s,
+        mass_kg=mass,
+        force_limits_n=scenario.force_limits_n(),
+        bound=scenario.bound,
+        margin_m=corridor_margin_m(scenario.mpc, scenario, mass),
+    )
+    mpc = MpcController(
+        program,
+        n_axes=n_axes,
+        period_s=scenario.control_period_s,
+        horizon_steps=scenario.mpc.horizon_steps,
+        path_ddot=_planned_acceleration(scenario),
+    )
+    mpc.set_name("mpc_controller")
+    return mpc
+
+
 def make_controller(scenario, controller, n_axes, runs=1):
     """The controller's system for n_axes axes (those of `runs` runs side by side, for the
     PPC family and the PID: simulation/batch.py); controller a resolved Controller."""
     if controller.is_plugin:
         return controller.make_system(scenario)
     controller = controller.name
+    barrier = _barrier(scenario, n_axes) if controller in FILTERED else None
     if controller in PPC_FAMILY:
         return PpcRbfnnController(
             ppc_config=scenario.resolved_ppc(),
@@ -88,8 +143,11 @@ def make_controller(scenario, controller, n_axes, runs=1):
             period_s=scenario.control_period_s,
             variant=controller,
             runs=runs,
+            safety_filter=barrier,
         )
-    pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s)
+    if controller == "mpc":
+        return _mpc(scenario, n_axes)
+    pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s, safety_filter=barrier)
     pid.set_name("pid_controller")
     return pid
 
@@ -182,6 +240,9 @@ def add_loggers(builder, systems, scenario, controller):
         )
     if "actuator" in systems:
         logged["applied_force"] = ("actuator", "force")
+    for port in ("safety_filter", "mpc_status"):
+        if systems["controller"].HasOutputPort(port):
+            logged[port] = ("controller", port)
     if scenario.truss is not None:
         logged["truss_state"] = ("plant", "truss_state")
     loggers = {}

@@ -22,6 +22,7 @@ from ppc_drake.systems.plugin_controller import PLUGIN_INPUTS, PluginController,
 
 __all__ = [
     "CONTROLLERS",
+    "FILTERED",
     "PLUGIN_INPUTS",
     "RESERVED",
     "Controller",
@@ -30,9 +31,12 @@ __all__ = [
     "resolve_controllers",
 ]
 
-# The paper's controller, its two ablations (docs/model.md §4.4), our feed-forward variant
-# (the PPC family, models/ppc_law.PPC_FAMILY), and the PID baseline.
-CONTROLLERS = (*PPC_FAMILY, "pid")
+# The paper's controller, its two ablations (docs/model.md §4.4), our feed-forward variants
+# (the PPC family, models/ppc_law.PPC_FAMILY), the PID baseline, the PID with the safety filter
+# and the corridor MPC (docs/mpc-cbf.md).
+CONTROLLERS = (*PPC_FAMILY, "pid", "pid-cbf", "mpc")
+# The controllers whose force passes the corridor's barrier filter before it is held.
+FILTERED = ("pid-cbf", "ppc-ff-cbf")
 # Words the command line gives a meaning of its own.
 RESERVED = ("both", "all")
 _NAME = re.compile(r"[a-z0-9][a-z0-9_.-]*")

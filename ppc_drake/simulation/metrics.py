@@ -75,6 +75,8 @@ def run_metrics(result, scenario):
         "integrator_steps": int(result.integrator_steps),
         "derivative_evaluations": int(result.derivative_evaluations),
         "stopped_early": bool(result.stopped_early),
+        # The filtered controllers' and the MPC's account of their samples (docs/mpc-cbf.md).
+        **controller_events(s),
         # With thrusters: the propellant used (kg).
         **{k: v for k, v in result.extras.items() if k != "delivered_impulse_n_s"},
         # Which of the guarantee's assumptions the run broke, by how much, first when.
@@ -91,6 +93,37 @@ def run_metrics(result, scenario):
             else {}
         ),
     }
+
+
+# The per-sample records a controller may log, and the counts kept of them.
+EVENTS = (
+    "filter_active_samples",
+    "filter_infeasible_samples",
+    "qp_failed_samples",
+    "slack_samples",
+)
+
+
+def controller_events(series):
+    """{count: samples} of the safety filter's and the MPC's records (none for the others).
+
+    The record logged at t_k is that of the sample at t_(k-1) (the force's rule, above), and
+    the first row repeats the first sample: the samples are rows 1 on. A sample counts once
+    whatever the number of axes it touched.
+    """
+    counts = {}
+    if "safety_filter" in series:
+        record = series["safety_filter"][1:]
+        n = record.shape[1] // 2
+        counts["filter_active_samples"] = int(record[:, :n].any(axis=1).sum())
+        counts["filter_infeasible_samples"] = int(record[:, n:].any(axis=1).sum())
+    if "mpc_status" in series:
+        record = series["mpc_status"][1:]
+        counts["qp_failed_samples"] = int((record[:, 0] == 0.0).sum())
+        counts["slack_samples"] = int(record[:, 1:].any(axis=1).sum())
+    if counts:
+        counts["controller_samples"] = int(len(series["t"]) - 1)
+    return counts
 
 
 def _delivered_impulse(result, commanded):
@@ -131,6 +164,7 @@ def run_row(m):
         "delivered_impulse_n_s": m["delivered_impulse_n_s"],
         "sim_time_s": m["sim_time_s"],
         "wall_time_s": m["wall_time_s"],
+        **{k: m.get(k) for k in EVENTS},
         # Why a run ended early without a breach; a completed or breached run needs no words.
         "message": m["message"] if m["status"] in INCOMPLETE else "",
         "assumptions_broken": " ".join(m["assumptions_broken"]),

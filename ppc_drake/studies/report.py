@@ -17,7 +17,12 @@ from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.output.provenance import source_hash, versions
 from ppc_drake.scenario import dump_scenario, load_scenario, package_file
 from ppc_drake.simulation.assumptions import table_entries
-from ppc_drake.simulation.controllers import CONTROLLERS, PluginError, resolve_controller
+from ppc_drake.simulation.controllers import (
+    CONTROLLERS,
+    FILTERED,
+    PluginError,
+    resolve_controller,
+)
 from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.simulation.simulator import simulate
@@ -726,7 +731,9 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         raise PluginError(f"{err} (run the report from the repository's root)") from None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    flown = (*CONTROLLERS, EXAMPLE_PLUGIN)
+    # The paper's claims' runs; the MPC and the filtered controllers are not in the report yet
+    # (docs/mpc-cbf.md).
+    flown = (*(c for c in CONTROLLERS if c != "mpc" and c not in FILTERED), EXAMPLE_PLUGIN)
     orbit, orbit_results, orbit_m = _runs("paper-orbit", flown, log)
     plot_tracking_error(
         {k: orbit_results[k] for k in ("ppc", "pid")},

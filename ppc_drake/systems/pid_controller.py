@@ -2,6 +2,8 @@
 
 from pydrake.systems.framework import LeafSystem
 
+from ppc_drake.systems.safety_filter_state import SafetyFilterState
+
 
 class DiscretePid(LeafSystem):
     """force = -m_nom (kp e_k + ki sum_{i<=k} e_i T + kd e'_k), sampled and held every period T.
@@ -13,14 +15,15 @@ class DiscretePid(LeafSystem):
     Ports:
         in  `state` [x1 (n, m), x2 (n, m/s)],
             `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
-        out `force` (n, N), held over each period
+        out `force` (n, N), held over each period; with a safety filter (pid-cbf) also
+            `safety_filter` (systems/safety_filter_state.py)
     State (discrete): the force; the integral sum e_i T over the samples before the latest
         (m s); the latest sample's error (m) and time (s).
     Assumptions and limitations: the gains are per unit mass, scaled by nominal_mass_kg; no
         anti-windup and no saturation (the actuators saturate).
     """
 
-    def __init__(self, pid_config, n_axes, period_s):
+    def __init__(self, pid_config, n_axes, period_s, safety_filter=None):
         super().__init__()
         self._gains = pid_config
         self._n = n_axes
@@ -38,6 +41,9 @@ class DiscretePid(LeafSystem):
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
         self.DeclareStateOutputPort("force", self._force_index)
+        self._filter = (
+            None if safety_filter is None else SafetyFilterState(self, safety_filter, n_axes)
+        )
 
     def _sample(self, context, discrete_state):
         n, g, t = self._n, self._gains, context.get_time()
@@ -53,6 +59,8 @@ class DiscretePid(LeafSystem):
             integral_before = integral_before + latest_error * self._period
         integral = integral_before + e * self._period
         force = -g.nominal_mass_kg * (g.kp * e + g.ki * integral + g.kd * e_dot)
+        if self._filter is not None:
+            force = self._filter.apply(discrete_state, t, force, x, ref)
         discrete_state.set_value(self._force_index, force)
         discrete_state.set_value(self._integral_index, integral_before)
         discrete_state.set_value(self._latest_error_index, e)

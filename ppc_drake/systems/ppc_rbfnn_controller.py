@@ -27,7 +27,17 @@ class PpcRbfnnController(Diagram):
     each sample) or "continuous" (from the live state, ContinuousAdaptiveLaw).
     """
 
-    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc", runs=1):
+    def __init__(
+        self,
+        *,
+        ppc_config,
+        bound_config,
+        n_axes,
+        period_s,
+        variant="ppc",
+        runs=1,
+        safety_filter=None,
+    ):
         super().__init__()
         builder = DiagramBuilder()
         sampler = builder.AddNamedSystem(
@@ -39,6 +49,7 @@ class PpcRbfnnController(Diagram):
                 period_s=period_s,
                 variant=variant,
                 runs=runs,
+                safety_filter=safety_filter,
             ),
         )
         builder.ExportInput(sampler.GetInputPort("state"), "state")
@@ -60,6 +71,8 @@ class PpcRbfnnController(Diagram):
         builder.Connect(adaptive.get_output_port(), sampler.GetInputPort("theta_hat"))
         builder.ExportOutput(sampler.GetOutputPort("force"), "force")
         builder.ExportOutput(adaptive.get_output_port(), "theta_hat")
+        if sampler.HasOutputPort("safety_filter"):
+            builder.ExportOutput(sampler.GetOutputPort("safety_filter"), "safety_filter")
         builder.BuildInto(self)
         self.set_name("ppc_rbfnn_controller")
 

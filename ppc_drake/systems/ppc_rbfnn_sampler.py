@@ -5,6 +5,7 @@ from pydrake.systems.framework import EventStatus, LeafSystem
 
 from ppc_drake.models.ppc_law import PpcRbfnnLaw
 from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
+from ppc_drake.systems.safety_filter_state import SafetyFilterState
 
 
 class PpcRbfnnSampler(LeafSystem):
@@ -14,7 +15,8 @@ class PpcRbfnnSampler(LeafSystem):
         in  `state` [x1 (n, m), x2 (n, m/s)], `reference` [y_r, y_r', y_r''] (3n, m, m/s,
             m/s^2), `theta_hat` [theta1_hat, theta2_hat] (2n); ppc-ff-bias also
             `bias_acceleration` (n, m/s^2), the estimate it cancels
-        out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws
+        out `force` (n, N); `theta_drive` (2n, 1/s), the drives of the adaptive laws; with a
+            safety filter (ppc-ff-cbf) also `safety_filter` (systems/safety_filter_state.py)
     State (discrete): the force and the drives, so the force is a zero-order hold and no output
         feeds through to an input; in a batch, per run, the time of its first sample outside
         the corridor (-1 while there is none).
@@ -29,7 +31,17 @@ class PpcRbfnnSampler(LeafSystem):
     in a digital controller; the adaptive laws then integrate them in continuous time.
     """
 
-    def __init__(self, *, ppc_config, bound_config, n_axes, period_s, variant="ppc", runs=1):
+    def __init__(
+        self,
+        *,
+        ppc_config,
+        bound_config,
+        n_axes,
+        period_s,
+        variant="ppc",
+        runs=1,
+        safety_filter=None,
+    ):
         super().__init__()
         self._law = PpcRbfnnLaw(ppc_config, variant)
         self._bound = bound_config
@@ -52,6 +64,9 @@ class PpcRbfnnSampler(LeafSystem):
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
         self.DeclareStateOutputPort("force", self._force_index)
         self.DeclareStateOutputPort("theta_drive", self._drive_index)
+        self._filter = (
+            None if safety_filter is None else SafetyFilterState(self, safety_filter, n_axes)
+        )
 
     def _undefined(self, t):
         return EventStatus.ReachedTermination(
@@ -83,6 +98,8 @@ class PpcRbfnnSampler(LeafSystem):
         if self._runs == 1:  # one run: a few numpy calls per sample are a tenth of its cost
             if not np.isfinite(force.sum() + drive.sum()):
                 return self._undefined(t)
+            if self._filter is not None:  # the law's drives are those of its own force
+                force = self._filter.apply(discrete_state, t, force, x, ref)
         else:
             undefined = self.undefined_times(context)
             # [theta1 drives, theta2 drives] of n axes each: (2, runs, axes per run).

@@ -81,7 +81,11 @@ def test_names_specs_and_the_source_hash():
 @pytest.mark.parametrize(
     "spec, words",
     [
-        ("lqr", "not one of ppc, ppc-only, rbfnn-only, ppc-ff, ppc-ff-bias, pid"),
+        (
+            "lqr",
+            "not one of ppc, ppc-only, rbfnn-only, ppc-ff, ppc-ff-bias, ppc-ff-cbf, pid, "
+            "pid-cbf, mpc",
+        ),
         ("no_such_package.law:make", "cannot import no_such_package.law (ModuleNotFoundError"),
         ("missing/law.py:make", "no file missing/law.py"),
         (f"{PLUGINS / 'broken_import.py'}:make", "raised ImportError: needs a package"),

@@ -1,0 +1,95 @@
+"""Linear MPC with the corridor and the thrust limits as constraints (docs/mpc-cbf.md): its
+configuration, model and weights in numpy; the program is systems/corridor_mpc.py.
+
+Each axis is taken as a double integrator of the controller's mass m, sampled with the control
+period T and a zero-order hold, in error coordinates: x = [e, e'] (m, m/s), x[k+1] = A x[k] +
+B a[k], with a = f/m - y_r'' the commanded acceleration beyond the planned path's. Over a
+horizon of N samples the program minimises
+
+    sum_{k<N} (x[k]' Q x[k] + R a[k]^2 + c |f[k]|) + x[N]' P x[N] + rho sum_k s[k]
+
+subject to the model, |e[k]| <= e_h(t_k) - margin + s[k] (k = 1..N, s >= 0: a soft corridor, so
+that an infeasible sample never ends the run; its use is counted) and -F- <= f[k] <= F+ (the
+actuator's limits, if it has any). P solves the discrete Riccati equation of (A, B, Q, R), so
+with no constraint active the first move is the infinite-horizon LQR's: the test of the
+program.
+"""
+
+import dataclasses as dc
+
+import numpy as np
+
+from ppc_drake.models.sensing import predicted_covariance, steady_state_predicted_covariance
+
+
+@dc.dataclass
+class Mpc:
+    """The scenario's `mpc` group: horizon, weights (per unit mass, like the PID's gains), the
+    mass the model assumes and the corridor's tightening."""
+
+    horizon_steps: int = 30  # N: 3 s at the 0.1 s period, about one closed-loop time constant
+    position_weight: float = 1.0  # Q[0, 0], 1/m^2
+    velocity_weight: float = 0.0  # Q[1, 1], s^2/m^2
+    effort_weight: float = 10.0  # R, s^4/m^2 (with Q these give the LQR example's K)
+    # c: an L1 (fuel) term on the force, in 1/N; 0 leaves the program an LQR with constraints.
+    fuel_weight: float = 0.0
+    slack_weight: float = 1.0e6  # rho, 1/m: an exact penalty, far above the corridor's price
+    # The mass the model assumes (kg); None: the PID's nominal mass (pid.nominal_mass_kg).
+    mass_kg: float | None = None
+    # The corridor is tightened by margin_sigmas x the standard deviation of the position the
+    # controller does not know: its estimate's error and one period of unmodelled disturbance.
+    margin_sigmas: float = 3.0
+
+
+def corridor_margin_m(mpc, scenario, mass_kg):
+    """The tightening of the corridor (m): margin_sigmas x sqrt(estimate variance + one period
+    of the disturbance's position effect (sigma_d / m) T^2 / 2, squared)."""
+    plant, T = scenario.plant(), scenario.control_period_s
+    variance = (0.5 * plant.disturbance_std_n / mass_kg * T**2) ** 2
+    camera = scenario.camera
+    if camera is not None:
+        P = steady_state_predicted_covariance(
+            camera.noise_std_m,
+            camera.acceleration_std_m_s2,
+            camera.period_s,
+            prediction_periods=camera.prediction_periods,
+        )
+        variance += P[0, 0]
+    return mpc.margin_sigmas * float(np.sqrt(variance))
+
+
+@dc.dataclass(frozen=True)
+class MpcMove:
+    """One sample's solution: the force to hold (n, N), whether the solver succeeded, and per
+    axis whether the corridor's slack was used; the solve's wall time (s)."""
+
+    force_n: np.ndarray
+    solved: bool
+    slack_used: np.ndarray
+    solve_time_s: float
+
+
+def sampled_double_integrator(period_s):
+    """(A, B) of x = [p, v] driven by an acceleration held over the period."""
+    T = period_s
+    return np.array([[1.0, T], [0.0, 1.0]]), np.array([[0.5 * T**2], [T]])
+
+
+def riccati(A, B, Q, R):
+    """P of the control Riccati equation P = Q + A'PA - A'PB (R + B'PB)^-1 B'PA.
+
+    It is the filter's equation (models/sensing.predicted_covariance) for the dual pair
+    (A', B'), so the same recursion solves it.
+    """
+    return predicted_covariance(A.T, B.T, Q, R)
+
+
+def terminal_weight(mpc, period_s):
+    """(P, K): the Riccati solution of the sampled double integrator with the MPC's weights and
+    the LQR gain K = (R + B'PB)^-1 B'PA (1 x 2: 1/s^2, 1/s) its first move equals unconstrained."""
+    A, B = sampled_double_integrator(period_s)
+    Q = np.diag([mpc.position_weight, mpc.velocity_weight])
+    R = np.array([[mpc.effort_weight]])
+    P = riccati(A, B, Q, R)
+    K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
+    return P, K

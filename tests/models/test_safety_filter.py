@@ -1,0 +1,108 @@
+"""The corridor's barrier filter: untouched when safe, the QP's projection when not (checked
+against Drake's QP solver), the barrier's own differential inequality, and infeasibility."""
+
+import numpy as np
+import pytest
+from pydrake.solvers import ClarabelSolver, MathematicalProgram, SolverOptions
+
+from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
+from ppc_drake.models.safety_filter import (
+    CorridorBarrier,
+    SafetyFilter,
+    barrier_interval,
+    filter_force,
+)
+from ppc_drake.scenario.schema import Bound
+
+MASS = 300.0
+BOUND = Bound(a=1.0, T=300.0, b=0.1)
+
+
+def _barrier(limits=None, rate=0.05, margin=0.0):
+    return CorridorBarrier(
+        SafetyFilter(rate_1_s=rate, margin_m_s2=margin),
+        bound=BOUND,
+        mass_kg=MASS,
+        force_limits_n=limits,
+        disturbance_std_n=0.0,
+    )
+
+
+def test_a_safe_command_is_left_untouched():
+    f = _barrier().apply(10.0, np.array([0.01, -0.02]), np.zeros(2), np.zeros(2), np.zeros(2))
+    np.testing.assert_array_equal(f.force_n, [0.01, -0.02])
+    assert not f.active.any() and not f.infeasible.any()
+
+
+def test_the_interval_ends_hold_the_barrier_condition_with_equality():
+    """h'' + 2 w h' + w^2 h = 0 for h = e_h - e at the upper end, e'' = f/m - y_r'', with the
+    corridor's derivatives by finite differences (not the filter's closed form)."""
+    t, w, e, e_dot, y_r_ddot = 40.0, 0.05, 0.3, 0.01, 2e-4
+    d = 1e-3
+    e_h = prescribed_bound(t, BOUND)
+    e_h_dot = prescribed_bound_rate(t, BOUND)
+    e_h_ddot = (prescribed_bound_rate(t + d, BOUND) - prescribed_bound_rate(t - d, BOUND)) / (2 * d)
+    low, high = barrier_interval(
+        e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, rate=w, margin=0.0, mass=MASS
+    )
+    for sign, f in ((1.0, high), (-1.0, low)):  # h+ = e_h - e and h- = e_h + e
+        h, h_dot = e_h - sign * e, e_h_dot - sign * e_dot
+        h_ddot = e_h_ddot - sign * (f / MASS - y_r_ddot)
+        assert h_ddot + 2 * w * h_dot + w * w * h == pytest.approx(0.0, abs=1e-12)
+
+
+def _qp(nominal, low, high, limits):
+    """min (f - nominal)^2 in the barrier's interval and the limits, by Drake's QP solver."""
+    prog = MathematicalProgram()
+    f = prog.NewContinuousVariables(1)
+    prog.AddQuadraticCost([[2.0]], [-2.0 * nominal], f, is_convex=True)
+    prog.AddBoundingBoxConstraint(max(low, -limits[0]), min(high, limits[1]), f)
+    solver, options = ClarabelSolver(), SolverOptions()
+    for name in ("tol_gap_abs", "tol_gap_rel", "tol_feas"):  # from 1e-8: ~1e-7 N off a bound
+        options.SetOption(solver.solver_id(), name, 1e-12)
+    result = solver.Solve(prog, None, options)
+    assert result.is_success()
+    return result.GetSolution(f)[0]
+
+
+def test_the_closed_form_is_the_qp_solution():
+    rng = np.random.default_rng(0)
+    checked = 0
+    for _ in range(200):
+        limits = rng.uniform(0.005, 0.05, size=(1, 2))
+        low, high = np.sort(rng.uniform(-0.06, 0.06, size=2))
+        nominal = rng.uniform(-0.1, 0.1)
+        f = filter_force(np.array([nominal]), np.array([low]), np.array([high]), limits)
+        if f.infeasible[0]:
+            continue
+        assert f.force_n[0] == pytest.approx(_qp(nominal, low, high, limits[0]), abs=1e-8)
+        checked += 1
+    assert checked > 100
+
+
+def test_an_unsafe_command_is_projected_onto_the_barrier():
+    """Moving towards the upper face at 1 cm/s: a push towards it is cut to the interval's end."""
+    barrier = _barrier()
+    t, e, e_dot = 600.0, np.array([0.1]), np.array([0.01])
+    f = barrier.apply(t, np.array([1.0]), e, e_dot, np.zeros(1))
+    e_h = prescribed_bound(t, BOUND)
+    decay = BOUND.a * np.exp(-t / BOUND.T)
+    w = 0.05
+    high = MASS * (decay / BOUND.T**2 + 2 * w * (-decay / BOUND.T - 0.01) + w * w * (e_h - 0.1))
+    assert f.active[0] and not f.infeasible[0]
+    assert f.force_n[0] == pytest.approx(high, rel=1e-12)
+
+
+def test_when_barrier_and_limit_cannot_both_hold_it_brakes_at_the_limit_and_says_so():
+    barrier = _barrier(limits=np.array([[0.01, 0.01]]))
+    # Rushing at the upper face: the barrier asks for more braking than 10 mN.
+    f = barrier.apply(600.0, np.array([0.0]), np.array([0.15]), np.array([0.05]), np.zeros(1))
+    assert f.infeasible[0]
+    assert f.force_n[0] == -0.01
+
+
+def test_the_margin_narrows_the_interval_by_mass_times_margin():
+    args = dict(e=0.0, e_dot=0.0, y_r_ddot=0.0, e_h=0.5, e_h_dot=0.0, e_h_ddot=0.0, rate=0.1)
+    low0, high0 = barrier_interval(**args, margin=0.0, mass=MASS)
+    low1, high1 = barrier_interval(**args, margin=1e-3, mass=MASS)
+    assert high0 - high1 == pytest.approx(0.3) and low1 - low0 == pytest.approx(0.3)

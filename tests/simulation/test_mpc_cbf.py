@@ -1,0 +1,117 @@
+"""The corridor MPC and the barrier-filtered controllers in the closed loop (docs/mpc-cbf.md):
+the force held is the program's or the filter's for what the controller saw at the sample, the
+filter keeps a corridor the PID alone breaches, and every sample's outcome is counted."""
+
+import numpy as np
+import pytest
+from pydrake.systems.analysis import Simulator
+
+import ppc_drake as pd
+from ppc_drake.models.mpc import MpcMove, corridor_margin_m
+from ppc_drake.models.safety_filter import CorridorBarrier
+from ppc_drake.simulation.metrics import run_metrics
+from ppc_drake.systems.corridor_mpc import CorridorMpc
+from ppc_drake.systems.mpc_controller import MpcController
+
+
+def _seen(result, n):
+    """What the controller read at each sample: (state [x1, x2], reference) rows."""
+    s = result.series
+    return s.get("estimated_state", s["state"][:, : 2 * n]), s["reference"]
+
+
+def test_the_mpc_holds_its_programs_first_move_for_the_state_it_sampled():
+    scenario = pd.load_scenario("paper-orbit", assignments=["duration_s=3"])
+    result = pd.simulate(scenario, "mpc")
+    assert result.status == "ok"
+    n, mpc, T = 3, scenario.mpc, scenario.control_period_s
+    program = CorridorMpc(
+        mpc,
+        n_axes=n,
+        period_s=T,
+        mass_kg=scenario.pid.nominal_mass_kg,
+        force_limits_n=None,
+        bound=scenario.bound,
+        margin_m=corridor_margin_m(mpc, scenario, scenario.pid.nominal_mass_kg),
+    )
+    x, ref = _seen(result, n)
+    t = result.series["t"]
+    for k in (0, 7, 20):  # the force logged at t_(k+1) is the sample at t_k
+        horizon = t[k] + T * np.arange(mpc.horizon_steps)
+        path_ddot = scenario.planned_path_at(horizon[:, None])[2]
+        move = program.move(t[k], x[k, :n] - ref[k, :n], x[k, n:] - ref[k, n : 2 * n], path_ddot)
+        np.testing.assert_allclose(result.series["force"][k + 1], move.force_n, rtol=1e-7)
+    assert run_metrics(result, scenario)["qp_failed_samples"] == 0
+
+
+class _FailsOnce:
+    """A program whose second solve fails: the system must hold the first force and say so."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def move(self, t, e, e_dot, path_ddot):
+        self.calls += 1
+        if self.calls == 3:  # the initialisation and the t = 0 sample, then the t = 0.1 one
+            return MpcMove(np.full(1, np.nan), False, np.zeros(1, bool), 0.0)
+        return MpcMove(np.array([float(self.calls)]), True, np.zeros(1, bool), 0.0)
+
+
+def test_a_failed_solve_holds_the_previous_force_and_is_recorded():
+    system = MpcController(
+        _FailsOnce(), n_axes=1, period_s=0.1, horizon_steps=2, path_ddot=lambda t: np.zeros((2, 1))
+    )
+    context = system.CreateDefaultContext()
+    system.GetInputPort("state").FixValue(context, np.zeros(2))
+    system.GetInputPort("reference").FixValue(context, np.zeros(3))
+    simulator = Simulator(system, context)
+    simulator.Initialize()
+    simulator.AdvanceTo(0.15)  # samples at 0 and 0.1 (the second of them fails)
+    state = simulator.get_context()
+    assert system.GetOutputPort("force").Eval(state)[0] == 2.0  # the t = 0 sample's force
+    np.testing.assert_array_equal(system.GetOutputPort("mpc_status").Eval(state), [0.0, 0.0])
+
+
+@pytest.fixture(scope="module")
+def orbit_pwm():
+    scenario = pd.load_scenario("orbit-pwm", assignments=["duration_s=300"])
+    return scenario, {c: pd.simulate(scenario, c) for c in ("pid", "pid-cbf")}
+
+
+def test_the_filter_keeps_the_corridor_the_pid_breaches_and_counts_what_it_could_not(orbit_pwm):
+    """orbit-pwm: the paper's PID saturates the 10 mN thrusters and leaves the corridor (at
+    217 s); the same PID behind the barrier stays inside, and the samples where the barrier and
+    the thrusters could not both hold are counted, not hidden."""
+    scenario, runs = orbit_pwm
+    assert runs["pid"].status == "breached"
+    filtered = run_metrics(runs["pid-cbf"], scenario)
+    assert filtered["status"] == "ok" and filtered["max_bound_ratio"] < 1.0
+    assert filtered["filter_active_samples"] > 0
+    assert filtered["filter_infeasible_samples"] > 0
+    assert filtered["controller_samples"] == len(runs["pid-cbf"].series["t"]) - 1
+
+
+def test_the_held_force_is_the_filters_for_what_the_pid_saw(orbit_pwm):
+    """Recompute the barrier's interval from the logged estimate at each sample: every held
+    force lies in it and in the thrusters' limits, or the sample is flagged infeasible."""
+    scenario, runs = orbit_pwm
+    result, n = runs["pid-cbf"], 3
+    barrier = CorridorBarrier(
+        scenario.cbf,
+        bound=scenario.bound,
+        mass_kg=scenario.pid.nominal_mass_kg,
+        force_limits_n=scenario.force_limits_n(),
+        disturbance_std_n=scenario.plant().disturbance_std_n,
+    )
+    x, ref = _seen(result, n)
+    t, force = result.series["t"], result.series["force"]
+    record = result.series["safety_filter"]
+    limits = scenario.force_limits_n()
+    for k in range(0, len(t) - 1, 37):
+        # The filtered force is a fixed point of the filter: projecting it again changes nothing.
+        again = barrier.apply(
+            t[k], force[k + 1], x[k, :n] - ref[k, :n], x[k, n:] - ref[k, n : 2 * n], ref[k, 2 * n :]
+        )
+        feasible = record[k + 1, n:] == 0.0
+        np.testing.assert_allclose(again.force_n[feasible], force[k + 1][feasible], rtol=1e-12)
+        assert np.all(force[k + 1] >= -limits[:, 0]) and np.all(force[k + 1] <= limits[:, 1])

@@ -1,0 +1,89 @@
+"""The corridor MPC against independent truths: Drake's LQR when no constraint is active, the
+actuator's limit when one is, the slack when the corridor cannot hold, a status on failure."""
+
+import numpy as np
+import pytest
+from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
+
+from ppc_drake.models.mpc import Mpc
+from ppc_drake.scenario.schema import Bound
+from ppc_drake.systems.corridor_mpc import CorridorMpc
+
+T, MASS = 0.1, 300.0
+WIDE = Bound(a=0.0, T=100.0, b=10.0)  # a corridor no move of these tests comes near
+
+
+def _program(mpc=Mpc(), *, limits=None, bound=WIDE, n=3, margin=0.0):
+    return CorridorMpc(
+        mpc,
+        n_axes=n,
+        period_s=T,
+        mass_kg=MASS,
+        force_limits_n=limits,
+        bound=bound,
+        margin_m=margin,
+    )
+
+
+def _lqr_gain(mpc):
+    A = np.array([[1.0, T], [0.0, 1.0]])
+    B = np.array([[0.5 * T**2], [T]])
+    Q = np.diag([mpc.position_weight, mpc.velocity_weight])
+    K, _ = DiscreteTimeLinearQuadraticRegulator(A, B, Q, np.array([[mpc.effort_weight]]))
+    return K[0]
+
+
+def test_with_no_constraint_active_the_first_move_is_the_lqr_move():
+    mpc = Mpc(velocity_weight=0.5)
+    e, e_dot = np.array([0.01, -0.02, 0.005]), np.array([0.001, 0.0, -0.002])
+    path_ddot = np.tile([1e-4, -2e-4, 0.0], (mpc.horizon_steps, 1))
+    move = _program(mpc).move(500.0, e, e_dot, path_ddot)
+    K = _lqr_gain(mpc)
+    expected = MASS * (path_ddot[0] - (K[0] * e + K[1] * e_dot))
+    assert move.solved and not move.slack_used.any()
+    np.testing.assert_allclose(move.force_n, expected, rtol=1e-9, atol=1e-12)
+
+
+def test_the_horizon_does_not_change_the_unconstrained_move():
+    """The Riccati terminal weight makes any horizon give the infinite-horizon move."""
+    e, e_dot = np.array([0.02]), np.array([-0.003])
+    moves = [
+        _program(Mpc(horizon_steps=N), n=1).move(0.0, e, e_dot, np.zeros((N, 1))).force_n
+        for N in (1, 7, 40)
+    ]
+    np.testing.assert_allclose(moves[0], moves[1], rtol=1e-8)
+    np.testing.assert_allclose(moves[0], moves[2], rtol=1e-8)
+
+
+def test_with_an_active_thrust_limit_the_move_is_at_the_limit_on_the_lqr_side():
+    limits = np.array([[0.01, 0.02]] * 3)
+    e, e_dot = np.array([0.5, -0.5, 0.3]), np.zeros(3)
+    move = _program(limits=limits).move(0.0, e, e_dot, np.zeros((30, 3)))
+    # The LQR asks for about -0.3 x 300 x e: far past the limit, the side opposite the error.
+    # To the interior-point solver's tolerance (1e-8 relative, on forces of order 1 N).
+    np.testing.assert_allclose(move.force_n, [-0.01, 0.02, -0.01], atol=1e-7)
+
+
+def test_a_corridor_that_cannot_hold_uses_the_slack_and_still_moves():
+    """0.9 cm from a 1 cm face, leaving it at 1 cm/s, with 10 mN: no move keeps the corridor."""
+    limits = np.array([[0.01, 0.01]])
+    move = _program(limits=limits, bound=Bound(a=0.0, b=0.01), n=1).move(
+        0.0, np.array([0.009]), np.array([0.01]), np.zeros((30, 1))
+    )
+    assert move.solved and move.slack_used[0]
+    assert move.force_n[0] == pytest.approx(-0.01, abs=1e-7)  # braking as hard as it can
+
+
+def test_the_margin_tightens_the_corridor():
+    """1 mm off is inside a 10 mm corridor, outside one tightened by 9.5 mm (and 10 mN cannot
+    bring it back within one sample)."""
+    bound, e, limits = Bound(a=0.0, b=0.01), np.array([0.001]), np.array([[0.01, 0.01]])
+    args = (0.0, e, np.zeros(1), np.zeros((30, 1)))
+    loose = _program(bound=bound, n=1, limits=limits).move(*args)
+    tight = _program(bound=bound, n=1, limits=limits, margin=0.0095).move(*args)
+    assert not loose.slack_used[0] and tight.slack_used[0]
+
+
+def test_a_failed_solve_is_a_status_not_an_exception():
+    move = _program(n=1).move(0.0, np.array([np.nan]), np.zeros(1), np.zeros((30, 1)))
+    assert not move.solved
