@@ -60,13 +60,15 @@ def corridor_margin_m(mpc, scenario, mass_kg):
 
 @dc.dataclass(frozen=True)
 class MpcMove:
-    """One sample's solution: the force to hold (n, N), whether the solver succeeded, and per
-    axis whether the corridor's slack was used; the solve's wall time (s)."""
+    """One sample's solution: the force to hold (n, N), whether it was solved, whether that took
+    the QP (else the LQR's plan was feasible, so optimal), per axis whether the corridor's slack
+    was used, and the solve's wall time (s)."""
 
     force_n: np.ndarray
     solved: bool
     slack_used: np.ndarray
     solve_time_s: float
+    qp: bool = True
 
 
 def sampled_double_integrator(period_s):
@@ -93,3 +95,20 @@ def terminal_weight(mpc, period_s):
     P = riccati(A, B, Q, R)
     K = np.linalg.solve(R + B.T @ P @ B, B.T @ P @ A)
     return P, K
+
+
+def lqr_plan(K, period_s, x0, horizon_steps):
+    """The LQR's plan from x0 (n, 2): (positions e[1..N], accelerations a[0..N-1]), each (N, n).
+
+    Without a constraint active it is the program's optimum (the terminal weight makes the
+    finite horizon the infinite one's); when it keeps every constraint it is therefore the
+    program's solution too (convex: the unconstrained optimum, feasible, is the constrained one).
+    """
+    A, B = sampled_double_integrator(period_s)
+    closed = A - B @ K
+    x, positions, accelerations = np.asarray(x0, dtype=float).T, [], []
+    for _ in range(horizon_steps):
+        accelerations.append(-(K @ x)[0])
+        x = closed @ x
+        positions.append(x[0])
+    return np.array(positions), np.array(accelerations)

@@ -6,7 +6,7 @@ import time
 import numpy as np
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
 
-from ppc_drake.models.mpc import MpcMove, sampled_double_integrator, terminal_weight
+from ppc_drake.models.mpc import MpcMove, lqr_plan, sampled_double_integrator, terminal_weight
 from ppc_drake.models.prescribed_performance import prescribed_bound
 
 
@@ -15,17 +15,22 @@ class CorridorMpc:
 
     The states stay variables (a sparse program: Clarabel solved it in 2.5 ms a sample, the
     condensed one with the states eliminated in 7.7 ms) and each kind of row is one binding per
-    axis (Drake translates every binding at every solve).
+    axis (Drake translates every binding at every solve). Without a fuel term, a sample whose
+    LQR plan keeps every constraint takes that plan (models/mpc.lqr_plan: it is the program's
+    solution) without calling the solver; `shortcut=False` always solves.
     """
 
-    def __init__(self, mpc, *, n_axes, period_s, mass_kg, force_limits_n, bound, margin_m):
+    def __init__(
+        self, mpc, *, n_axes, period_s, mass_kg, force_limits_n, bound, margin_m, shortcut=True
+    ):
         """force_limits_n (n, 2) [F-, F+] in N or None (ideal actuators); bound the corridor."""
         self._n, self._N, self._T = n_axes, mpc.horizon_steps, period_s
         self._mass, self._bound, self._margin = mass_kg, bound, margin_m
         self._limits = None if force_limits_n is None else np.asarray(force_limits_n, float)
         n, N = n_axes, mpc.horizon_steps
         A, B = sampled_double_integrator(period_s)
-        P, _ = terminal_weight(mpc, period_s)
+        P, self._K = terminal_weight(mpc, period_s)
+        self._shortcut = shortcut and mpc.fuel_weight == 0.0
         weights = np.kron(np.eye(N), np.diag([mpc.position_weight, mpc.velocity_weight]))
         weights[-2:, -2:] = P
         prog = self._prog = MathematicalProgram()
@@ -87,6 +92,18 @@ class CorridorMpc:
         planned path's acceleration path_ddot (N, n: m/s^2 at t_0..t_{N-1})."""
         n, N, T = self._n, self._N, self._T
         half = prescribed_bound(t + T * np.arange(1, N + 1), self._bound) - self._margin
+        if self._shortcut:
+            start = time.perf_counter()
+            positions, accelerations = lqr_plan(self._K, T, np.column_stack([e, e_dot]), N)
+            forces = self._mass * (accelerations + path_ddot)
+            inside = np.all(np.abs(positions) <= half[:, None])
+            if self._limits is not None:
+                inside = inside and np.all(
+                    (forces >= -self._limits[:, 0]) & (forces <= self._limits[:, 1])
+                )
+            if inside:
+                elapsed = time.perf_counter() - start
+                return MpcMove(forces[0], True, np.zeros(n, bool), elapsed, qp=False)
         for j in range(n):
             model = np.zeros(2 * N)
             model[:2] = self._A @ np.array([e[j], e_dot[j]])

@@ -10,8 +10,8 @@ class MpcController(LeafSystem):
     Ports:
         in  `state` [x1 (n, m), x2 (n, m/s)],
             `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
-        out `force` (n, N), held over each period; `mpc_status` [solved (1 or 0), slack used
-            (n, 1 or 0)] of the latest sample
+        out `force` (n, N), held over each period; `mpc_status` [solved, by the QP, slack
+            used (n)] of the latest sample, each 1 or 0
     State (discrete): the force and the status.
     Assumptions and limitations: the model is a double integrator per axis of the assumed mass
         (models/mpc.py); when the solver fails, the previous force is held and the sample says
@@ -28,7 +28,7 @@ class MpcController(LeafSystem):
         self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
         self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
         self._force_index = self.DeclareDiscreteState(n_axes)
-        self._status_index = self.DeclareDiscreteState(1 + n_axes)
+        self._status_index = self.DeclareDiscreteState(2 + n_axes)
         # The same grid and initialisation as the other controllers (systems/pid_controller.py).
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
@@ -45,5 +45,6 @@ class MpcController(LeafSystem):
         if move.solved:
             discrete_state.set_value(self._force_index, move.force_n)
         discrete_state.set_value(
-            self._status_index, np.concatenate([[float(move.solved)], move.slack_used * 1.0])
+            self._status_index,
+            np.concatenate([[float(move.solved), float(move.qp)], move.slack_used * 1.0]),
         )

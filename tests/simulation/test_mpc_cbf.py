@@ -69,7 +69,7 @@ def test_a_failed_solve_holds_the_previous_force_and_is_recorded():
     simulator.AdvanceTo(0.15)  # samples at 0 and 0.1 (the second of them fails)
     state = simulator.get_context()
     assert system.GetOutputPort("force").Eval(state)[0] == 2.0  # the t = 0 sample's force
-    np.testing.assert_array_equal(system.GetOutputPort("mpc_status").Eval(state), [0.0, 0.0])
+    np.testing.assert_array_equal(system.GetOutputPort("mpc_status").Eval(state), [0.0, 1.0, 0.0])
 
 
 @pytest.fixture(scope="module")

@@ -13,7 +13,9 @@ T, MASS = 0.1, 300.0
 WIDE = Bound(a=0.0, T=100.0, b=10.0)  # a corridor no move of these tests comes near
 
 
-def _program(mpc=Mpc(), *, limits=None, bound=WIDE, n=3, margin=0.0):
+def _program(mpc=Mpc(), *, limits=None, bound=WIDE, n=3, margin=0.0, shortcut=False):
+    """The program; by default it always solves the QP (the LQR plan's shortcut is tested on
+    its own)."""
     return CorridorMpc(
         mpc,
         n_axes=n,
@@ -22,6 +24,7 @@ def _program(mpc=Mpc(), *, limits=None, bound=WIDE, n=3, margin=0.0):
         force_limits_n=limits,
         bound=bound,
         margin_m=margin,
+        shortcut=shortcut,
     )
 
 
@@ -40,8 +43,27 @@ def test_with_no_constraint_active_the_first_move_is_the_lqr_move():
     move = _program(mpc).move(500.0, e, e_dot, path_ddot)
     K = _lqr_gain(mpc)
     expected = MASS * (path_ddot[0] - (K[0] * e + K[1] * e_dot))
-    assert move.solved and not move.slack_used.any()
+    assert move.solved and move.qp and not move.slack_used.any()
     np.testing.assert_allclose(move.force_n, expected, rtol=1e-9, atol=1e-12)
+    # The shortcut takes the LQR's plan when it keeps every constraint: the same move.
+    planned = _program(mpc, shortcut=True).move(500.0, e, e_dot, path_ddot)
+    assert planned.solved and not planned.qp
+    np.testing.assert_allclose(planned.force_n, expected, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    "limits, bound",
+    [(np.full((3, 2), 0.01), WIDE), (None, Bound(a=0.0, b=0.004))],
+    ids=["thrust limit", "corridor"],
+)
+def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_a_constraint(limits, bound):
+    # y leaves at 1 cm/s: the LQR brakes it too late for a 4 mm corridor, and asks for > 10 mN.
+    e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
+    args = (0.0, e, e_dot, np.zeros((30, 3)))
+    planned = _program(limits=limits, bound=bound, shortcut=True).move(*args)
+    solved = _program(limits=limits, bound=bound).move(*args)
+    assert planned.qp and solved.qp
+    np.testing.assert_allclose(planned.force_n, solved.force_n, rtol=1e-9)
 
 
 def test_the_horizon_does_not_change_the_unconstrained_move():
