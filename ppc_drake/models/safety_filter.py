@@ -36,8 +36,9 @@ class SafetyFilter:
 
 @dc.dataclass(frozen=True)
 class FilteredForce:
-    """The filtered force (n, N) and, per axis, whether it differs from the nominal one and
-    whether the barrier and the actuator's limits could not both hold."""
+    """The filtered force (n, N) and, per axis, whether the barrier changed it (beyond the
+    actuator's limits: a force only clipped to them is not counted) and whether the barrier
+    and the limits could not both hold."""
 
     force_n: np.ndarray
     active: np.ndarray
@@ -63,11 +64,13 @@ def filter_force(nominal, low, high, force_limits=None):
     nominal = np.asarray(nominal, dtype=float)
     empty = low > high
     force = np.where(empty, 0.5 * (low + high), np.clip(nominal, low, np.maximum(low, high)))
-    infeasible = empty
+    infeasible, saturated = empty, nominal
     if force_limits is not None:
         infeasible = empty | (low > force_limits[:, 1]) | (high < -force_limits[:, 0])
         force = np.clip(force, -force_limits[:, 0], force_limits[:, 1])
-    return FilteredForce(force, force != nominal, infeasible)
+        saturated = np.clip(nominal, -force_limits[:, 0], force_limits[:, 1])
+    # Active: the barrier changed the force, beyond what the actuator's limits alone would.
+    return FilteredForce(force, force != saturated, infeasible)
 
 
 def barrier_rate_1_s(config, bound, force_limits, mass):

@@ -99,6 +99,7 @@ def run_metrics(result, scenario):
 EVENTS = (
     "filter_active_samples",
     "filter_infeasible_samples",
+    "qp_samples",
     "qp_failed_samples",
     "slack_samples",
 )

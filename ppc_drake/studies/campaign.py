@@ -44,7 +44,7 @@ from ppc_drake.scenario import (
 from ppc_drake.simulation.assumptions import table_entries
 from ppc_drake.simulation.batch import BATCH_SIZE, batch_key, simulate_batch
 from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
-from ppc_drake.simulation.metrics import run_metrics, run_row
+from ppc_drake.simulation.metrics import EVENTS, run_metrics, run_row
 from ppc_drake.simulation.run_status import (
     BREACHED,
     FAILED,
@@ -439,6 +439,7 @@ class Campaign:
             "delivered_impulse_n_s",
             "sim_time_s",
             "wall_time_s",
+            *EVENTS,
         ]
         keys += ["assumptions_broken", *ASSUMPTION_COLUMNS]
         keys += [f"drawn:{k}" for k in sorted(self.config.dispersions)] + ["message"]
@@ -596,8 +597,20 @@ def summarize(campaign):
             "assumptions_broken": _count_words(
                 r.get("assumptions_broken", "") for r in mine if r["status"] != INVALID
             ),
+            # The MPC's and the safety filter's samples, summed over the runs (docs/mpc-cbf.md).
+            **_event_totals(mine),
         }
     return summary
+
+
+def _event_totals(rows):
+    """{"controller_events": {count: total}} over the rows that record it; {} if none does."""
+    totals = {}
+    for key in EVENTS:
+        values = [int(r[key]) for r in rows if r.get(key) not in ("", None)]
+        if values:
+            totals[key] = sum(values)
+    return {"controller_events": totals} if totals else {}
 
 
 def _median(texts):

@@ -106,3 +106,8 @@ def test_the_margin_narrows_the_interval_by_mass_times_margin():
     low0, high0 = barrier_interval(**args, margin=0.0, mass=MASS)
     low1, high1 = barrier_interval(**args, margin=1e-3, mass=MASS)
     assert high0 - high1 == pytest.approx(0.3) and low1 - low0 == pytest.approx(0.3)
+
+
+def test_a_force_only_clipped_to_the_limits_is_not_counted_as_the_barriers():
+    f = filter_force(np.array([0.5]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.01]]))
+    assert f.force_n[0] == 0.01 and not f.active[0] and not f.infeasible[0]

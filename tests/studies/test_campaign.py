@@ -429,3 +429,44 @@ def test_a_list_field_takes_a_vector_dispersion_and_each_run_reruns(tmp_path):
     with pytest.raises(ValueError, match="needs a list of 3 numbers"):
         campaign.check_dispersion_keys()
     assert not (tmp_path / "bad").exists()
+
+
+def test_the_filtered_and_mpc_runs_count_their_samples_in_rows_and_summary(tmp_path):
+    """orbit-pwm's 10 mN thrusters: the rows carry each run's filter and QP counts, a run alone
+    gives the same counts, and the summary's totals are the rows' sums. (In these 20 s the
+    barrier does not act yet: tests/simulation/test_mpc_cbf.py flies it long enough.)"""
+    config = tmp_path / "pwm.yaml"
+    config.write_text(
+        "scenario:\n  duration_s: 20.0\n"
+        "dispersions:\n  orbit.mass_kg: !Uniform {min: 250.0, max: 350.0}\n"
+    )
+    out = tmp_path / "c"
+    argv = ["campaign", "orbit-pwm", "--runs", "2", "--controllers", "pid-cbf", "mpc"]
+    assert main([*argv, "--config", str(config), "--out", str(out), "--workers", "2"]) == 0
+    rows = _rows(out / "results.csv")
+    summary = json.loads((out / "summary.json").read_text())["controllers"]
+    for controller, keys in (
+        ("pid-cbf", ("filter_active_samples", "filter_infeasible_samples")),
+        ("mpc", ("qp_samples", "qp_failed_samples", "slack_samples")),
+    ):
+        mine = [r for r in rows if r["controller"] == controller]
+        for key in keys:
+            assert summary[controller]["controller_events"][key] == sum(int(r[key]) for r in mine)
+        assert (
+            main(
+                [
+                    "simulate",
+                    "--config",
+                    str(out / "runs" / "1.yaml"),
+                    "--controller",
+                    controller,
+                    "--out",
+                    str(tmp_path / controller),
+                ]
+            )
+            == 0
+        )
+        alone = json.loads((tmp_path / controller / "metrics.json").read_text())["runs"]
+        for key in keys:
+            assert int(mine[1][key]) == alone[controller][key]
+    assert summary["mpc"]["controller_events"]["qp_samples"] > 0  # the thrust limit binds
