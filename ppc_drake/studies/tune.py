@@ -65,6 +65,15 @@ DEFAULT_RANGES["pid"] = {
     "pid.ki": GainRange(1e-4, 0.3),
     "pid.kd": GainRange(0.3, 10.0),
 }
+# The filtered controllers: their nominal law's gains and the barrier's rate (docs/mpc-cbf.md).
+DEFAULT_RANGES["pid-cbf"] = {**DEFAULT_RANGES["pid"], "cbf.rate_1_s": GainRange(3e-3, 0.3)}
+DEFAULT_RANGES["ppc-ff-cbf"] = {**DEFAULT_RANGES["ppc"], "cbf.rate_1_s": GainRange(3e-3, 0.3)}
+# The MPC's weights relative to the position's (1/m^2), and its horizon's reach through the
+# effort weight: R from a gentle to a stiff loop around the LQR example's 10 s^4/m^2.
+DEFAULT_RANGES["mpc"] = {
+    "mpc.effort_weight": GainRange(0.1, 1000.0),
+    "mpc.velocity_weight": GainRange(1e-3, 100.0),
+}
 TUNABLE_CONTROLLERS = tuple(DEFAULT_RANGES)
 
 
@@ -96,7 +105,9 @@ def candidates(config, budget):
     own = {}
     for key in sorted(config.ranges):
         try:
-            own[key] = float(field_value(config.scenario, key))
+            value = field_value(config.scenario, key)
+            # None: the scenario's rule stands for the value (e.g. cbf.rate_1_s).
+            own[key] = None if value is None else float(value)
         except ScenarioError as err:
             hint = (
                 " (candidate 0 is the scenario's own gains: give the plug-in's in the tune "
@@ -133,7 +144,7 @@ def run_search(
         for j, seed in enumerate(config.seeds):
             drawn = draw_dispersions(config, seed)
             assignments = (
-                *(assignment(k, v) for k, v in values.items()),
+                *(assignment(k, v) for k, v in values.items() if v is not None),
                 f"random_seed={seed}",
                 *(assignment(k, v) for k, v in drawn.items()),
             )

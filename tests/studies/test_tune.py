@@ -8,6 +8,8 @@ from pathlib import Path
 import pytest
 
 from ppc_drake.cli import main
+from ppc_drake.scenario import load_scenario
+from ppc_drake.studies.tune import candidates, load_tune_config
 
 
 def test_tune_finds_good_gains_and_its_overlay_reproduces_the_best_run(tmp_path, capsys):
@@ -116,3 +118,13 @@ def test_a_controller_without_default_ranges_needs_a_tune_file(tmp_path, capsys)
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
     assert "input port 'wind' is not one of" in capsys.readouterr().err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_gain_whose_value_is_a_rule_is_candidate_0_by_its_rule():
+    """cbf.rate_1_s is None in the presets (the barrier's rule picks it): candidate 0 keeps the
+    rule, assigning nothing, and the draws give it values from the range."""
+    config = load_tune_config(None, load_scenario("orbit-pwm"), "pid-cbf")
+    (index, own), *drawn = candidates(config, 3)
+    assert index == 0 and own["cbf.rate_1_s"] is None and own["pid.kp"] == 0.3399
+    low, high = config.ranges["cbf.rate_1_s"].low, config.ranges["cbf.rate_1_s"].high
+    assert all(low <= values["cbf.rate_1_s"] <= high for _, values in drawn)
