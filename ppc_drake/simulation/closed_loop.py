@@ -79,7 +79,7 @@ def _actuator(scenario, n_axes):
     return None
 
 
-def _barrier(scenario, n_axes):
+def barrier(scenario):
     """The corridor's barrier filter (models/safety_filter.py) with the PID's nominal mass unless
     the cbf group names one."""
     mass = scenario.cbf.mass_kg or scenario.pid.nominal_mass_kg
@@ -92,7 +92,7 @@ def _barrier(scenario, n_axes):
     )
 
 
-def _planned_acceleration(scenario):
+def planned_acceleration(scenario):
     """times (s, on the control grid) -> y_r'' there (len, n: m/s^2), tabulated once over the run
     and a horizon past its end (the MPC looks that far ahead)."""
     T = scenario.control_period_s
@@ -106,9 +106,11 @@ def _planned_acceleration(scenario):
     return lambda times: table[np.minimum(np.rint(np.asarray(times) / T).astype(int), last)]
 
 
-def _mpc(scenario, n_axes):
+def mpc_program(scenario, n_axes, *, shortcut=True):
+    """The MPC's program for `scenario` (systems/corridor_mpc.py): the PID's nominal mass unless
+    the mpc group names one, the actuator's limits, the corridor tightened by the rule."""
     mass = scenario.mpc.mass_kg or scenario.pid.nominal_mass_kg
-    program = CorridorMpc(
+    return CorridorMpc(
         scenario.mpc,
         n_axes=n_axes,
         period_s=scenario.control_period_s,
@@ -116,13 +118,17 @@ def _mpc(scenario, n_axes):
         force_limits_n=scenario.force_limits_n(),
         bound=scenario.bound,
         margin_m=corridor_margin_m(scenario.mpc, scenario, mass),
+        shortcut=shortcut,
     )
+
+
+def _mpc(scenario, n_axes):
     mpc = MpcController(
-        program,
+        mpc_program(scenario, n_axes),
         n_axes=n_axes,
         period_s=scenario.control_period_s,
         horizon_steps=scenario.mpc.horizon_steps,
-        path_ddot=_planned_acceleration(scenario),
+        path_ddot=planned_acceleration(scenario),
     )
     mpc.set_name("mpc_controller")
     return mpc
@@ -134,7 +140,7 @@ def make_controller(scenario, controller, n_axes, runs=1):
     if controller.is_plugin:
         return controller.make_system(scenario)
     controller = controller.name
-    barrier = _barrier(scenario, n_axes) if controller in FILTERED else None
+    safety_filter = barrier(scenario) if controller in FILTERED else None
     if controller in PPC_FAMILY:
         return PpcRbfnnController(
             ppc_config=scenario.resolved_ppc(),
@@ -143,11 +149,11 @@ def make_controller(scenario, controller, n_axes, runs=1):
             period_s=scenario.control_period_s,
             variant=controller,
             runs=runs,
-            safety_filter=barrier,
+            safety_filter=safety_filter,
         )
     if controller == "mpc":
         return _mpc(scenario, n_axes)
-    pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s, safety_filter=barrier)
+    pid = DiscretePid(scenario.pid, n_axes, scenario.control_period_s, safety_filter=safety_filter)
     pid.set_name("pid_controller")
     return pid
 

@@ -24,8 +24,15 @@ from ppc_drake.output.files import write_json
 from ppc_drake.output.provenance import machine
 from ppc_drake.scenario import load_scenario, preset_names
 from ppc_drake.simulation.batch import BATCH_SIZE
-from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS, build_closed_loop
+from ppc_drake.simulation.closed_loop import (
+    DIAGRAM_CONTROLLERS,
+    barrier,
+    build_closed_loop,
+    mpc_program,
+    planned_acceleration,
+)
 from ppc_drake.simulation.controllers import resolve_controllers
+from ppc_drake.simulation.metrics import controller_events
 from ppc_drake.simulation.run_status import FAILED, OK, status_counts
 from ppc_drake.simulation.simulator import make_simulator, simulate
 
@@ -41,11 +48,17 @@ TARGET_CAMPAIGN_FLOOR_RATIO = 3.0  # batched campaign CPU per run / floor run CP
 BENCH_CONTROLLERS = {"towing": ("ppc-ff", "ppc-ff-bias", "pid")}
 # The controllers whose one update the bench times: the paper's two laws.
 UNIT_COST_CONTROLLERS = ("ppc", "pid")
+# The MPC's cost is its solver's: timed per sample by qp_costs, not as a loop.
+LOOP_CONTROLLERS = tuple(c for c in DIAGRAM_CONTROLLERS if c != "mpc")
+# The flight computer the QP's time is scaled to: a space-grade processor (LEON3/4 or a
+# radiation-tolerant ARM at 100-400 MHz, no vector unit) is about 20x slower than this machine
+# per core on such code; the 0.1 s control period is the budget the worst sample must fit.
+FLIGHT_SLOWDOWN = 20.0
 
 
 def bench_controllers(name):
     """The controllers whose loops the bench times on preset `name`."""
-    return BENCH_CONTROLLERS.get(name, DIAGRAM_CONTROLLERS)
+    return BENCH_CONTROLLERS.get(name, LOOP_CONTROLLERS)
 
 
 def _best_of(repeats, run):
@@ -205,6 +218,58 @@ def unit_costs(scenario):
     return costs
 
 
+def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm")):
+    """Per preset, the MPC's compute per sample (ms) over one run's samples, solved again from
+    what the controller saw: the QP every time (median, p95, worst) and with the LQR plan's
+    shortcut; how many samples needed the QP; the barrier filter's cost (us)."""
+    costs = {}
+    for name in presets:
+        scenario = load_scenario(name, assignments=[f"duration_s={duration_s}"])
+        result = simulate(scenario, "mpc")
+        n, T = len(scenario.axis_names()), scenario.control_period_s
+        s = result.series
+        seen = s.get("estimated_state", s["state"][:, : 2 * n])
+        ref, t = s["reference"], s["t"]
+        path_ddot = planned_acceleration(scenario)
+        horizon = T * np.arange(scenario.mpc.horizon_steps)
+        rows = range(0, len(t) - 1, 5)  # every fifth sample: 2000 per 1000 s
+        inputs = [
+            (
+                t[k],
+                seen[k, :n] - ref[k, :n],
+                seen[k, n:] - ref[k, n : 2 * n],
+                path_ddot(t[k] + horizon),
+            )
+            for k in rows
+        ]
+        timed = {}
+        for label, shortcut in (("qp", False), ("with_shortcut", True)):
+            program = mpc_program(scenario, n, shortcut=shortcut)
+            times = []
+            for args in inputs:
+                start = time.perf_counter()
+                program.move(*args)
+                times.append(time.perf_counter() - start)
+            times = 1e3 * np.array(times)
+            timed[label] = {
+                "median_ms": float(np.median(times)),
+                "p95_ms": float(np.percentile(times, 95)),
+                "worst_ms": float(times.max()),
+            }
+        t_k, e, e_dot, _ = inputs[-1]
+        filtering, nominal = barrier(scenario), np.zeros(n)
+        filter_us = _mean_time_us(lambda: filtering.apply(t_k, nominal, e, e_dot, ref[-1, 2 * n :]))
+        events = controller_events(s)
+        costs[name] = {
+            **timed,
+            "samples": events["controller_samples"],
+            "qp_samples": events["qp_samples"],
+            "barrier_filter_us": filter_us,
+            "flight_worst_ms": FLIGHT_SLOWDOWN * timed["qp"]["worst_ms"],
+        }
+    return costs
+
+
 # Runs over seeds share one built Diagram (a System serves many Contexts): pydrake 1.51 never
 # frees a Diagram that holds a Python LeafSystem (drake issues #22515, #24162), about 1.5 MiB
 # each, so a campaign that rebuilt it per run would grow with the number of runs.
@@ -308,6 +373,13 @@ def run_bench(quick=False, log=print, *, plugins=()):
         f"{c['batched']['runs_per_minute']:.1f} batched ({c['speedup']:.1f}x)"
     )
     report["unit_costs_us"] = unit_costs(scenario)
+    report["qp_costs"] = qp_costs(duration)
+    for name, q in report["qp_costs"].items():
+        log(
+            f"  mpc on {name}: QP {q['qp']['median_ms']:.2f} ms median, "
+            f"{q['qp']['worst_ms']:.2f} ms worst; {q['qp_samples']} of {q['samples']} samples "
+            "needed it"
+        )
     report["memory"] = {
         "one_run": peak_memory_mib(duration, 1),
         "campaign": peak_memory_mib(100.0 if quick else duration, 5 if quick else 20),
@@ -334,6 +406,12 @@ def run_bench(quick=False, log=print, *, plugins=()):
             report["ratios"]["campaign_cpu_per_run_over_floor"] <= TARGET_CAMPAIGN_FLOOR_RATIO
         ),
     }
+    period = load_scenario("orbit-pwm").control_period_s
+    for name, q in report["qp_costs"].items():
+        report["targets"][
+            f"mpc on {name}: worst QP x {FLIGHT_SLOWDOWN:g} (flight computer) within half the "
+            f"{period:g} s period"
+        ] = q["flight_worst_ms"] <= 0.5e3 * period
     for name in preset_names():
         if load_scenario(name).camera is not None:
             for controller in bench_controllers(name):
@@ -361,6 +439,14 @@ def format_report(report):
         lines.append(
             f"{name:32} {r['wall_s']:9.3f} {r['cpu_s']:8.3f} {r['rtf']:11.0f} "
             f"{r.get('steps', ''):>7} {r.get('derivatives', ''):>8} {r.get('status', '')}"
+        )
+    for name, q in report.get("qp_costs", {}).items():
+        lines.append(
+            f"mpc on {name}: QP per sample {q['qp']['median_ms']:.2f} ms median, "
+            f"{q['qp']['p95_ms']:.2f} p95, {q['qp']['worst_ms']:.2f} worst; with the LQR "
+            f"plan's shortcut {q['with_shortcut']['median_ms']:.3f} ms median "
+            f"({q['qp_samples']} of {q['samples']} samples needed the QP); barrier filter "
+            f"{q['barrier_filter_us']:.0f} us"
         )
     u = report["unit_costs_us"]
     lines.append(

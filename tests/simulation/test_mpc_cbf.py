@@ -7,10 +7,9 @@ import pytest
 from pydrake.systems.analysis import Simulator
 
 import ppc_drake as pd
-from ppc_drake.models.mpc import MpcMove, corridor_margin_m
-from ppc_drake.models.safety_filter import CorridorBarrier
+from ppc_drake.models.mpc import MpcMove
+from ppc_drake.simulation.closed_loop import barrier, mpc_program
 from ppc_drake.simulation.metrics import run_metrics
-from ppc_drake.systems.corridor_mpc import CorridorMpc
 from ppc_drake.systems.mpc_controller import MpcController
 
 
@@ -25,15 +24,7 @@ def test_the_mpc_holds_its_programs_first_move_for_the_state_it_sampled():
     result = pd.simulate(scenario, "mpc")
     assert result.status == "ok"
     n, mpc, T = 3, scenario.mpc, scenario.control_period_s
-    program = CorridorMpc(
-        mpc,
-        n_axes=n,
-        period_s=T,
-        mass_kg=scenario.pid.nominal_mass_kg,
-        force_limits_n=None,
-        bound=scenario.bound,
-        margin_m=corridor_margin_m(mpc, scenario, scenario.pid.nominal_mass_kg),
-    )
+    program = mpc_program(scenario, n, shortcut=False)  # the QP itself, at every sample
     x, ref = _seen(result, n)
     t = result.series["t"]
     for k in (0, 7, 20):  # the force logged at t_(k+1) is the sample at t_k
@@ -96,20 +87,14 @@ def test_the_held_force_is_the_filters_for_what_the_pid_saw(orbit_pwm):
     force lies in it and in the thrusters' limits, or the sample is flagged infeasible."""
     scenario, runs = orbit_pwm
     result, n = runs["pid-cbf"], 3
-    barrier = CorridorBarrier(
-        scenario.cbf,
-        bound=scenario.bound,
-        mass_kg=scenario.pid.nominal_mass_kg,
-        force_limits_n=scenario.force_limits_n(),
-        disturbance_std_n=scenario.plant().disturbance_std_n,
-    )
+    filtering = barrier(scenario)
     x, ref = _seen(result, n)
     t, force = result.series["t"], result.series["force"]
     record = result.series["safety_filter"]
     limits = scenario.force_limits_n()
     for k in range(0, len(t) - 1, 37):
         # The filtered force is a fixed point of the filter: projecting it again changes nothing.
-        again = barrier.apply(
+        again = filtering.apply(
             t[k], force[k + 1], x[k, :n] - ref[k, :n], x[k, n:] - ref[k, n : 2 * n], ref[k, 2 * n :]
         )
         feasible = record[k + 1, n:] == 0.0
