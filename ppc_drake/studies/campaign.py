@@ -593,6 +593,10 @@ def summarize(campaign):
             "median_delivered_impulse_n_s": _median(
                 r["delivered_impulse_n_s"] for r in mine if r["status"] == OK
             ),
+            # The share of the samples whose command the actuator cut (assumptions.py).
+            "median_saturated_fraction": _median(
+                r.get("saturated_fraction") for r in mine if r["status"] != INVALID
+            ),
             # How many runs broke each of the guarantee's assumptions (assumptions.py).
             "assumptions_broken": _count_words(
                 r.get("assumptions_broken", "") for r in mine if r["status"] != INVALID

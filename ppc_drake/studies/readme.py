@@ -17,6 +17,7 @@ import re
 from pathlib import Path
 
 from ppc_drake.output.markdown import table
+from ppc_drake.studies.alternatives import COMPARE_HEADER, comparison_rows
 from ppc_drake.studies.design_choices import row_outcome
 from ppc_drake.studies.verdicts import outcome
 
@@ -316,6 +317,14 @@ def walk(files):
     return table(("scenario", "walk", "outcome", "steady max|e| (mm)", "spent"), rows)
 
 
+def alternatives(files):
+    """The comparison of every controller per scenario (report.json's campaigns, bench.json's
+    compute per sample) and the recommendation the report made from the same campaigns."""
+    report, bench_data = files["report.json"], files["bench.json"]
+    rows = comparison_rows(report["compare_campaigns"], bench_data.get("qp_costs", {}))
+    return table(COMPARE_HEADER, rows) + "\n\n" + "\n".join(report["recommendation"])
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -328,6 +337,7 @@ RENDERERS = {
     "bench": ("bench.json", bench),
     "towing": ("towing/summary.json", towing),
     "walk": (WALK_FILES, walk),
+    "alternatives": (("report.json", "bench.json"), alternatives),
 }
 
 

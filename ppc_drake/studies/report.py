@@ -26,6 +26,13 @@ from ppc_drake.simulation.controllers import (
 from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.alternatives import (
+    COMPARE_HEADER,
+    COMPARE_SCENARIOS,
+    COMPARED,
+    comparison_rows,
+    recommendation,
+)
 from ppc_drake.studies.campaign import Campaign, format_summary, load_campaign_config, run_campaign
 from ppc_drake.studies.design_choices import (
     TUNED_SEEDS,
@@ -723,6 +730,42 @@ def _bias_campaigns(out, orbit_tuned, campaign_runs, executor, log):
     }
 
 
+def _compare_section(compare):
+    """The report page's comparison: the table (compute per sample is `ppc-drake bench`'s, in
+    the project README) and the recommendation."""
+    return "\n".join(
+        [
+            "",
+            "## The controllers an engineer would pick instead",
+            "",
+            "Each scenario's campaign flies every controller with the preset's gains on the "
+            "same draws (docs/mpc-cbf.md). The QP's compute per sample is measured by "
+            "`ppc-drake bench`.",
+            "",
+            *table_lines(COMPARE_HEADER, comparison_rows(compare, {})),
+            "",
+            *recommendation(compare),
+            "",
+        ]
+    )
+
+
+def _compare_campaigns(out, campaign_runs, executor, log):
+    """{scenario: summary} of the comparison's campaigns (studies/alternatives.py): every
+    compared controller with the preset's gains, on the same draws."""
+    summaries = {}
+    for name in COMPARE_SCENARIOS:
+        runs = min(campaign_runs, ORBIT_PWM_RUNS) if name == "orbit-pwm" else campaign_runs
+        log(f"  campaign campaign-{name}-compare, {runs} runs x {len(COMPARED)} controllers")
+        config = load_campaign_config(
+            package_file("campaigns", f"{name}.yaml"), load_scenario(name)
+        )
+        summaries[name] = _campaign(
+            out / f"campaign-{name}-compare", config, list(COMPARED), runs, executor, log, name
+        )
+    return summaries
+
+
 def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures."""
     try:
@@ -770,6 +813,7 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         log,
     )
     bias_campaigns = _bias_campaigns(out, tuned, campaign_runs, executor, log)
+    compare = _compare_campaigns(out, campaign_runs, executor, log)
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", executor, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
@@ -796,10 +840,8 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         example, {**by_preset, "towing (truss 0)": towing_m}, summary, campaign_runs
     )
     bias_rows = _bias_rows(bias_campaigns)
-    write_text(
-        out / "README.md",
-        _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows),
-    )
+    page = _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows)
+    write_text(out / "README.md", page + _compare_section(compare))
     write_json(
         out / "report.json",
         {
@@ -818,6 +860,8 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
             "plugin_example": [dict(zip(PLUGIN_HEADER, r)) for r in plugin_rows],
             "bias": [dict(zip(BIAS_HEADER, r)) for r in bias_rows],
             "bias_campaigns": {label: c[0] for label, c in bias_campaigns.items()},
+            "compare_campaigns": compare,
+            "recommendation": recommendation(compare),
         },
     )
     return out / "README.md"

@@ -1,0 +1,117 @@
+"""The controllers an engineer would pick instead (docs/mpc-cbf.md): the comparison table of
+every scenario's campaign, and the recommendation it supports, in words made from its numbers."""
+
+# Compared on each scenario, with the preset's gains: the PPC family's two best, the PID, and
+# the methods that handle saturation and the corridor explicitly.
+COMPARED = ("ppc-ff", "ppc-ff-bias", "pid", "mpc", "pid-cbf", "ppc-ff-cbf")
+COMPARE_SCENARIOS = ("paper-orbit", "air-bearing", "orbit-pwm")
+COMPARE_HEADER = (
+    "scenario",
+    "controller",
+    "corridor kept",
+    "breach or stall rate (95 % CI)",
+    "steady max|e| median / max (mm)",
+    "median impulse (N s)",
+    "median saturated fraction",
+    "slack or infeasible samples",
+    "compute per sample",
+)
+
+
+def kept_everywhere(entry):
+    """Whether every run of a complete campaign kept the corridor to its end."""
+    not_kept = entry["breached"] + entry["stalled"] + entry["failed"]
+    return entry["complete"] and entry["simulated"] > 0 and not_kept == 0
+
+
+def _events(entry):
+    events = entry.get("controller_events", {})
+    if "slack_samples" in events:
+        return f"{events['slack_samples']} slack, {events['qp_failed_samples']} failed solves"
+    if "filter_infeasible_samples" in events:
+        return f"{events['filter_infeasible_samples']} infeasible"
+    return "-"
+
+
+def _compute(controller, qp_cost):
+    if controller != "mpc":
+        return "closed form" if controller in ("pid-cbf", "ppc-ff-cbf") else "law"
+    if qp_cost is None:
+        return "not benched"
+    q = qp_cost["qp"]
+    return f"QP {q['median_ms']:.2f} ms median, {q['worst_ms']:.2f} ms worst"
+
+
+def comparison_rows(summaries, qp_costs):
+    """One row per scenario and controller (COMPARE_HEADER). summaries: {scenario: campaign
+    summary}; qp_costs: bench.json's qp_costs ({scenario: ...}), or {} if not benched."""
+    rows = []
+    for scenario, summary in summaries.items():
+        for controller in COMPARED:
+            e = summary["controllers"][controller]
+            steady = e["steady_max_abs_error_m"]
+            low, high = e["breach_or_stall_rate_95ci"]
+            kept = e["simulated"] - e["breached"] - e["stalled"] - e["failed"]
+            saturated = e.get("median_saturated_fraction")
+            impulse = e["median_delivered_impulse_n_s"]
+            rows.append(
+                (
+                    scenario,
+                    controller,
+                    f"{kept} of {e['simulated']}" + ("" if e["complete"] else " (partial)"),
+                    f"{100 * low:.1f}-{100 * high:.1f} %",
+                    f"{1000 * steady['p50']:.2f} / {1000 * steady['max']:.2f}" if steady else "-",
+                    f"{impulse:.0f}" if impulse is not None else "-",
+                    f"{saturated:.2f}" if saturated is not None else "-",
+                    _events(e),
+                    _compute(controller, qp_costs.get(scenario)),
+                )
+            )
+    return rows
+
+
+def recommendation(summaries):
+    """Per scenario, the plain answer the table supports: among the controllers that kept the
+    corridor in every run, the most precise and the most frugal, with their margins."""
+    lines = []
+    for scenario, summary in summaries.items():
+        c = summary["controllers"]
+        kept = [k for k in COMPARED if kept_everywhere(c[k]) and c[k]["steady_max_abs_error_m"]]
+        if not kept:
+            best = min(COMPARED, key=lambda k: c[k]["breach_or_stall_rate"] or 0.0)
+            lines.append(
+                f"- **{scenario}**: no controller kept the corridor in every run; the fewest "
+                f"failures: {best} ({100 * c[best]['breach_or_stall_rate']:.0f} % of runs)."
+            )
+            continue
+        precise = sorted(kept, key=lambda k: c[k]["steady_max_abs_error_m"]["max"])
+        frugal = sorted(
+            (k for k in kept if c[k]["median_delivered_impulse_n_s"] is not None),
+            key=lambda k: c[k]["median_delivered_impulse_n_s"],
+        )
+        lost = [k for k in COMPARED if k not in kept]
+        line = f"- **{scenario}**: for precision, {precise[0]}"
+        worst = c[precise[0]]["steady_max_abs_error_m"]["max"]
+        if len(precise) > 1:
+            runner = c[precise[1]]["steady_max_abs_error_m"]["max"]
+            line += (
+                f" (worst steady max|e| {1000 * worst:.2f} mm, against {precise[1]}'s "
+                f"{1000 * runner:.2f} mm)"
+            )
+        if frugal:
+            spent = c[frugal[0]]["median_delivered_impulse_n_s"]
+            line += f"; for propellant, {frugal[0]} (median impulse {spent:.0f} N s)"
+        if lost:
+            line += f". Not kept in every run: {', '.join(lost)}"
+        lines.append(line + ".")
+    return lines
+
+
+__all__ = [
+    "COMPARED",
+    "COMPARE_HEADER",
+    "COMPARE_SCENARIOS",
+    "comparison_rows",
+    "kept_everywhere",
+    "recommendation",
+]
