@@ -68,10 +68,10 @@ DEFAULT_RANGES["pid"] = {
 # The filtered controllers: their nominal law's gains and the barrier's rate (docs/mpc-cbf.md).
 DEFAULT_RANGES["pid-cbf"] = {**DEFAULT_RANGES["pid"], "cbf.rate_1_s": GainRange(3e-3, 0.3)}
 DEFAULT_RANGES["ppc-ff-cbf"] = {**DEFAULT_RANGES["ppc"], "cbf.rate_1_s": GainRange(3e-3, 0.3)}
-# The MPC's weights relative to the position's (1/m^2), and its horizon's reach through the
-# effort weight: R from a gentle to a stiff loop around the LQR example's 10 s^4/m^2.
+# The MPC's weights relative to the position's (1/m^2): R from a stiff loop (K0 ~ 2 1/s^2) to
+# one gentle enough for 10 mN thrusters on 300 kg (K0 ~ 1e-3 1/s^2).
 DEFAULT_RANGES["mpc"] = {
-    "mpc.effort_weight": GainRange(0.1, 1000.0),
+    "mpc.effort_weight": GainRange(0.1, 1.0e6),
     "mpc.velocity_weight": GainRange(1e-3, 100.0),
 }
 TUNABLE_CONTROLLERS = tuple(DEFAULT_RANGES)

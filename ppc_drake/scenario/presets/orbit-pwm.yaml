@@ -39,6 +39,12 @@ ppc:
   K22: 1.0e-3
   eps1: 1.0e-6
   eps2: 1.0e-8
+# The MPC's effort weight, from the thrusters and the camera: 10 mN on 300 kg is 3.3e-5 m/s^2,
+# and R = 1e5 s^4/m^2 gives K = [3.1e-3 1/s^2, 0.079 1/s], whose position term asks for all of
+# it at a 1 cm error (the camera's noise). The default R = 10 (K = [0.30, 0.78]) would ask for
+# 90x the thrusters' authority at that error, i.e. saturate on the noise at every sample.
+mpc:
+  effort_weight: 1.0e5
 # RK3: the run stays away from the corridor (steady |e|/e_h about 0.36); it matches radau3 to
 # 1e-6 m in the steady error and 0.002 N s in the delivered impulse, 1.4x faster.
 simulator_config:
