@@ -10,6 +10,7 @@ from ppc_drake.models.safety_filter import (
     CorridorBarrier,
     SafetyFilter,
     barrier_interval,
+    barrier_rate_1_s,
     filter_force,
 )
 from ppc_drake.scenario.schema import Bound
@@ -111,3 +112,26 @@ def test_the_margin_narrows_the_interval_by_mass_times_margin():
 def test_a_force_only_clipped_to_the_limits_is_not_counted_as_the_barriers():
     f = filter_force(np.array([0.5]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.01]]))
     assert f.force_n[0] == 0.01 and not f.active[0] and not f.infeasible[0]
+
+
+def test_an_empty_interval_takes_its_midpoint_and_is_infeasible():
+    """The faces ask for opposite pushes (low > high): the compromise between them."""
+    f = filter_force(np.array([0.0]), np.array([0.3]), np.array([0.1]))
+    assert f.force_n[0] == pytest.approx(0.2) and f.infeasible[0]
+
+
+def test_the_limits_are_per_side():
+    f = filter_force(np.array([0.5]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.02]]))
+    assert f.force_n[0] == 0.02 and not f.active[0]
+    f = filter_force(np.array([-0.5]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.02]]))
+    assert f.force_n[0] == -0.01 and not f.active[0]
+
+
+def test_the_rate_rule_gives_half_the_weakest_sides_acceleration_at_the_final_width():
+    bound = Bound(a=1.0, T=300.0, b=0.1)
+    assert barrier_rate_1_s(SafetyFilter(), bound, None, MASS) == 0.1  # ideal actuators
+    w = barrier_rate_1_s(SafetyFilter(), bound, np.array([[0.01, 0.04]]), MASS)
+    assert w * w * bound.b == pytest.approx(0.5 * 0.01 / MASS)
+    assert (
+        barrier_rate_1_s(SafetyFilter(rate_1_s=0.3), bound, np.array([[0.01, 0.04]]), MASS) == 0.3
+    )

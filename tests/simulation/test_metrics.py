@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from ppc_drake.scenario import load_scenario
-from ppc_drake.simulation.metrics import breach_line, run_metrics
+from ppc_drake.simulation.metrics import breach_line, controller_events, run_metrics
 from ppc_drake.simulation.simulator import RunResult
 
 RTOL = 1e-12
@@ -219,3 +219,17 @@ def test_saturation_counts_clipped_commands_and_reports_the_first():
     }
     assert saturation(force, None, t) is None
     assert saturation(np.array([[0.5], [1.5], [-0.9]]), limits, t[:3])["held"] is True
+
+
+def test_the_controller_events_count_samples_from_the_second_row_once_each():
+    """The first row repeats the first sample; a sample touching two axes counts once."""
+    record = np.array([[1, 0, 1, 0], [1, 0, 1, 0], [0, 0, 1, 1], [0, 0, 0, 0]], dtype=float)
+    events = controller_events({"t": np.arange(4.0), "safety_filter": record})
+    assert events == {
+        "filter_active_samples": 1,
+        "filter_infeasible_samples": 2,
+        "controller_samples": 3,
+    }
+    status = np.array([[1, 1, 0], [0, 1, 0], [1, 0, 0], [1, 1, 1]], dtype=float)
+    events = controller_events({"t": np.arange(4.0), "mpc_status": status})
+    assert (events["qp_samples"], events["qp_failed_samples"], events["slack_samples"]) == (2, 1, 1)

@@ -99,4 +99,6 @@ def test_the_held_force_is_the_filters_for_what_the_pid_saw(orbit_pwm):
         )
         feasible = record[k + 1, n:] == 0.0
         np.testing.assert_allclose(again.force_n[feasible], force[k + 1][feasible], rtol=1e-12)
+        # The held force is feasible where the record says the sample was: the same verdict.
+        np.testing.assert_array_equal(again.infeasible, ~feasible)
         assert np.all(force[k + 1] >= -limits[:, 0]) and np.all(force[k + 1] <= limits[:, 1])

@@ -6,6 +6,7 @@ import pytest
 from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
 
 from ppc_drake.models.mpc import Mpc
+from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.scenario.schema import Bound
 from ppc_drake.systems.corridor_mpc import CorridorMpc
 
@@ -109,3 +110,31 @@ def test_the_margin_tightens_the_corridor():
 def test_a_failed_solve_is_a_status_not_an_exception():
     move = _program(n=1).move(0.0, np.array([np.nan]), np.zeros(1), np.zeros((30, 1)))
     assert not move.solved
+
+
+def test_the_corridor_rows_are_the_corridor_at_the_predicted_samples():
+    """x[1..N] are the states at t + T .. t + N T: the corridor there, not at t .. t + (N-1) T."""
+    bound = Bound(a=1.0, T=1.0, b=0.01)  # fast enough that one sample's shift shows
+    program = _program(bound=bound, n=1)
+    program.move(0.0, np.zeros(1), np.zeros(1), np.zeros((30, 1)))
+    upper = program._corridor[0].evaluator().upper_bound()[:30]
+    np.testing.assert_allclose(upper, prescribed_bound(T * np.arange(1, 31), bound), rtol=1e-14)
+
+
+def test_the_shortcut_checks_each_sides_limit():
+    """The LQR asks for about -0.027 N: past F- = 5 mN, inside F+ = 50 mN."""
+    limits = np.array([[0.005, 0.05]])
+    args = (0.0, np.array([3e-4]), np.zeros(1), np.zeros((30, 1)))
+    planned = _program(limits=limits, n=1, shortcut=True).move(*args)
+    solved = _program(limits=limits, n=1).move(*args)
+    assert planned.qp
+    np.testing.assert_allclose(planned.force_n, solved.force_n, rtol=1e-9)
+
+
+def test_the_limits_bound_the_force_with_the_paths_acceleration_in_it():
+    """f = m (a + y_r''): the limit is on the force, so a's bounds shift by y_r''."""
+    limits = np.array([[0.01, 0.01]])
+    move = _program(limits=limits, n=1).move(
+        0.0, np.array([0.5]), np.zeros(1), np.full((30, 1), 1e-4)
+    )
+    assert move.force_n[0] == pytest.approx(-0.01, abs=1e-7)
