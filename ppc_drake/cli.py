@@ -453,11 +453,16 @@ def cmd_report(args):
             and (args.out / Path("report.json")).exists()
             and "begin generated" in readme.read_text()
         ):
-            if render(readme.read_text(), args.out) != readme.read_text():
-                problems.append(
-                    "README.md: its generated numbers differ from the report's files "
-                    "(ppc-drake report --readme)"
-                )
+            try:
+                stale = render(readme.read_text(), args.out) != readme.read_text()
+            except (OSError, ValueError, KeyError) as err:
+                problems.append(f"README.md: cannot render its generated blocks ({err})")
+            else:
+                if stale:
+                    problems.append(
+                        "README.md: its generated numbers differ from the report's files "
+                        "(ppc-drake report --readme)"
+                    )
         for line in problems:
             print(f"report --check: {line}")
         print(

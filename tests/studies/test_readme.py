@@ -5,6 +5,7 @@ import json
 import re
 from pathlib import Path
 
+from ppc_drake.cli import main
 from ppc_drake.studies.readme import BLOCK, render
 from ppc_drake.studies.report import check, provenance
 
@@ -53,3 +54,19 @@ def test_report_check_names_what_differs(tmp_path):
     assert check(tmp_path) == [
         f"{tmp_path / 'report.json'}: records no provenance (made by an older ppc-drake)"
     ]
+
+
+def test_report_check_with_a_result_file_missing_says_which_without_a_traceback(
+    tmp_path, monkeypatch, capsys
+):
+    """A README block whose file is missing makes the report stale, in one line, exit 1."""
+    report = tmp_path / "report"
+    report.mkdir()
+    (report / "report.json").write_text(json.dumps({"provenance": provenance()}))
+    (tmp_path / "README.md").write_text(
+        "<!-- begin generated: towing -->\nold\n<!-- end generated: towing -->\n"
+    )
+    monkeypatch.chdir(tmp_path)
+    assert main(["report", "--check", "--out", str(report)]) == 1
+    out = capsys.readouterr().out
+    assert "cannot render its generated blocks" in out and "towing/summary.json" in out
