@@ -7,9 +7,11 @@ Each generated block sits between two marker comments,
     <!-- end generated: NAME -->
 
 and is rendered from report/report.json (written by `ppc-drake report`), report/bench.json
-(`ppc-drake bench --out report/bench.json`) or report/towing/summary.json
-(`ppc-drake simulate towing --out report/towing`). `ppc-drake report --readme` rewrites the
-blocks; a test checks that the committed README equals what the committed files give.
+(`ppc-drake bench --out report/bench.json`), report/towing/summary.json
+(`ppc-drake simulate towing --out report/towing`) and the tuned PID's towing study and the walk
+studies (the commands are in the README beside their blocks). `ppc-drake report --readme`
+rewrites the blocks; a test checks that the committed README equals what the committed files
+give.
 """
 
 import json
@@ -214,10 +216,17 @@ def bench(data):
     )
 
 
-def towing(summary):
-    """The towing study's per-controller summary."""
+# The towing study flies every controller with the preset's gains; the tuned PID is the same
+# spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml).
+TOWING_FILES = ("towing/summary.json", "towing-pid-tuned/summary.json")
+
+
+def towing(files):
+    """The towing study's per-controller summary, the tuned PID's row last."""
     rows = []
-    for name, s in summary["controllers"].items():
+    preset, tuned = (files[f]["controllers"] for f in TOWING_FILES)
+    entries = [(name, s) for name, s in preset.items()] + [("pid (tuned)", tuned["pid"])]
+    for name, s in entries:
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
             if s["min_clearance_m"] is not None
@@ -326,7 +335,7 @@ RENDERERS = {
     "plugin-example": ("report.json", plugin_example),
     "bias": ("report.json", bias),
     "bench": ("bench.json", bench),
-    "towing": ("towing/summary.json", towing),
+    "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
 }
 

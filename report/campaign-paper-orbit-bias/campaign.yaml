@@ -3,7 +3,8 @@
 preset: paper-orbit
 controllers: [ppc-ff-bias]
 seeds: random_seed + run index, random_seed = 0
-code: {ppc_drake: 0.1.0, source: 317dd879e3ed200a, drake: 1.51.1}
+batch: 25 runs per block of run indices
+code: {ppc_drake: 0.1.0, source: a83cb1089cd25bd9, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
