@@ -37,12 +37,14 @@ class SafetyFilter:
 @dc.dataclass(frozen=True)
 class FilteredForce:
     """The filtered force (n, N) and, per axis, whether the barrier changed it (beyond the
-    actuator's limits: a force only clipped to them is not counted) and whether the barrier
-    and the limits could not both hold."""
+    actuator's limits: a force only clipped to them is not counted), whether the barrier
+    and the limits could not both hold, and whether the nominal force was beyond the limits
+    (the filter clips it, so the actuator never sees that saturation)."""
 
     force_n: np.ndarray
     active: np.ndarray
     infeasible: np.ndarray
+    saturated: np.ndarray
 
 
 def barrier_interval(e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, *, rate, margin, mass):
@@ -70,7 +72,7 @@ def filter_force(nominal, low, high, force_limits=None):
         force = np.clip(force, -force_limits[:, 0], force_limits[:, 1])
         saturated = np.clip(nominal, -force_limits[:, 0], force_limits[:, 1])
     # Active: the barrier changed the force, beyond what the actuator's limits alone would.
-    return FilteredForce(force, force != saturated, infeasible)
+    return FilteredForce(force, force != saturated, infeasible, saturated != nominal)
 
 
 def barrier_rate_1_s(config, bound, force_limits, mass):

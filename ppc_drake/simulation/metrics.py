@@ -99,9 +99,11 @@ def run_metrics(result, scenario):
 EVENTS = (
     "filter_active_samples",
     "filter_infeasible_samples",
+    "filter_saturated_samples",
     "qp_samples",
     "qp_failed_samples",
     "slack_samples",
+    "controller_samples",
 )
 
 
@@ -115,9 +117,10 @@ def controller_events(series):
     counts = {}
     if "safety_filter" in series:
         record = series["safety_filter"][1:]
-        n = record.shape[1] // 2
+        n = record.shape[1] // 3
         counts["filter_active_samples"] = int(record[:, :n].any(axis=1).sum())
-        counts["filter_infeasible_samples"] = int(record[:, n:].any(axis=1).sum())
+        counts["filter_infeasible_samples"] = int(record[:, n : 2 * n].any(axis=1).sum())
+        counts["filter_saturated_samples"] = int(record[:, 2 * n :].any(axis=1).sum())
     if "mpc_status" in series:
         record = series["mpc_status"][1:]
         counts["qp_samples"] = int((record[:, 1] == 1.0).sum())  # the others took the LQR plan

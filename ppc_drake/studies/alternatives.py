@@ -12,7 +12,7 @@ COMPARE_HEADER = (
     "breach or stall rate (95 % CI)",
     "steady max|e| median / max (mm)",
     "median impulse (N s)",
-    "median saturated fraction",
+    "saturated fraction (median)",
     "slack or infeasible samples",
     "compute per sample",
 )
@@ -26,11 +26,23 @@ def kept_everywhere(entry):
 
 def _events(entry):
     events = entry.get("controller_events", {})
+    of = f" of {events.get('controller_samples')}"
     if "slack_samples" in events:
-        return f"{events['slack_samples']} slack, {events['qp_failed_samples']} failed solves"
+        return f"{events['slack_samples']} slack, {events['qp_failed_samples']} failed solves" + of
     if "filter_infeasible_samples" in events:
-        return f"{events['filter_infeasible_samples']} infeasible"
+        return f"{events['filter_infeasible_samples']} infeasible" + of
     return "-"
+
+
+def _saturated(controller, entry):
+    """The median share of samples the actuator cut; for a filtered controller, which clips to
+    the limits itself, the pooled share whose nominal force was beyond them."""
+    events = entry.get("controller_events", {})
+    if "filter_saturated_samples" in events and events.get("controller_samples"):
+        share = events["filter_saturated_samples"] / events["controller_samples"]
+        return f"{share:.2f} (nominal)"
+    saturated = entry.get("median_saturated_fraction")
+    return f"{saturated:.2f}" if saturated is not None else "-"
 
 
 def _compute(controller, qp_cost):
@@ -52,7 +64,6 @@ def comparison_rows(summaries, qp_costs):
             steady = e["steady_max_abs_error_m"]
             low, high = e["breach_or_stall_rate_95ci"]
             kept = e["simulated"] - e["breached"] - e["stalled"] - e["failed"]
-            saturated = e.get("median_saturated_fraction")
             impulse = e["median_delivered_impulse_n_s"]
             rows.append(
                 (
@@ -62,7 +73,7 @@ def comparison_rows(summaries, qp_costs):
                     f"{100 * low:.1f}-{100 * high:.1f} %",
                     f"{1000 * steady['p50']:.2f} / {1000 * steady['max']:.2f}" if steady else "-",
                     f"{impulse:.0f}" if impulse is not None else "-",
-                    f"{saturated:.2f}" if saturated is not None else "-",
+                    _saturated(controller, e),
                     _events(e),
                     _compute(controller, qp_costs.get(scenario)),
                 )

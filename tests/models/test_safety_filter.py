@@ -112,6 +112,9 @@ def test_the_margin_narrows_the_interval_by_mass_times_margin():
 def test_a_force_only_clipped_to_the_limits_is_not_counted_as_the_barriers():
     f = filter_force(np.array([0.5]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.01]]))
     assert f.force_n[0] == 0.01 and not f.active[0] and not f.infeasible[0]
+    assert f.saturated[0]  # the nominal was beyond the limit: counted as saturation instead
+    f = filter_force(np.array([0.005]), np.array([-1.0]), np.array([1.0]), np.array([[0.01, 0.01]]))
+    assert not f.saturated[0]
 
 
 def test_an_empty_interval_takes_its_midpoint_and_is_infeasible():

@@ -223,11 +223,15 @@ def test_saturation_counts_clipped_commands_and_reports_the_first():
 
 def test_the_controller_events_count_samples_from_the_second_row_once_each():
     """The first row repeats the first sample; a sample touching two axes counts once."""
-    record = np.array([[1, 0, 1, 0], [1, 0, 1, 0], [0, 0, 1, 1], [0, 0, 0, 0]], dtype=float)
+    record = np.array(
+        [[1, 0, 1, 0, 1, 1], [1, 0, 1, 0, 0, 0], [0, 0, 1, 1, 0, 1], [0, 0, 0, 0, 1, 1]],
+        dtype=float,
+    )
     events = controller_events({"t": np.arange(4.0), "safety_filter": record})
     assert events == {
         "filter_active_samples": 1,
         "filter_infeasible_samples": 2,
+        "filter_saturated_samples": 2,
         "controller_samples": 3,
     }
     status = np.array([[1, 1, 0], [0, 1, 0], [1, 0, 0], [1, 1, 1]], dtype=float)

@@ -97,7 +97,7 @@ def test_the_held_force_is_the_filters_for_what_the_pid_saw(orbit_pwm):
         again = filtering.apply(
             t[k], force[k + 1], x[k, :n] - ref[k, :n], x[k, n:] - ref[k, n : 2 * n], ref[k, 2 * n :]
         )
-        feasible = record[k + 1, n:] == 0.0
+        feasible = record[k + 1, n : 2 * n] == 0.0
         np.testing.assert_allclose(again.force_n[feasible], force[k + 1][feasible], rtol=1e-12)
         # The held force is feasible where the record says the sample was: the same verdict.
         np.testing.assert_array_equal(again.infeasible, ~feasible)

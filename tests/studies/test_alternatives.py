@@ -53,10 +53,30 @@ def test_when_nothing_kept_the_corridor_it_says_so_and_names_the_fewest_failures
 
 
 def test_the_rows_carry_the_counts_and_the_benched_compute():
-    summary = _summary(mpc=_entry(2.0, 500.0, events={"slack_samples": 3, "qp_failed_samples": 1}))
+    summary = _summary(
+        mpc=_entry(
+            2.0,
+            500.0,
+            events={"slack_samples": 3, "qp_failed_samples": 1, "controller_samples": 90},
+        ),
+        **{
+            "pid-cbf": _entry(
+                3.0,
+                50.0,
+                events={
+                    "filter_infeasible_samples": 4,
+                    "filter_saturated_samples": 45,
+                    "controller_samples": 90,
+                },
+            )
+        },
+    )
     qp = {"orbit-pwm": {"qp": {"median_ms": 2.5, "worst_ms": 9.0}}}
     rows = {r[1]: r for r in comparison_rows({"orbit-pwm": summary}, qp)}
-    assert rows["mpc"][7] == "3 slack, 1 failed solves"
+    assert rows["mpc"][7] == "3 slack, 1 failed solves of 90"
+    assert rows["pid-cbf"][7] == "4 infeasible of 90"
+    # The filter clips to the limits itself: its saturation is the nominal force's.
+    assert rows["pid-cbf"][6] == "0.50 (nominal)" and rows["mpc"][6] == "0.25"
     assert rows["mpc"][8] == "QP 2.50 ms median, 9.00 ms worst"
     assert rows["mpc"][2] == "100 of 100" and rows["mpc"][4] == "1.00 / 2.00"
     partial = comparison_rows({"x": _summary(pid=_entry(1.0, 1.0, complete=False))}, {})

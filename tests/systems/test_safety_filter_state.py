@@ -1,5 +1,5 @@
 """The filter inside a controller's sample: it sees the errors and the path's acceleration, and
-records [active, infeasible] in that order."""
+records [active, infeasible, nominal saturated] in that order."""
 
 import numpy as np
 
@@ -13,7 +13,7 @@ class _Barrier:
 
     def apply(self, t, force, e, e_dot, y_r_ddot):
         self.seen = dict(e=e, e_dot=e_dot, y_r_ddot=y_r_ddot)
-        return FilteredForce(force - 1.0, np.array([True]), np.array([False]))
+        return FilteredForce(force - 1.0, np.array([True]), np.array([False]), np.array([True]))
 
 
 class _System:
@@ -38,4 +38,4 @@ def test_the_filter_sees_errors_and_the_paths_acceleration_and_records_in_order(
     assert barrier.seen == dict(e=[2.0], e_dot=[3.0], y_r_ddot=[7.0])
     index, record = state.record
     assert index == 7
-    np.testing.assert_array_equal(record, [1.0, 0.0])
+    np.testing.assert_array_equal(record, [1.0, 0.0, 1.0])
