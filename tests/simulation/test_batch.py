@@ -18,6 +18,7 @@ from ppc_drake.simulation.metrics import run_metrics
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.campaign import RunTask, batch_groups, run_task, run_tasks
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
+from ppc_drake.systems.ppc_rbfnn_sampler import PpcRbfnnSampler
 from tests.cases import STATE_TOL_M
 
 # Drake isolates a witness's zero to accuracy x 1 s (1e-4 s here): two isolations of one crossing
@@ -267,3 +268,111 @@ def test_a_batched_campaign_row_is_its_single_runs_row(tmp_path):
                 tol = BREACH_TOL_S if key == "breach_t_s" else STATE_TOL_M
                 assert row[key] == pytest.approx(alone[key], abs=tol)
     assert [r["status"] for r in rows] == ["ok", "ok", "breached"]
+
+
+# The law refusing a sample the corridor witness did not see cross, and the freeze of one run
+# inside a batch (each test here caught a mutation the tests above let through).
+def _sampler(scenario, runs):
+    return PpcRbfnnSampler(
+        ppc_config=scenario.resolved_ppc(),
+        bound_config=scenario.bound,
+        n_axes=3 * runs,
+        period_s=scenario.control_period_s,
+        runs=runs,
+    )
+
+
+def _sample(sampler, context, t):
+    """One periodic sample at time t; the sampler's discrete state is updated in place."""
+    context.SetTime(t)
+    values = sampler.EvalUniquePeriodicDiscreteUpdate(context)
+    for group in range(values.num_groups()):
+        context.SetDiscreteState(group, values.get_vector(group).CopyToVector())
+
+
+def _fix(sampler, context, x1, x2, theta0):
+    n = x1.size
+    sampler.GetInputPort("state").FixValue(context, np.concatenate([x1, x2]))
+    sampler.GetInputPort("reference").FixValue(context, np.zeros(3 * n))
+    sampler.GetInputPort("theta_hat").FixValue(context, np.repeat(theta0, n))
+
+
+def test_the_sampler_freezes_only_the_undefined_run_and_keeps_its_first_time():
+    (scenario,) = _scenarios([0.1])
+    outside = 2.0 * (scenario.bound.a + scenario.bound.b)  # past e_h(t) for every t >= 0
+    x1_0, x2_0 = np.array([0.01, -0.02, 0.015]), np.array([0.001, 0.0, -0.002])
+    theta0 = np.asarray(scenario.ppc.theta_hat0, dtype=float)
+    batched = _sampler(scenario, 2)
+    context = batched.CreateDefaultContext()
+    _fix(
+        batched,
+        context,
+        np.concatenate([x1_0, [outside, 0.0, 0.0]]),
+        np.concatenate([x2_0, np.zeros(3)]),
+        theta0,
+    )
+    single = _sampler(scenario, 1)
+    single_context = single.CreateDefaultContext()
+    _fix(single, single_context, x1_0, x2_0, theta0)
+    for t in (0.0, 0.1):  # two samples: the undefined run stays outside
+        _sample(batched, context, t)
+        _sample(single, single_context, t)
+        force = context.get_discrete_state(0).CopyToVector()
+        drive = context.get_discrete_state(1).CopyToVector()
+        alone_force = single_context.get_discrete_state(0).CopyToVector()
+        alone_drive = single_context.get_discrete_state(1).CopyToVector()
+        # Run 0 is its single run's law; run 1 (axes 3-5, drives [3:6] and [9:12]) is held at 0.
+        np.testing.assert_allclose(force[:3], alone_force, rtol=1e-12, atol=0)
+        np.testing.assert_allclose(drive[[0, 1, 2, 6, 7, 8]], alone_drive, rtol=1e-12, atol=0)
+        assert np.all(force[3:] == 0.0)
+        assert np.all(drive[[3, 4, 5, 9, 10, 11]] == 0.0)
+        assert np.all(np.isfinite(alone_force)) and np.any(alone_force != 0.0)
+        # Its first undefined sample, not its latest; -1 for the run still flying.
+        np.testing.assert_array_equal(batched.undefined_times(context), [-1.0, 0.0])
+
+
+def _blind_witness(monkeypatch, until_s):
+    """The corridor witness misses every crossing before until_s (an excursion that leaves and
+    re-enters within one integrator step, as CorridorMonitor's docstring allows)."""
+    margin = CorridorMonitor._margin
+
+    def blind(self, context):
+        return 1.0 if context.get_time() < until_s else margin(self, context)
+
+    monkeypatch.setattr(CorridorMonitor, "_margin", blind)
+
+
+@pytest.mark.parametrize("seen_from_s", [math.inf, 6.0])
+def test_a_breach_the_witness_missed_ends_its_run_at_the_refused_sample(monkeypatch, seen_from_s):
+    # Run 3 leaves the corridor at about 4.5 s; its law refuses the sample of 5.8 s. With
+    # seen_from_s = 6 the witness then sees the frozen run drifting outside: that crossing is
+    # not its breach (the run had ended at the refused sample, as it does alone).
+    _blind_witness(monkeypatch, seen_from_s)
+    scenarios = _scenarios([0.1, 0.2, 0.05, 5000.0], duration_s=10.0)
+    batched = simulate_batch(scenarios, "ppc")
+    singles = [simulate(s, "ppc") for s in scenarios]
+    assert [r.status for r in singles] == ["ok", "ok", "ok", "breached"]
+    assert len({r.integrator_steps for r in batched}) == 1  # one flight, no split
+    for b, s, scenario in zip(batched, singles, scenarios):
+        _compare(b, s, scenario)
+        assert b.stopped_early == s.stopped_early
+    assert batched[3].breach["t_s"] == pytest.approx(singles[3].breach["t_s"], abs=1e-9)
+    assert batched[3].sim_time_s < seen_from_s
+
+
+def test_run_tasks_returns_no_row_for_a_run_not_kept(tmp_path):
+    # Invalid draws (a negative mass): rows without a simulation, so this is instant.
+    tasks = [
+        RunTask(
+            "paper-orbit",
+            "duration_s: 2.0\n",
+            (f"random_seed={i}", "orbit.mass_kg=-1"),
+            i,
+            "ppc",
+            str(tmp_path / f"{i}-ppc.npy"),
+        )
+        for i in range(3)
+    ]
+    rows = run_tasks(tasks, keep=[False, True, False])
+    assert rows[0] is None and rows[2] is None
+    assert rows[1]["run"] == 1 and rows[1]["status"] == "invalid"
