@@ -266,9 +266,45 @@ def towing(files):
     )
 
 
-def bias(report):
-    """ppc-ff-bias against the tuned PID and ppc-ff (report.json "bias")."""
-    return _records(report["bias"], "scenario, campaign")
+def _towing_bias_rows(preset, tuned, header):
+    """The towing spread's rows of the bias table, in its columns: ppc-ff-bias and ppc-ff with
+    the preset's gains, and the PID tuned on towing. Target: the spread kept, as ppc-ff."""
+    entries = (
+        ("ppc-ff-bias (preset)", preset["ppc-ff-bias"]),
+        ("ppc-ff (preset)", preset["ppc-ff"]),
+        ("pid (tuned)", tuned["pid"]),
+    )
+    rows = []
+    for words, s in entries:
+        kept = s["ok"] == s["trusses"]
+        target = result = "-"
+        if words.startswith("ppc-ff-bias"):
+            target = "every truss kept, as ppc-ff; error and propellant against ppc-ff's"
+            result = "met" if kept and preset["ppc-ff"]["ok"] == s["trusses"] else "**missed**"
+        steady = s["median_steady_max_abs_error_m"]
+        cells = (
+            f"towing spread, {s['trusses']} trusses",
+            words,
+            f"{s['breached']} breached, {s['stalled']} stalled, {s['failed']} failed of "
+            f"{s['trusses']}",
+            f"{1000 * steady:.2f} / - (median of the runs that flew the hold)" if steady else "-",
+            _grams(s.get("median_propellant_kg"), " of propellant (median, whole transfers)"),
+            target,
+            result,
+        )
+        rows.append(dict(zip(header, cells)))
+    return rows
+
+
+BIAS_FILES = ("report.json", *TOWING_FILES)
+
+
+def bias(files):
+    """ppc-ff-bias against the tuned PID and ppc-ff (report.json "bias"), and on the towing
+    spread (the towing study and the tuned PID's spread)."""
+    rows = files["report.json"]["bias"]
+    preset, tuned = (files[f]["controllers"] for f in TOWING_FILES)
+    return _records([*rows, *_towing_bias_rows(preset, tuned, tuple(rows[0]))], "")
 
 
 def plugin_example(report):
@@ -333,7 +369,7 @@ RENDERERS = {
     "adaptive-drive": ("report.json", adaptive_drive),
     "assumptions": ("report.json", assumptions),
     "plugin-example": ("report.json", plugin_example),
-    "bias": ("report.json", bias),
+    "bias": (BIAS_FILES, bias),
     "bench": ("bench.json", bench),
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),

@@ -5,7 +5,7 @@ import json
 import re
 from pathlib import Path
 
-from ppc_drake.studies.readme import BLOCK, render
+from ppc_drake.studies.readme import BLOCK, _towing_bias_rows, render
 from ppc_drake.studies.report import check, provenance
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -53,3 +53,24 @@ def test_report_check_names_what_differs(tmp_path):
     assert check(tmp_path) == [
         f"{tmp_path / 'report.json'}: records no provenance (made by an older ppc-drake)"
     ]
+
+
+def test_the_towing_rows_of_the_bias_table_meet_the_target_only_with_every_truss_kept():
+    def entry(ok):
+        return {
+            "trusses": 8,
+            "ok": ok,
+            "breached": 8 - ok,
+            "stalled": 0,
+            "failed": 0,
+            "median_steady_max_abs_error_m": 0.012,
+            "median_propellant_kg": 0.19,
+        }
+
+    header = ("scenario", "controller", "kept", "steady", "spent", "target", "result")
+    kept = {"ppc-ff-bias": entry(8), "ppc-ff": entry(8)}
+    rows = _towing_bias_rows(kept, {"pid": entry(8)}, header)
+    assert [r["result"] for r in rows] == ["met", "-", "-"]
+    assert rows[0]["spent"].startswith("190 g") and rows[2]["controller"] == "pid (tuned)"
+    lost = {"ppc-ff-bias": entry(5), "ppc-ff": entry(8)}
+    assert _towing_bias_rows(lost, {"pid": entry(8)}, header)[0]["result"] == "**missed**"
