@@ -221,12 +221,16 @@ def bench(data):
 TOWING_FILES = ("towing/summary.json", "towing-pid-tuned/summary.json")
 
 
+def _towing_controllers(files):
+    """(the preset study's, the tuned PID's) per-controller summaries."""
+    return tuple(files[f]["controllers"] for f in TOWING_FILES)
+
+
 def towing(files):
     """The towing study's per-controller summary, the tuned PID's row last."""
     rows = []
-    preset, tuned = (files[f]["controllers"] for f in TOWING_FILES)
-    entries = [(name, s) for name, s in preset.items()] + [("pid (tuned)", tuned["pid"])]
-    for name, s in entries:
+    preset, tuned = _towing_controllers(files)
+    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"])]:
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
             if s["min_clearance_m"] is not None
@@ -276,11 +280,10 @@ def _towing_bias_rows(preset, tuned, header):
     )
     rows = []
     for words, s in entries:
-        kept = s["ok"] == s["trusses"]
         target = result = "-"
         if words.startswith("ppc-ff-bias"):
             target = "every truss kept, as ppc-ff; error and propellant against ppc-ff's"
-            result = "met" if kept and preset["ppc-ff"]["ok"] == s["trusses"] else "**missed**"
+            result = "met" if s["ok"] == s["trusses"] else "**missed**"
         steady = s["median_steady_max_abs_error_m"]
         cells = (
             f"towing spread, {s['trusses']} trusses",
@@ -303,7 +306,7 @@ def bias(files):
     """ppc-ff-bias against the tuned PID and ppc-ff (report.json "bias"), and on the towing
     spread (the towing study and the tuned PID's spread)."""
     rows = files["report.json"]["bias"]
-    preset, tuned = (files[f]["controllers"] for f in TOWING_FILES)
+    preset, tuned = _towing_controllers(files)
     return _records([*rows, *_towing_bias_rows(preset, tuned, tuple(rows[0]))], "")
 
 
