@@ -471,11 +471,14 @@ def cmd_report(args):
         return 1 if problems else 0
     if args.campaign_runs < 1:
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
+    if args.compare_runs is not None and args.compare_runs < 1:
+        raise BadInput(f"--compare-runs: must be >= 1, got {args.compare_runs}")
     _check_writable(args.out)
     if not args.readme:
         page = build_report(
             args.out,
             campaign_runs=args.campaign_runs,
+            compare_runs=args.compare_runs,
             executor=_executor(args),
             log=lambda line: print(line, file=sys.stderr),
         )
@@ -666,6 +669,13 @@ def _parser():
         type=int,
         default=100,
         help="runs of the paper-orbit campaign (resumed if the folder has some)",
+    )
+    rep.add_argument(
+        "--compare-runs",
+        type=int,
+        metavar="N",
+        help="runs of each comparison campaign (mpc, the safety filters and the others; "
+        "default: --campaign-runs; orbit-pwm at most 30), resumed if the folder has some",
     )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     rep.add_argument(

@@ -87,11 +87,13 @@ def recommendation(summaries):
     lines = []
     for scenario, summary in summaries.items():
         c = summary["controllers"]
+        # Few runs bound little (0 breaches of 10: up to 31 %), so the count leads the line.
+        where = f"**{scenario}** ({summary['runs']} runs per controller)"
         kept = [k for k in COMPARED if kept_everywhere(c[k]) and c[k]["steady_max_abs_error_m"]]
         if not kept:
             best = min(COMPARED, key=lambda k: c[k]["breach_or_stall_rate"] or 0.0)
             lines.append(
-                f"- **{scenario}**: no controller kept the corridor in every run; the fewest "
+                f"- {where}: no controller kept the corridor in every run; the fewest "
                 f"failures: {best} ({100 * c[best]['breach_or_stall_rate']:.0f} % of runs)."
             )
             continue
@@ -101,7 +103,7 @@ def recommendation(summaries):
             key=lambda k: c[k]["median_delivered_impulse_n_s"],
         )
         lost = [k for k in COMPARED if k not in kept]
-        line = f"- **{scenario}**: for precision, {precise[0]}"
+        line = f"- {where}: for precision, {precise[0]}"
         worst = c[precise[0]]["steady_max_abs_error_m"]["max"]
         if len(precise) > 1:
             runner = c[precise[1]]["steady_max_abs_error_m"]["max"]

@@ -750,12 +750,13 @@ def _compare_section(compare):
     )
 
 
-def _compare_campaigns(out, campaign_runs, executor, log):
+def _compare_campaigns(out, compare_runs, executor, log):
     """{scenario: summary} of the comparison's campaigns (studies/alternatives.py): every
-    compared controller with the preset's gains, on the same draws."""
+    compared controller with the preset's gains, on the same draws, compare_runs of them
+    (orbit-pwm at most ORBIT_PWM_RUNS). A later report with more resumes them."""
     summaries = {}
     for name in COMPARE_SCENARIOS:
-        runs = min(campaign_runs, ORBIT_PWM_RUNS) if name == "orbit-pwm" else campaign_runs
+        runs = min(compare_runs, ORBIT_PWM_RUNS) if name == "orbit-pwm" else compare_runs
         log(f"  campaign campaign-{name}-compare, {runs} runs x {len(COMPARED)} controllers")
         config = load_campaign_config(
             package_file("campaigns", f"{name}.yaml"), load_scenario(name)
@@ -766,8 +767,9 @@ def _compare_campaigns(out, campaign_runs, executor, log):
     return summaries
 
 
-def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
-    """Run what the report needs and write out_dir/README.md, report.json and the figures."""
+def build_report(out_dir, *, campaign_runs=100, compare_runs=None, executor=Executor(), log=print):
+    """Run what the report needs and write out_dir/README.md, report.json and the figures;
+    compare_runs (default campaign_runs) sizes the comparison's campaigns."""
     try:
         example = resolve_controller(EXAMPLE_PLUGIN).name
     except PluginError as err:
@@ -813,7 +815,7 @@ def build_report(out_dir, *, campaign_runs=100, executor=Executor(), log=print):
         log,
     )
     bias_campaigns = _bias_campaigns(out, tuned, campaign_runs, executor, log)
-    compare = _compare_campaigns(out, campaign_runs, executor, log)
+    compare = _compare_campaigns(out, compare_runs or campaign_runs, executor, log)
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", executor, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)

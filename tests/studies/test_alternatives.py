@@ -24,7 +24,7 @@ def _entry(worst_mm, impulse, breached=0, complete=True, events=None):
 def _summary(**overrides):
     entries = {c: _entry(10.0 + i, 100.0 + i) for i, c in enumerate(COMPARED)}
     entries.update(overrides)
-    return {"controllers": entries}
+    return {"runs": 100, "controllers": entries}
 
 
 def test_the_most_precise_and_the_most_frugal_of_those_that_kept_the_corridor_are_named():
@@ -36,6 +36,7 @@ def test_the_most_precise_and_the_most_frugal_of_those_that_kept_the_corridor_ar
     assert "for precision, mpc (worst steady max|e| 2.00 mm, against ppc-ff's 10.00 mm)" in line
     assert "for propellant, ppc-ff (median impulse 100 N s)" in line
     assert "Not kept in every run: pid" in line
+    assert line.startswith("- **orbit-pwm** (100 runs per controller): ")
 
 
 def test_a_partial_campaign_is_never_the_recommendation():
@@ -46,7 +47,8 @@ def test_a_partial_campaign_is_never_the_recommendation():
 
 def test_when_nothing_kept_the_corridor_it_says_so_and_names_the_fewest_failures():
     summary = {
-        "controllers": {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)}
+        "runs": 100,
+        "controllers": {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)},
     }
     (line,) = recommendation({"orbit-pwm": summary})
     assert "no controller kept the corridor in every run" in line and "ppc-ff (10 %" in line

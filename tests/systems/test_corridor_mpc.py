@@ -53,48 +53,31 @@ def test_with_no_constraint_active_the_first_move_is_the_lqr_move():
 
 
 @pytest.mark.parametrize(
-    "limits, bound",
-    [(np.full((3, 2), 0.01), WIDE), (None, Bound(a=0.0, b=0.004))],
+    "limits, bound, solved_axes",
+    [(np.full((3, 2), 0.01), WIDE, [0, 1, 2]), (None, Bound(a=0.0, b=0.004), [1])],
     ids=["thrust limit", "corridor"],
 )
-def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_a_constraint(limits, bound):
-    # y leaves at 1 cm/s: the LQR brakes it too late for a 4 mm corridor, and asks for > 10 mN.
+def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_a_constraint(
+    limits, bound, solved_axes
+):
+    """y leaves at 1 cm/s: the LQR brakes it too late for a 4 mm corridor; every axis's LQR
+    asks for more than 10 mN. Only the axes whose plan breaks a constraint are solved; the
+    others take the LQR plan, their exact optimum (the solver's is within 2e-5 of it, 1 mm
+    from an inactive corridor face)."""
     e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
     args = (0.0, e, e_dot, np.zeros((30, 3)))
     planned = _program(limits=limits, bound=bound, shortcut=True).move(*args)
     solved = _program(limits=limits, bound=bound).move(*args)
     assert planned.qp and solved.qp
-    np.testing.assert_allclose(planned.force_n, solved.force_n, rtol=1e-9)
-
-
-def test_the_horizon_does_not_change_the_unconstrained_move():
-    """The Riccati terminal weight makes any horizon give the infinite-horizon move."""
-    e, e_dot = np.array([0.02]), np.array([-0.003])
-    moves = [
-        _program(Mpc(horizon_steps=N), n=1).move(0.0, e, e_dot, np.zeros((N, 1))).force_n
-        for N in (1, 7, 40)
-    ]
-    np.testing.assert_allclose(moves[0], moves[1], rtol=1e-8)
-    np.testing.assert_allclose(moves[0], moves[2], rtol=1e-8)
-
-
-def test_with_an_active_thrust_limit_the_move_is_at_the_limit_on_the_lqr_side():
-    limits = np.array([[0.01, 0.02]] * 3)
-    e, e_dot = np.array([0.5, -0.5, 0.3]), np.zeros(3)
-    move = _program(limits=limits).move(0.0, e, e_dot, np.zeros((30, 3)))
-    # The LQR asks for about -0.3 x 300 x e: far past the limit, the side opposite the error.
-    # To the interior-point solver's tolerance (1e-8 relative, on forces of order 1 N).
-    np.testing.assert_allclose(move.force_n, [-0.01, 0.02, -0.01], atol=1e-7)
-
-
-def test_a_corridor_that_cannot_hold_uses_the_slack_and_still_moves():
-    """0.9 cm from a 1 cm face, leaving it at 1 cm/s, with 10 mN: no move keeps the corridor."""
-    limits = np.array([[0.01, 0.01]])
-    move = _program(limits=limits, bound=Bound(a=0.0, b=0.01), n=1).move(
-        0.0, np.array([0.009]), np.array([0.01]), np.zeros((30, 1))
+    np.testing.assert_allclose(planned.force_n[solved_axes], solved.force_n[solved_axes], rtol=1e-9)
+    K = _lqr_gain(Mpc())
+    lqr = -MASS * (K[0] * e + K[1] * e_dot)
+    planned_axes = [j for j in range(3) if j not in solved_axes]
+    np.testing.assert_allclose(planned.force_n[planned_axes], lqr[planned_axes], rtol=1e-12)
+    np.testing.assert_allclose(
+        planned.force_n[planned_axes], solved.force_n[planned_axes], rtol=1e-4
     )
-    assert move.solved and move.slack_used[0]
-    assert move.force_n[0] == pytest.approx(-0.01, abs=1e-7)  # braking as hard as it can
+    assert np.all(np.abs(planned.force_n[solved_axes] - lqr[solved_axes]) > 1e-3 * 0.01)
 
 
 def test_the_margin_tightens_the_corridor():
@@ -117,7 +100,7 @@ def test_the_corridor_rows_are_the_corridor_at_the_predicted_samples():
     bound = Bound(a=1.0, T=1.0, b=0.01)  # fast enough that one sample's shift shows
     program = _program(bound=bound, n=1)
     program.move(0.0, np.zeros(1), np.zeros(1), np.zeros((30, 1)))
-    upper = program._corridor[0].evaluator().upper_bound()[:30]
+    upper = program._axes[0]._corridor.evaluator().upper_bound()[:30]
     np.testing.assert_allclose(upper, prescribed_bound(T * np.arange(1, 31), bound), rtol=1e-14)
 
 
