@@ -675,7 +675,8 @@ def _parser():
         type=int,
         metavar="N",
         help="runs of each comparison campaign (mpc, the safety filters and the others; "
-        "default: --campaign-runs; orbit-pwm at most 30), resumed if the folder has some",
+        "default: --campaign-runs; an orbit-pwm run of mpc takes minutes), resumed if the "
+        "folder has some",
     )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     rep.add_argument(

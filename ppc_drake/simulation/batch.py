@@ -141,6 +141,9 @@ def _noise_source(scenario):
     return RandomSource(RandomDistribution.kGaussian, AXES, scenario.orbit.disturbance_period_s)
 
 
+_SEEDING = {}  # batch key -> (a single run's Diagram, its context), see _seeded_noise
+
+
 def _seeded_noise(scenario, controller):
     """seed -> the context a single run's disturbance source gets from its Diagram's
     SetRandomContext(context, RandomGenerator(seed)): the Diagram's other systems draw from
@@ -158,9 +161,6 @@ def _seeded_noise(scenario, controller):
         return source.GetMyContextFromRoot(context)
 
     return seeded
-
-
-_SEEDING = {}
 
 
 def _make_simulator(scenarios, loop):

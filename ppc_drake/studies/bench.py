@@ -23,7 +23,6 @@ from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed
 from ppc_drake.output.files import write_json
 from ppc_drake.output.provenance import machine
 from ppc_drake.scenario import load_scenario, preset_names
-from ppc_drake.simulation.batch import BATCH_SIZE
 from ppc_drake.simulation.closed_loop import (
     DIAGRAM_CONTROLLERS,
     barrier,
@@ -326,17 +325,18 @@ def campaign_throughput(runs, duration_s, controller="ppc"):
                 controllers=[controller],
                 config=config,
             )
-            campaign.batch = batch or BATCH_SIZE
+            executor = Executor(batch=batch)
+            campaign.batch = executor.batch_size
             campaign.prepare()
             # The workers are spawned and ended per chunk: their CPU is the children's.
             cpu = resource.getrusage(resource.RUSAGE_CHILDREN)
             start = time.perf_counter()
-            execute(campaign, Executor(batch=batch), log=lambda *args: None)
+            execute(campaign, executor, log=lambda *args: None)
             wall = time.perf_counter() - start
             after = resource.getrusage(resource.RUSAGE_CHILDREN)
             rows = campaign.read_rows()
         out[label] = {
-            "batch": batch or BATCH_SIZE,
+            "batch": executor.batch_size,
             "wall_s": wall,
             "runs_per_minute": 60.0 * runs / wall,
             "worker_cpu_s_per_run": (after.ru_utime + after.ru_stime - cpu.ru_utime - cpu.ru_stime)

@@ -196,7 +196,7 @@ def map_runs(tasks, on_result, executor=Executor(), *, wanted=None):
     wanted = wanted or (lambda task: True)
     groups = [
         RunGroup(group, tuple(map(wanted, group)))
-        for group in batch_groups(tasks, executor.batch)
+        for group in batch_groups(tasks, executor.batch_size)
         if any(map(wanted, group))
     ]
 
@@ -231,15 +231,14 @@ def run_group(group):
     return run_tasks(group.tasks, group.keep)
 
 
-def batch_groups(tasks, size=None):
+def batch_groups(tasks, size):
     """The tasks in groups (tuples), each flown as one batch or one run, in task order.
 
-    A batch holds the runs of one block of `size` consecutive run indices (None: BATCH_SIZE)
+    A batch holds the runs of one block of `size` consecutive run indices
     that share a batch key (simulation/batch.py). The blocks are fixed by the indices alone,
     so a run flies in the same company whatever the executor, the number of workers, or
     which runs a resumed study still has to do: its row does not depend on them.
     """
-    size = size or BATCH_SIZE
     groups = {}
     for task in tasks:
         key = None
@@ -706,7 +705,7 @@ def run_campaign(campaign, executor=Executor(), *, replace_stale=False, announce
     elapsed_s, pending_at_start); None prints a progress line to stderr.
     """
     campaign.check_dispersion_keys()
-    campaign.batch = executor.batch or BATCH_SIZE
+    campaign.batch = executor.batch_size
     replaced = campaign.prepare(replace_stale=replace_stale)
     if announce:
         announce(replaced)

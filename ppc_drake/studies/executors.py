@@ -4,6 +4,7 @@ import dataclasses as dc
 import os
 
 from ppc_drake.scenario import ScenarioError
+from ppc_drake.simulation.batch import BATCH_SIZE
 
 RUNS_PER_WORKER = 25  # runs a worker process makes before it is replaced (memory, see map_tasks)
 EXECUTORS = ("process", "dask")
@@ -19,6 +20,11 @@ class Executor:
     workers: int | None = None
     scheduler: str | None = None
     batch: int | None = None
+
+    @property
+    def batch_size(self):
+        """The runs per batch the studies fly: batch, or the engine's BATCH_SIZE."""
+        return self.batch or BATCH_SIZE
 
 
 class WorkerDied(RuntimeError):

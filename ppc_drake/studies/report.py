@@ -752,17 +752,24 @@ def _compare_section(compare):
 
 def _compare_campaigns(out, compare_runs, executor, log):
     """{scenario: summary} of the comparison's campaigns (studies/alternatives.py): every
-    compared controller with the preset's gains, on the same draws, compare_runs of them
-    (orbit-pwm at most ORBIT_PWM_RUNS). A later report with more resumes them."""
+    compared controller with the preset's gains, on the same draws, compare_runs of them. A
+    later report with more resumes them."""
     summaries = {}
     for name in COMPARE_SCENARIOS:
-        runs = min(compare_runs, ORBIT_PWM_RUNS) if name == "orbit-pwm" else compare_runs
-        log(f"  campaign campaign-{name}-compare, {runs} runs x {len(COMPARED)} controllers")
+        log(
+            f"  campaign campaign-{name}-compare, {compare_runs} runs x {len(COMPARED)} controllers"
+        )
         config = load_campaign_config(
             package_file("campaigns", f"{name}.yaml"), load_scenario(name)
         )
         summaries[name] = _campaign(
-            out / f"campaign-{name}-compare", config, list(COMPARED), runs, executor, log, name
+            out / f"campaign-{name}-compare",
+            config,
+            list(COMPARED),
+            compare_runs,
+            executor,
+            log,
+            name,
         )
     return summaries
 
