@@ -218,20 +218,29 @@ def bench(data):
 
 
 # The towing study flies every controller with the preset's gains; the tuned PID is the same
-# spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml).
-TOWING_FILES = ("towing/summary.json", "towing-pid-tuned/summary.json")
+# spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml), and the
+# controllers that handle saturation explicitly each fly it on their own (report/studies.sh).
+TOWING_ALTERNATIVES = ("mpc", "pid-cbf", "ppc-ff-cbf")
+TOWING_FILES = (
+    "towing/summary.json",
+    "towing-pid-tuned/summary.json",
+    *(f"towing-{c}/summary.json" for c in TOWING_ALTERNATIVES),
+)
 
 
 def _towing_controllers(files):
     """(the preset study's, the tuned PID's) per-controller summaries."""
-    return tuple(files[f]["controllers"] for f in TOWING_FILES)
+    return tuple(files[f]["controllers"] for f in TOWING_FILES[:2])
 
 
 def towing(files):
-    """The towing study's per-controller summary, the tuned PID's row last."""
+    """The towing study's per-controller summary, then the tuned PID's and the alternatives'."""
     rows = []
     preset, tuned = _towing_controllers(files)
-    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"])]:
+    alternatives = [
+        (c, files[f"towing-{c}/summary.json"]["controllers"][c]) for c in TOWING_ALTERNATIVES
+    ]
+    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"]), *alternatives]:
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
             if s["min_clearance_m"] is not None
