@@ -9,8 +9,21 @@ sim() { echo "+ ppc-drake simulate $*" >&2; ppc-drake simulate "$@" >/dev/null; 
 sim towing --out report/towing
 sim towing --controller pid --config ppc_drake/scenario/tuned/towing-pid.yaml \
     --out report/towing-pid-tuned
-for controller in mpc pid-cbf ppc-ff-cbf; do
+# mpc is not in the list yet: its QP at every sample on every axis makes its towing spread
+# take hours here.
+for controller in pid-cbf ppc-ff-cbf; do
     sim towing --controller "$controller" --out "report/towing-$controller"
+done
+
+# The barrier filter's assumed mass: the comparison campaign's lightest paper-orbit draw
+# (run 4, 217 kg) flown with the filter's default (the PID's nominal 300 kg) and with the
+# campaign's lower mass bound (200 kg).
+for controller in pid-cbf ppc-ff-cbf; do
+    for mass in 300 200; do
+        sim paper-orbit --controller "$controller" \
+            --config report/campaign-paper-orbit-compare/runs/4.yaml --set cbf.mass_kg=$mass \
+            --out "report/cbf-mass/$controller-$mass"
+    done
 done
 
 # ppc-ff-bias's walk at a tenth and ten times each preset's rule (the rule's own is 1x).

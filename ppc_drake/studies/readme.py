@@ -219,8 +219,9 @@ def bench(data):
 
 # The towing study flies every controller with the preset's gains; the tuned PID is the same
 # spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml), and the
-# controllers that handle saturation explicitly each fly it on their own (report/studies.sh).
-TOWING_ALTERNATIVES = ("mpc", "pid-cbf", "ppc-ff-cbf")
+# barrier-filtered controllers each fly it on their own (report/studies.sh; not yet mpc, whose
+# spread takes hours here).
+TOWING_ALTERNATIVES = ("pid-cbf", "ppc-ff-cbf")
 TOWING_FILES = (
     "towing/summary.json",
     "towing-pid-tuned/summary.json",
@@ -382,6 +383,39 @@ def alternatives(files):
     return table(COMPARE_HEADER, rows) + "\n\n" + "\n".join(report["recommendation"])
 
 
+# The barrier filter's assumed mass (report/studies.sh): (controller, cbf.mass_kg) folders.
+CBF_MASS_RUNS = tuple((c, m) for c in ("pid-cbf", "ppc-ff-cbf") for m in (300, 200))
+CBF_MASS_FILES = tuple(f"cbf-mass/{c}-{m}/metrics.json" for c, m in CBF_MASS_RUNS)
+
+
+def cbf_mass(files):
+    """The lightest paper-orbit comparison draw flown with the filter assuming 300 and 200 kg."""
+    rows = []
+    for (controller, mass), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+        m = files[name]["runs"][controller]
+        rows.append(
+            (
+                controller,
+                f"{mass} kg",
+                m["status"],
+                f"{1000 * max(m['steady_max_abs_error_m']):.1f}",
+                f"{m['steady_max_bound_ratio']:.3f}",
+                f"{m['filter_active_samples']} of {m['controller_samples']}",
+            )
+        )
+    return table(
+        (
+            "controller",
+            "the filter assumes",
+            "status",
+            "steady max|e| (mm)",
+            "steady max|e|/e_h",
+            "samples the filter changed",
+        ),
+        rows,
+    )
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -395,6 +429,7 @@ RENDERERS = {
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
     "alternatives": (("report.json", "bench.json"), alternatives),
+    "cbf-mass": (CBF_MASS_FILES, cbf_mass),
 }
 
 
