@@ -222,25 +222,21 @@ def bench(data):
 # barrier-filtered controllers each fly it on their own (report/studies.sh; not yet mpc, whose
 # spread takes hours here).
 TOWING_ALTERNATIVES = ("pid-cbf", "ppc-ff-cbf")
-TOWING_FILES = (
-    "towing/summary.json",
-    "towing-pid-tuned/summary.json",
-    *(f"towing-{c}/summary.json" for c in TOWING_ALTERNATIVES),
-)
+TOWING_PRESET, TOWING_TUNED_PID = "towing/summary.json", "towing-pid-tuned/summary.json"
+ALTERNATIVE_FILES = {c: f"towing-{c}/summary.json" for c in TOWING_ALTERNATIVES}
+TOWING_FILES = (TOWING_PRESET, TOWING_TUNED_PID, *ALTERNATIVE_FILES.values())
 
 
 def _towing_controllers(files):
     """(the preset study's, the tuned PID's) per-controller summaries."""
-    return tuple(files[f]["controllers"] for f in TOWING_FILES[:2])
+    return files[TOWING_PRESET]["controllers"], files[TOWING_TUNED_PID]["controllers"]
 
 
 def towing(files):
     """The towing study's per-controller summary, then the tuned PID's and the alternatives'."""
     rows = []
     preset, tuned = _towing_controllers(files)
-    alternatives = [
-        (c, files[f"towing-{c}/summary.json"]["controllers"][c]) for c in TOWING_ALTERNATIVES
-    ]
+    alternatives = [(c, files[f]["controllers"][c]) for c, f in ALTERNATIVE_FILES.items()]
     for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"]), *alternatives]:
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
@@ -393,13 +389,16 @@ def cbf_mass(files):
     rows = []
     for (controller, mass), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
         m = files[name]["runs"][controller]
+        steady = m["steady_max_abs_error_m"]  # None for a run that did not fly its window
         rows.append(
             (
                 controller,
                 f"{mass} kg",
                 m["status"],
-                f"{1000 * max(m['steady_max_abs_error_m']):.1f}",
-                f"{m['steady_max_bound_ratio']:.3f}",
+                _mm(max(steady) if steady else None),
+                "-"
+                if m["steady_max_bound_ratio"] is None
+                else f"{m['steady_max_bound_ratio']:.3f}",
                 f"{m['filter_active_samples']} of {m['controller_samples']}",
             )
         )
