@@ -52,6 +52,10 @@ _API = {
     "truss_scenarios": "ppc_drake.studies.towing",
     "run_study": "ppc_drake.studies.towing",
     "run_search": "ppc_drake.studies.tune",
+    # Falsification: CMA-ES and random search for the corridor's breach (docs/falsify.md).
+    "Falsification": "ppc_drake.studies.falsify",
+    "load_search_config": "ppc_drake.studies.falsify",
+    "run_falsification": "ppc_drake.studies.falsify",
 }
 __all__ = sorted(_API)
 

@@ -35,6 +35,7 @@ from ppc_drake import (
 from ppc_drake.output.files import write_atomic, write_json, write_text
 from ppc_drake.output.graphviz import write_graphviz
 from ppc_drake.output.provenance import versions
+from ppc_drake.scenario import package_file
 from ppc_drake.simulation.assumptions import describe
 from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS
 from ppc_drake.simulation.controllers import resolve_controllers
@@ -42,6 +43,12 @@ from ppc_drake.simulation.metrics import breach_line
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
 from ppc_drake.studies.bench import format_report, run_bench, write_report
 from ppc_drake.studies.executors import EXECUTORS, WorkerDied
+from ppc_drake.studies.falsify import (
+    METHODS,
+    Falsification,
+    load_search_config,
+    run_falsification,
+)
 from ppc_drake.studies.readme import render
 from ppc_drake.studies.report import build_report, check
 from ppc_drake.studies.towing import TOWING_CONTROLLERS, format_study, summarize_study, write_study
@@ -496,6 +503,61 @@ def cmd_report(args):
     return 0
 
 
+def cmd_falsify(args):
+    """Search the admissible set for the lowest corridor robustness; write evaluations.csv,
+    worst.yaml (reruns the worst case), summary.json and convergence.png."""
+    if not 1 <= args.budget <= 100000:
+        raise BadInput(f"--budget: must be in 1..100000, got {args.budget}")
+    (controller,) = _controllers(args.controller, None)
+    out = Path(args.out or f"results/falsify-{args.scenario}-{controller.name}")
+    _check_writable(out)
+    path = args.config
+    if path is None:
+        path = package_file("search", f"{args.scenario}.yaml")
+        if not path.exists():
+            raise BadInput(
+                f"--config: {args.scenario} has no default search file; give one "
+                "(docs/falsify.md: scenario, parameters, search_seed, population)"
+            )
+    try:
+        config = load_search_config(path, load_scenario(args.scenario))
+        config.scenario = apply_assignments(config.scenario, args.set or ())
+        _check_buildable(config.scenario, controller)
+        search = Falsification(
+            out,
+            scenario_name=args.scenario,
+            controller=controller.spec,
+            config=config,
+            budget=args.budget,
+            methods=METHODS if args.optimizer == "cma" else ("random",),
+        )
+        summary = run_falsification(
+            search, _executor(args), log=lambda line: print(line, file=sys.stderr)
+        )
+    except ScenarioError as err:
+        raise BadInput(str(err)) from None
+    for method, m in summary["methods"].items():
+        best = m["best_robustness"]
+        print(
+            f"falsify {args.scenario} {controller.name} {method}: {m['evaluations']} "
+            f"evaluations, {m['violations']} violated the corridor"
+            + (f" (first at evaluation {m['first_violation']})" if m["violations"] else "")
+            + (f", {m['invalid']} invalid" if m["invalid"] else "")
+            + (
+                f"; lowest robustness {best:.6g} (evaluation {m['best_evaluation']})"
+                if best is not None
+                else ""
+            )
+        )
+    worst = summary["worst"]
+    if worst is not None:
+        edges = "; at the edge: " + ", ".join(worst["at_edge"]) if worst["at_edge"] else ""
+        print(f"  worst: {worst['status']}, robustness {worst['robustness']:.6g}{edges}")
+        print(f"  rerun: {worst['rerun']}")
+    print(f"written {out}/evaluations.csv, summary.json, convergence.png, worst.yaml")
+    return 0
+
+
 def cmd_tune(args):
     """Search the controller's gains; write history.csv, best.yaml (an overlay) and tune.png."""
 
@@ -632,6 +694,36 @@ def _parser():
     )
     camp.add_argument("--out", help="output folder (default results/campaign-<scenario>/)")
     camp.set_defaults(run=cmd_campaign)
+
+    fal = commands.add_parser(
+        "falsify", help="search for the corridor's breach: CMA-ES against random search"
+    )
+    fal.add_argument("scenario", nargs="?", default="paper-orbit")
+    fal.add_argument("--controller", metavar="CONTROLLER", default="ppc", help=CONTROLLER_HELP)
+    fal.add_argument(
+        "--budget", type=int, default=40, help="evaluations per search method (default 40)"
+    )
+    fal.add_argument(
+        "--config",
+        metavar="FILE",
+        help="search file: scenario, parameters (the admissible box), search_seed, population "
+        "(default: ppc_drake/scenario/search/<scenario>.yaml)",
+    )
+    fal.add_argument(
+        "--optimizer",
+        choices=("cma", "random"),
+        default="cma",
+        help="cma: CMA-ES, with the random search beside it (default); random: the random "
+        "search alone",
+    )
+    fal.add_argument("--set", action="append", metavar="KEY=VALUE", help="override one field")
+    fal.add_argument("--executor", choices=EXECUTORS, default="process")
+    fal.add_argument("--workers", type=int, help="worker processes (default: all cores)")
+    fal.add_argument("--scheduler", metavar="ADDRESS", help="a Dask scheduler")
+    fal.add_argument(
+        "--out", help="output folder (default results/falsify-<scenario>-<controller>/)"
+    )
+    fal.set_defaults(run=cmd_falsify)
 
     tune = commands.add_parser("tune", help="seeded random search of a controller's gains")
     tune.add_argument("scenario", nargs="?", default="paper-orbit")

@@ -317,6 +317,24 @@ def plot_search_history(path, history, controller):
     _save(fig, path)
 
 
+def plot_falsification(path, convergence, controller):
+    """The lowest robustness found so far against the evaluations, per search method; below
+    the zero line the corridor was left (or the run stalled or failed)."""
+    fig = Figure(figsize=(8, 4.5))
+    ax = fig.subplots()
+    for method, curve in convergence.items():
+        if curve:
+            index, low = np.array(curve).T
+            ax.step(index + 1, low, where="post", label=method)
+    ax.axhline(0.0, c="tab:red", lw=1, ls="--", label="corridor left")
+    ax.set_xlabel("evaluations")
+    ax.set_ylabel("lowest robustness so far (1 - max|e|/e_h; < 0: violated)")
+    ax.set_title(f"falsify {controller}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    _save(fig, path)
+
+
 def plot_towing(scenario, rows, *, series_dir, path):
     """Top view of the site with the flown root paths, and the truss's clearance over time."""
     fig = Figure(figsize=(13, 6))

@@ -16,8 +16,8 @@ from ppc_drake.scenario.validation import validate
 
 
 def package_file(folder, name):
-    """A YAML file shipped with the package: folder is "presets", "tuned", "tune" or
-    "campaigns"."""
+    """A YAML file shipped with the package: folder is "presets", "tuned", "tune",
+    "campaigns" or "search"."""
     return resources.files("ppc_drake.scenario") / folder / name
 
 

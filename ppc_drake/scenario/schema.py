@@ -14,6 +14,7 @@ from ppc_drake.models.actuators import ServoFans, ThrusterSet, force_limits_n
 from ppc_drake.models.clearance import Site
 from ppc_drake.models.mpc import Mpc
 from ppc_drake.models.paths import SinusoidReference, TransferPath, path_at, sinusoid_at
+from ppc_drake.models.perturbation import Perturbation
 from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.models.rbf import plan_boxes
 from ppc_drake.models.safety_filter import SafetyFilter
@@ -209,6 +210,9 @@ class Scenario:
     # The structures the truss must clear; needs a truss.
     site: Site | None = None
     bound: Bound = dc.field(default_factory=Bound)
+    # Forces and actuator errors no controller knows of (models/perturbation.py): what
+    # `ppc-drake falsify` searches over. None: there are none.
+    perturbation: Perturbation | None = None
     # ppc-ff-bias's bias filter; the other controllers ignore it.
     bias_estimate: BiasEstimate = dc.field(default_factory=BiasEstimate)
     ppc: PpcRbfnn = dc.field(default_factory=PpcRbfnn)

@@ -388,6 +388,38 @@ def _validate_initial_error(s):
     )
 
 
+def _validate_perturbation(s, n_axes):
+    p = s.perturbation
+    if p is None:
+        return
+    for field in ("bias_n", "sine_amplitude_n", "sine_frequency_hz", "sine_phase_rad", "step_n"):
+        if getattr(p, field) is not None:
+            _length(getattr(p, field), n_axes, f"perturbation.{field}")
+    if p.sine_amplitude_n is not None:
+        _check(
+            p.sine_frequency_hz is not None,
+            "perturbation.sine_frequency_hz",
+            "is needed with sine_amplitude_n",
+        )
+    if p.sine_frequency_hz is not None:
+        _nonnegative(p.sine_frequency_hz, "perturbation.sine_frequency_hz")
+    _nonnegative(p.step_time_s, "perturbation.step_time_s")
+    if p.side_scale is not None:
+        _length(p.side_scale, 2 * n_axes, "perturbation.side_scale")
+        _check(
+            np.all((np.asarray(p.side_scale) >= 0) & (np.asarray(p.side_scale) <= 2)),
+            "perturbation.side_scale",
+            f"each side's share must be in [0, 2] (0: failed), got {p.side_scale}",
+        )
+    if p.misalignment_rad is not None:
+        _length(p.misalignment_rad, 3 if n_axes == 3 else 1, "perturbation.misalignment_rad")
+        _check(
+            np.linalg.norm(p.misalignment_rad) <= 0.5,
+            "perturbation.misalignment_rad",
+            f"must turn the force by at most 0.5 rad, got {p.misalignment_rad}",
+        )
+
+
 def validate(s):
     """Raise ScenarioError naming the first field whose value cannot describe a valid run."""
     _validate_run(s)
@@ -401,6 +433,7 @@ def validate(s):
     _validate_actuators_and_camera(s, n_axes)
     _validate_reference(s, n_axes)
     _validate_towing(s)
+    _validate_perturbation(s, n_axes)
     _nonnegative(s.bound.a, "bound.a")
     _positive(s.bound.T, "bound.T")
     _positive(s.bound.b, "bound.b")

@@ -61,7 +61,7 @@ def batch_key(scenario, controller):
         return None
     if any(
         getattr(scenario, f) is not None
-        for f in ("truss", "truss_spread", "camera", "thrusters", "servo_fans")
+        for f in ("truss", "truss_spread", "camera", "thrusters", "servo_fans", "perturbation")
     ):
         return None
     shared = dc.replace(

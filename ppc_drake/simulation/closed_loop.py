@@ -6,12 +6,22 @@ import dataclasses as dc
 import numpy as np
 from pydrake.common import RandomDistribution
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Gain, LogVectorOutput, RandomSource
+from pydrake.systems.primitives import (
+    Adder,
+    ConstantVectorSource,
+    Gain,
+    LogVectorOutput,
+    RandomSource,
+    Sine,
+    TrajectorySource,
+)
+from pydrake.trajectories import PiecewisePolynomial
 
 from ppc_drake.models.mpc import corridor_margin_m
 from ppc_drake.models.ppc_law import PPC_FAMILY, feedforward_mass_kg
 from ppc_drake.models.safety_filter import CorridorBarrier
 from ppc_drake.simulation.controllers import CONTROLLERS, FILTERED, resolve_controller
+from ppc_drake.systems.actuator_errors import ActuatorErrors
 from ppc_drake.systems.bias_filter import TrueStateBiasFilter
 from ppc_drake.systems.camera_sensor import CameraSensor
 from ppc_drake.systems.corridor_monitor import CorridorMonitor
@@ -167,20 +177,65 @@ def _add_plant_and_disturbance(builder, scenario, n_axes):
     )
     scale = builder.AddNamedSystem("disturbance_std", Gain(plant_config.disturbance_std_n, n_axes))
     builder.Connect(noise.get_output_port(), scale.get_input_port())
-    builder.Connect(scale.get_output_port(), plant.GetInputPort("disturbance_force"))
+    forces = [scale.get_output_port()]
+    p = scenario.perturbation
+    if p is not None and p.has_forces():
+        forces += _perturbation_forces(builder, p, n_axes, scenario.duration_s)
+        total = builder.AddNamedSystem("disturbance_total", Adder(len(forces), n_axes))
+        for i, port in enumerate(forces):
+            builder.Connect(port, total.get_input_port(i))
+        forces = [total.get_output_port()]
+    builder.Connect(forces[0], plant.GetInputPort("disturbance_force"))
     return plant
+
+
+def _perturbation_forces(builder, p, n_axes, duration_s):
+    """The output ports of the perturbation's forces (models/perturbation.py): Drake sources."""
+    ports = []
+    if p.bias_n is not None:
+        bias = builder.AddNamedSystem("perturbation_bias", ConstantVectorSource(p.bias_n))
+        ports.append(bias.get_output_port())
+    if p.sine_amplitude_n is not None:
+        phase = p.sine_phase_rad if p.sine_phase_rad is not None else np.zeros(n_axes)
+        sine = builder.AddNamedSystem(
+            "perturbation_sine",
+            Sine(
+                np.asarray(p.sine_amplitude_n, float),
+                2.0 * np.pi * np.asarray(p.sine_frequency_hz, float),
+                np.asarray(phase, float),
+            ),
+        )
+        ports.append(sine.get_output_port(0))
+    if p.step_n is not None:
+        # Zero before step_time_s, step_n from it on (to past the run's end).
+        end = max(duration_s, p.step_time_s) + 1.0
+        times = [0.0, p.step_time_s, end] if p.step_time_s > 0.0 else [0.0, end]
+        values = np.column_stack(
+            [np.zeros(n_axes), p.step_n, p.step_n] if p.step_time_s > 0.0 else [p.step_n] * 2
+        )
+        step = builder.AddNamedSystem(
+            "perturbation_step", TrajectorySource(PiecewisePolynomial.ZeroOrderHold(times, values))
+        )
+        ports.append(step.get_output_port())
+    return ports
 
 
 def _add_actuation(builder, systems, scenario, n_axes):
     """The controller's force reaches the plant through the actuator, if any."""
     control, plant = systems["controller"], systems["plant"]
     actuator = _actuator(scenario, n_axes)
+    received = plant.GetInputPort("thrust_force")
+    p = scenario.perturbation
+    if p is not None and p.has_actuator_errors():
+        errors = systems["actuator_errors"] = builder.AddSystem(ActuatorErrors(p, n_axes))
+        builder.Connect(errors.GetOutputPort("received_force"), received)
+        received = errors.GetInputPort("force")
     if actuator is None:
-        builder.Connect(control.GetOutputPort("force"), plant.GetInputPort("thrust_force"))
+        builder.Connect(control.GetOutputPort("force"), received)
         return
     systems["actuator"] = builder.AddSystem(actuator)
     builder.Connect(control.GetOutputPort("force"), actuator.GetInputPort("force_command"))
-    builder.Connect(actuator.GetOutputPort("force"), plant.GetInputPort("thrust_force"))
+    builder.Connect(actuator.GetOutputPort("force"), received)
 
 
 def _add_sensing(builder, systems, scenario, n_axes):

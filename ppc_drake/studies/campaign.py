@@ -382,7 +382,7 @@ class Campaign:
         manifest_path = self.out / "campaign.yaml"
         differ = []
         if manifest_path.exists():
-            differ = _differing_sections(manifest_path.read_text(), self.manifest())
+            differ = differing_sections(manifest_path.read_text(), self.manifest())
         elif self.csv_path.exists():
             differ = ["campaign.yaml (missing)"]
         if differ and not replace_stale:
@@ -480,7 +480,7 @@ def _sections(text):
     return sections
 
 
-def _differing_sections(old, new):
+def differing_sections(old, new):
     """The names of the campaign.yaml sections that differ between two manifests."""
     a, b = _sections(old), _sections(new)
     return [key for key in dict.fromkeys([*b, *a]) if a.get(key) != b.get(key)]
