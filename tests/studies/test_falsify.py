@@ -179,3 +179,13 @@ def test_the_command_line_refuses_bad_input_with_exit_2_and_writes_nothing(tmp_p
     err = capsys.readouterr().err
     assert "--budget: must be in 1..100000" in err and "towing has no default search file" in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize("scenario", ["paper-orbit", "air-bearing", "orbit-pwm"])
+def test_each_presets_default_search_file_is_admissible(scenario):
+    from ppc_drake.scenario import package_file
+    from ppc_drake.studies.falsify import coordinates
+
+    config = load_search_config(package_file("search", f"{scenario}.yaml"), load_scenario(scenario))
+    labels = [c.label for c in coordinates(config)]
+    assert "perturbation.side_scale[0]" in labels and len(labels) == len(set(labels))
