@@ -4,7 +4,7 @@ import numpy as np
 
 from ppc_drake.scenario import RBF_BOX_FIELDS
 from ppc_drake.simulation.assumptions import PPC_FAMILY, assess, broken
-from ppc_drake.simulation.run_status import INCOMPLETE
+from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, NOT_KEPT, OK
 
 
 def _per_axis(values):
@@ -174,3 +174,18 @@ def run_row(m):
         "message": m["message"] if m["status"] in INCOMPLETE else "",
         "assumptions_broken": " ".join(m["assumptions_broken"]),
     }
+
+
+def robustness(row):
+    """A run's normalised robustness against "always |e_j(t)| < e_h(t)" (docs/falsify.md), from
+    its row: 1 - max |e|/e_h in (0, 1] if it kept the corridor, -(T - t) / T if it breached,
+    stalled or failed at t (a PPC run ends at its breach, where its law is undefined, so the
+    margin cannot go below 0; the time keeps falling for every controller); None if invalid."""
+    status = row["status"]
+    if status == OK:
+        return 1.0 - float(row["max_bound_ratio"])
+    if status in NOT_KEPT:
+        duration = float(row["duration_s"])
+        stop = row["breach_t_s"] if status == BREACHED else row["completed_s"]
+        return -(duration - float(stop)) / duration
+    return None

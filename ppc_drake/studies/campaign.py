@@ -44,7 +44,7 @@ from ppc_drake.scenario import (
 from ppc_drake.simulation.assumptions import table_entries
 from ppc_drake.simulation.batch import BATCH_SIZE, batch_key, simulate_batch
 from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
-from ppc_drake.simulation.metrics import EVENTS, run_metrics, run_row
+from ppc_drake.simulation.metrics import EVENTS, robustness, run_metrics, run_row
 from ppc_drake.simulation.run_status import (
     BREACHED,
     FAILED,
@@ -267,6 +267,12 @@ def _assumption_measures(assumptions):
     return {k: (v["measure"] if v is not None else "") for k, v in zip(ASSUMPTION_COLUMNS, values)}
 
 
+def _worst_robustness(rows):
+    values = [robustness(r) for r in rows if r["status"] != INVALID and r.get("duration_s")]
+    values = [v for v in values if v is not None]
+    return min(values) if values else None
+
+
 def wilson_interval(successes, trials, z=1.959964):
     """95 % Wilson score interval of a binomial proportion (no scipy needed)."""
     if trials == 0:
@@ -425,6 +431,7 @@ class Campaign:
             "seed",
             "status",
             "completed_s",
+            "duration_s",
             "breached",
             "breach_t_s",
             "breach_axis",
@@ -587,6 +594,9 @@ def summarize(campaign):
                 "runs": int(errors.size),
             },
             "mean_wall_time_s": float(np.mean(walls)) if walls else None,
+            # The lowest corridor robustness of its runs (simulation/metrics.robustness), what
+            # `ppc-drake falsify` searches to minimise: the Monte Carlo's worst case.
+            "worst_robustness": _worst_robustness(mine),
             # The actuators' delivered impulse (sum over axes of the integral of |force|, N s)
             # over the runs that completed: what the controller spends on the same job.
             "median_delivered_impulse_n_s": _median(

@@ -2,12 +2,11 @@
 the corridor, or leaves it (docs/falsify.md).
 
 The specification is the paper's promise: always |e_j(t)| < e_h(t) on every axis. A run's
-robustness is its normalised margin, 1 - max over t and j of |e_j(t)| / e_h(t), in (0, 1] when
-it kept the corridor. A run that breached, stalled or failed at time t scores -(T - t) / T,
-negative and the lower the earlier (the run ends at the breach, so the margin itself cannot go
-below 0). CMA-ES (the `cma` package) minimises it over the search file's box, and a uniform
-random search of the same budget runs beside it as the baseline. Every evaluation is a single
-run (never batched), so the worst case's scenario file reruns it bit for bit.
+robustness (simulation/metrics.robustness) is its normalised margin, negative when the
+corridor was left or the run stalled or failed. CMA-ES (the `cma` package) minimises it over
+the search file's box, and a uniform random search of the same budget runs beside it as the
+baseline. Every evaluation is a single run (never batched), so the worst case's scenario file
+reruns it bit for bit.
 """
 
 import dataclasses as dc
@@ -31,7 +30,8 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.controllers import resolve_controller
-from ppc_drake.simulation.run_status import BREACHED, INVALID, NOT_KEPT, OK
+from ppc_drake.simulation.metrics import robustness
+from ppc_drake.simulation.run_status import INVALID, NOT_KEPT
 from ppc_drake.studies.campaign import RunTask, differing_sections, map_runs
 from ppc_drake.studies.executors import Executor
 
@@ -146,18 +146,6 @@ def load_search_config(path, scenario):
         except ScenarioError as err:
             raise ScenarioError(f"{words} is outside what the scenario allows ({err})") from None
     return config
-
-
-def robustness(row):
-    """A run's normalised robustness (module docstring) from its row; None if it was invalid."""
-    status = row["status"]
-    if status == OK:
-        return 1.0 - float(row["max_bound_ratio"])
-    if status in NOT_KEPT:
-        duration = float(row["duration_s"])
-        stop = row["breach_t_s"] if status == BREACHED else row["completed_s"]
-        return -(duration - float(stop)) / duration
-    return None
 
 
 class Falsification:

@@ -105,6 +105,10 @@ def test_campaign_rows_rerun_alone_and_resume(tmp_path, campaign_file, capsys):
     assert summary["controllers"]["ppc"]["breach_rate_95ci"][1] == pytest.approx(
         wilson_interval(0, 4)[1]
     )
+    # Every run kept the corridor: the worst robustness is the least free share of it.
+    for name in ("ppc", "pid"):
+        ratios = [float(r["max_bound_ratio"]) for r in rows if r["controller"] == name]
+        assert summary["controllers"][name]["worst_robustness"] == 1.0 - max(ratios)
     assert (out / "envelopes.png").exists()
 
 

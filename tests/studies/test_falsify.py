@@ -10,15 +10,10 @@ import pytest
 
 from ppc_drake.cli import main
 from ppc_drake.scenario import ScenarioError, load_scenario
-from ppc_drake.simulation.metrics import run_metrics, run_row
+from ppc_drake.simulation.metrics import robustness, run_metrics, run_row
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.executors import Executor
-from ppc_drake.studies.falsify import (
-    Falsification,
-    load_search_config,
-    robustness,
-    run_falsification,
-)
+from ppc_drake.studies.falsify import Falsification, load_search_config, run_falsification
 
 # paper-orbit for 30 s, started on the planned path inside a constant 0.5 m corridor: the PID's
 # peak |e|/e_h is 0.155 + 0.0139 x the bias (N) on x (measured at 5-40 N), so a bias above
@@ -189,3 +184,20 @@ def test_each_presets_default_search_file_is_admissible(scenario):
     config = load_search_config(package_file("search", f"{scenario}.yaml"), load_scenario(scenario))
     labels = [c.label for c in coordinates(config)]
     assert "perturbation.side_scale[0]" in labels and len(labels) == len(set(labels))
+
+
+def test_process_and_dask_executors_give_the_same_search(tmp_path):
+    pytest.importorskip("dask.distributed")
+    (tmp_path / "search.yaml").write_text(SEARCH)
+    rows = {}
+    for executor in ("process", "dask"):
+        out = tmp_path / executor
+        argv = ["falsify", "--controller", "pid", "--budget", "6", "--out", str(out)]
+        argv += ["--config", str(tmp_path / "search.yaml"), "--workers", "2"]
+        assert main([*argv, "--executor", executor]) == 0
+        with open(out / "evaluations.csv") as f:
+            rows[executor] = [
+                {k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(f)
+            ]
+    assert len(rows["process"]) == 12  # CMA-ES's generation of 6 and the random search's 6
+    assert rows["process"] == rows["dask"]
