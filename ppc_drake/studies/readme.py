@@ -19,7 +19,7 @@ import re
 from pathlib import Path
 
 from ppc_drake.output.markdown import table
-from ppc_drake.studies.alternatives import COMPARE_HEADER, comparison_rows
+from ppc_drake.studies.alternatives import COMPARE_HEADER, COMPARED, comparison_rows
 from ppc_drake.studies.design_choices import row_outcome
 from ppc_drake.studies.verdicts import outcome
 
@@ -373,6 +373,84 @@ def alternatives(files):
     return table(COMPARE_HEADER, rows) + "\n\n" + "\n".join(report["recommendation"])
 
 
+# The falsification study (report/falsify.sh): every compared controller and the paper's law,
+# on each scenario with a search file, one folder each.
+FALSIFIED = ("ppc", *COMPARED)
+FALSIFIED_SCENARIOS = ("paper-orbit", "air-bearing", "orbit-pwm")
+FALSIFY_FILES = tuple(
+    f"falsify/{s}-{c}/summary.json" for s in FALSIFIED_SCENARIOS for c in FALSIFIED
+)
+
+
+def _monte_carlo(report, scenario, controller):
+    """(runs, not kept, worst robustness) of the controller's Monte Carlo on the scenario: the
+    comparison's campaign, or for the paper's law the paper-orbit campaign; None if none."""
+    compare = report["compare_campaigns"].get(scenario, {})
+    entry = compare.get("controllers", {}).get(controller)
+    if entry is None and scenario == "paper-orbit":
+        entry = report["campaign"]["controllers"].get(controller)
+    if entry is None:
+        return None
+    return (
+        entry["simulated"],
+        entry["breached"] + entry["stalled"] + entry["failed"],
+        entry.get("worst_robustness"),
+    )
+
+
+def _lowest(m):
+    """A search method's lowest robustness, with the evaluation and the first violation."""
+    if m["best_robustness"] is None:
+        return "none scored"
+    text = f"{m['best_robustness']:.3f} (evaluation {m['best_evaluation']})"
+    if m["first_violation"] is not None:
+        text += f"; {m['violations']} violations, the first at evaluation {m['first_violation']}"
+    return text + ("" if m["complete"] else " (partial)")
+
+
+def falsification(files):
+    """Per scenario and controller: the Monte Carlo's worst robustness beside the lowest that
+    CMA-ES and the random search found at the same budget, and the worst case."""
+    report = files["report.json"]
+    rows = []
+    for scenario in FALSIFIED_SCENARIOS:
+        for controller in FALSIFIED:
+            summary = files[f"falsify/{scenario}-{controller}/summary.json"]
+            mc = _monte_carlo(report, scenario, controller)
+            worst = summary["worst"]
+            case = "-"
+            if worst is not None:
+                case = f"{worst['status']} ({worst['method']} {worst['evaluation']})"
+                if worst["at_edge"]:
+                    case += f"; {len(worst['at_edge'])} of its values at a range's end"
+            rows.append(
+                (
+                    scenario,
+                    controller,
+                    "no campaign"
+                    if mc is None
+                    else f"{mc[0]} runs, {mc[1]} not kept, worst "
+                    + ("-" if mc[2] is None else f"{mc[2]:.3f}"),
+                    summary["budget"],
+                    _lowest(summary["methods"]["cma"]),
+                    _lowest(summary["methods"]["random"]),
+                    case,
+                )
+            )
+    return table(
+        (
+            "scenario",
+            "controller",
+            "Monte Carlo (campaign)",
+            "budget per method",
+            "CMA-ES: lowest robustness",
+            "random search: lowest robustness",
+            "worst case found",
+        ),
+        rows,
+    )
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -386,6 +464,7 @@ RENDERERS = {
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
     "alternatives": (("report.json", "bench.json"), alternatives),
+    "falsification": (("report.json", *FALSIFY_FILES), falsification),
 }
 
 

@@ -91,3 +91,44 @@ def test_the_towing_rows_of_the_bias_table_meet_the_target_only_with_every_truss
     assert rows[0]["spent"].startswith("190 g") and rows[2]["controller"] == "pid (tuned)"
     lost = {"ppc-ff-bias": entry(5), "ppc-ff": entry(8)}
     assert _towing_bias_rows(lost, {"pid": entry(8)}, header)[0]["result"] == "**missed**"
+
+
+def test_the_falsification_table_sets_each_search_beside_its_monte_carlo():
+    from ppc_drake.studies.readme import FALSIFIED, FALSIFIED_SCENARIOS, falsification
+
+    def method(best, first=None, complete=True):
+        return {
+            "best_robustness": best,
+            "best_evaluation": 3,
+            "violations": 0 if first is None else 2,
+            "first_violation": first,
+            "complete": complete,
+        }
+
+    def summary(cma, random, worst=None):
+        return {"budget": 8, "methods": {"cma": cma, "random": random}, "worst": worst}
+
+    breach = {"status": "breached", "method": "cma", "evaluation": 5, "at_edge": ["a", "b"]}
+    files = {
+        f"falsify/{s}-{c}/summary.json": summary(method(0.5), method(0.6))
+        for s in FALSIFIED_SCENARIOS
+        for c in FALSIFIED
+    }
+    files["falsify/air-bearing-pid/summary.json"] = summary(
+        method(-0.25, first=5), method(0.4, complete=False), breach
+    )
+    entry = {"simulated": 10, "breached": 1, "stalled": 0, "failed": 0, "worst_robustness": -0.9}
+    files["report.json"] = {
+        "compare_campaigns": {"air-bearing": {"controllers": {"pid": entry}}},
+        "campaign": {"controllers": {"ppc": {**entry, "breached": 0, "worst_robustness": 0.7}}},
+    }
+    lines = falsification(files).splitlines()[2:]  # below the header and its rule
+    rows = {tuple(cells[:2]): cells for cells in (x.strip("| ").split(" | ") for x in lines)}
+    assert len(rows) == len(FALSIFIED_SCENARIOS) * len(FALSIFIED)
+    pid = rows[("air-bearing", "pid")]
+    assert pid[2] == "10 runs, 1 not kept, worst -0.900"
+    assert pid[4] == "-0.250 (evaluation 3); 2 violations, the first at evaluation 5"
+    assert pid[5] == "0.400 (evaluation 3) (partial)"
+    assert pid[6] == "breached (cma 5); 2 of its values at a range's end"
+    assert rows[("paper-orbit", "ppc")][2] == "10 runs, 0 not kept, worst 0.700"
+    assert rows[("orbit-pwm", "ppc")][2] == "no campaign"

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# The falsification study the README's falsification table reads: `ppc-drake falsify` for the
+# paper's law and every compared controller, on each scenario with a default search file
+# (ppc_drake/scenario/search/), each at its scenario's budget per method. Run from the
+# repository's root at the same code as `ppc-drake report` (the table sets it beside the
+# report's campaigns); then `ppc-drake report --readme`. A rerun resumes what is missing.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+# Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 40 s here (the
+# MPC's several minutes), a paper-orbit run about 2 s.
+declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=8)
+for scenario in paper-orbit air-bearing orbit-pwm; do
+    for controller in ppc ppc-ff ppc-ff-bias pid mpc pid-cbf ppc-ff-cbf; do
+        echo "+ ppc-drake falsify $scenario --controller $controller" >&2
+        ppc-drake falsify "$scenario" --controller "$controller" --budget "${budget[$scenario]}" \
+            --out "report/falsify/$scenario-$controller" >/dev/null
+    done
+done
