@@ -520,8 +520,7 @@ def cmd_falsify(args):
                 "(docs/falsify.md: scenario, parameters, search_seed, population)"
             )
     try:
-        config = load_search_config(path, load_scenario(args.scenario))
-        config.scenario = apply_assignments(config.scenario, args.set or ())
+        config = load_search_config(path, load_scenario(args.scenario), args.set or ())
         _check_buildable(config.scenario, controller)
         search = Falsification(
             out,
@@ -554,7 +553,8 @@ def cmd_falsify(args):
         edges = "; at the edge: " + ", ".join(worst["at_edge"]) if worst["at_edge"] else ""
         print(f"  worst: {worst['status']}, robustness {worst['robustness']:.6g}{edges}")
         print(f"  rerun: {worst['rerun']}")
-    print(f"written {out}/evaluations.csv, summary.json, convergence.png, worst.yaml")
+    written = "evaluations.csv, summary.json, convergence.png"
+    print(f"written {out}/{written}" + (", worst.yaml" if worst is not None else ""))
     return 0
 
 
@@ -706,8 +706,8 @@ def _parser():
     fal.add_argument(
         "--config",
         metavar="FILE",
-        help="search file: scenario, parameters (the admissible box), search_seed, population "
-        "(default: ppc_drake/scenario/search/<scenario>.yaml)",
+        help="search file: scenario, parameters (the admissible box), search_seed, population, "
+        "initial_step (default: ppc_drake/scenario/search/<scenario>.yaml)",
     )
     fal.add_argument(
         "--optimizer",

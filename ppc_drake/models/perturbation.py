@@ -3,9 +3,9 @@ random disturbance, and errors of the actuators. `ppc-drake falsify` searches ov
 
 The forces, per axis: a constant bias, a sinusoid A sin(2 pi f t + phi) and a step of size s at
 t_s. The actuators' errors: each side of each axis delivers scale x the force asked of it (1:
-as asked; 0: that thruster failed), and the delivered vector is turned by small angles (the
-thrusters' misalignment). The plant receives R(angles) g(f), where g scales f_j by the scale of
-the side its sign selects.
+as asked; 0.5: one of the paper's two thrusters on that side failed; 0: both), and the
+delivered vector is turned by small angles (the thrusters' misalignment). The plant receives
+R(angles) g(f), where g scales f_j by the scale of the side its sign selects.
 """
 
 import dataclasses as dc

@@ -180,12 +180,15 @@ def robustness(row):
     """A run's normalised robustness against "always |e_j(t)| < e_h(t)" (docs/falsify.md), from
     its row: 1 - max |e|/e_h in (0, 1] if it kept the corridor, -(T - t) / T if it breached,
     stalled or failed at t (a PPC run ends at its breach, where its law is undefined, so the
-    margin cannot go below 0; the time keeps falling for every controller); None if invalid."""
+    margin cannot go below 0; the time keeps falling for every controller; a breach at the last
+    instant scores -0, its status still says breached); None if invalid."""
     status = row["status"]
     if status == OK:
         return 1.0 - float(row["max_bound_ratio"])
     if status in NOT_KEPT:
+        stop = row.get("breach_t_s" if status == BREACHED else "completed_s")
+        if stop in ("", None):  # never flew (a plug-in that refused its draw): as failed at 0
+            return -1.0
         duration = float(row["duration_s"])
-        stop = row["breach_t_s"] if status == BREACHED else row["completed_s"]
         return -(duration - float(stop)) / duration
     return None

@@ -268,8 +268,7 @@ def _assumption_measures(assumptions):
 
 
 def _worst_robustness(rows):
-    values = [robustness(r) for r in rows if r["status"] != INVALID and r.get("duration_s")]
-    values = [v for v in values if v is not None]
+    values = [v for v in map(robustness, rows) if v is not None]  # invalid draws have none
     return min(values) if values else None
 
 

@@ -97,11 +97,17 @@ def parameter_values(config, coords, unit):
     return values
 
 
-def load_search_config(path, scenario):
-    """The search file over `scenario`; ScenarioError names a parameter that is not a number of
-    the scenario, a bad range, or a range end the scenario's validation refuses."""
+def load_search_config(path, scenario, assignments=()):
+    """The search file over `scenario`, then --set style `assignments` (on fields it does not
+    search); ScenarioError names a parameter that is not a real number of the scenario, a bad
+    range, or a range end the scenario's validation refuses."""
     config = load_yaml_file(SearchConfig, path, SearchConfig(scenario=scenario))
     validate(config.scenario)
+    for a in assignments:
+        key = a.partition("=")[0].strip()
+        if any(key == p or key.startswith(f"{p}.") for p in config.parameters):
+            raise ScenarioError(f"--set {a}: {key} is searched (parameters.{key}); drop one")
+    config.scenario = apply_assignments(config.scenario, assignments)
     if not config.parameters:
         raise ScenarioError("parameters: name at least one scenario field to search")
     if config.population < 2:
@@ -115,11 +121,16 @@ def load_search_config(path, scenario):
             raise ScenarioError(f"parameters: {err}") from None
         p = config.parameters[key]
         vector = isinstance(p, UniformVectorX)
-        if vector != isinstance(value, list) or isinstance(value, bool):
+        integer = f"parameters.{key}: an integer field ({value!r}); the search is over reals"
+        if isinstance(value, (bool, int)):
+            raise ScenarioError(integer)
+        if vector != isinstance(value, list):
             raise ScenarioError(
                 f"parameters.{key}: a list field takes !UniformVector, a number !Uniform "
                 f"(the field is {value!r})"
             )
+        if vector and any(isinstance(v, (bool, int)) for v in value):
+            raise ScenarioError(integer)
         if vector and not len(np.atleast_1d(p.min)) == len(np.atleast_1d(p.max)) == len(value):
             raise ScenarioError(
                 f"parameters.{key}: min and max need {len(value)} entries each, one per "
@@ -160,6 +171,7 @@ class Falsification:
         self.coords = coordinates(config)
         self.scenario_yaml = dump_scenario(config.scenario)
         self.csv_path = self.out / "evaluations.csv"
+        self.stopped = None  # why CMA-ES stopped before the budget, if it did
 
     def manifest(self):
         """The settings and code its rows depend on (the budget may grow; rows are kept)."""
@@ -171,7 +183,8 @@ class Falsification:
                 f"preset: {self.scenario_name}",
                 f"controller: {self.controller}",
                 f"search: {{seed: {self.config.search_seed}, population: "
-                f"{self.config.population}, initial_step: {self.config.initial_step}}}",
+                f"{self.config.population}, initial_step: {self.config.initial_step}, "
+                f"cma: {_cma_version()}}}",
                 "parameters:",
                 *(f"  {c.label}: [{c.low!r}, {c.high!r}]" for c in self.coords),
                 f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
@@ -197,6 +210,10 @@ class Falsification:
         (self.out / "series").mkdir(parents=True, exist_ok=True)
         if not manifest.exists():
             write_text(manifest, self.manifest())
+        if self.csv_path.exists():  # a killed writer's torn last line, cut before appending
+            text = self.csv_path.read_text()
+            if not text.endswith("\n"):
+                write_text(self.csv_path, text[: text.rfind("\n") + 1])
 
     def read_rows(self):
         """{(method, evaluation): row} of the complete rows of evaluations.csv."""
@@ -205,7 +222,7 @@ class Falsification:
         if not self.csv_path.exists():
             return {}
         text = self.csv_path.read_text()
-        text = text[: text.rfind("\n") + 1]  # a killed writer's torn last line is dropped
+        text = text[: text.rfind("\n") + 1]  # a torn last line (prepare cuts it) is no row
         return {(r["method"], int(r["evaluation"])): r for r in csv.DictReader(text.splitlines())}
 
     def fieldnames(self):
@@ -310,7 +327,16 @@ def _evaluate(search, method, generation, first, points, done, executor, log):
     return scores
 
 
+def _cma_version():
+    import cma
+
+    return cma.__version__
+
+
 def _run_cma(search, done, executor, log):
+    """CMA-ES to the budget, or until it stops (its step has shrunk below any effect, or every
+    point scored the same), which is recorded. cma seeds and draws from numpy's global
+    generator."""
     import cma
 
     d = len(search.coords)
@@ -327,6 +353,10 @@ def _run_cma(search, done, executor, log):
     )
     evaluated, generation = 0, 0
     while evaluated < search.budget:
+        if es.stop():
+            search.stopped = {k: str(v) for k, v in es.stop().items()}
+            log(f"  cma: stopped after {evaluated} evaluations ({', '.join(search.stopped)})")
+            break
         points = es.ask()[: search.budget - evaluated]
         scores = _evaluate(search, "cma", generation, evaluated, points, done, executor, log)
         if len(points) == es.popsize:  # a generation the budget cut short is not told
@@ -350,10 +380,10 @@ def run_falsification(search, executor=Executor(), log=print):
     for method in search.methods:
         log(f"  {method}: {search.budget} evaluations")
         (_run_cma if method == "cma" else _run_random)(search, done, executor, log)
-    rows = [r for r in done.values() if int(r["evaluation"]) < search.budget]
-    rows.sort(key=lambda r: (search.methods.index(r["method"]), int(r["evaluation"])))
-    write_csv(search.csv_path, rows, search.fieldnames())  # in order, the budget's rows only
-    summary = summarize(search, rows)
+    # In order, every row (a larger budget run before is kept); the summary reads the budget's.
+    rows = sorted(done.values(), key=lambda r: (METHODS.index(r["method"]), int(r["evaluation"])))
+    write_csv(search.csv_path, rows, search.fieldnames())
+    summary = summarize(search, [r for r in rows if int(r["evaluation"]) < search.budget])
     worst = summary["worst"]
     if worst is not None:
         write_text(search.out / "worst.yaml", _worst_file(search, worst))
@@ -375,9 +405,12 @@ def summarize(search, rows):
             low = min(low, value)
             curve.append((i, low))
         convergence[method] = curve
+        stopped = search.stopped if method == "cma" else None
         methods[method] = {
             "evaluations": len(mine),
-            "complete": len(mine) == search.budget,
+            # The budget flown, or CMA-ES stopped before it (its reasons).
+            "complete": len(mine) == search.budget or stopped is not None,
+            "stopped": stopped,
             "invalid": sum(r["status"] == INVALID for r in mine),
             "violations": sum(r["status"] in NOT_KEPT for r in mine),
             "first_violation": next(

@@ -15,9 +15,9 @@ class ActuatorErrors(Diagram):
         out `received_force` (n, N)
     Assumptions and limitations: the errors are constant over the run; no state.
 
-    Drake primitives (C++ on the integrator's inner loop), as models/perturbation.
-    received_force computes it: two Saturations split f into its signs, and one MatrixGain
-    [R S+, R S-] scales and turns them.
+    Drake primitives (C++ on the integrator's inner loop) computing what
+    models/perturbation.received_force does in numpy: two Saturations split f into its signs,
+    and one MatrixGain [R S+, R S-] scales and turns them.
     """
 
     def __init__(self, perturbation, n_axes):

@@ -65,6 +65,22 @@ def test_the_plant_receives_the_bias_the_sinusoid_and_the_step():
         np.testing.assert_allclose(got, expected, atol=1e-15)
 
 
+def test_a_step_at_time_zero_acts_from_the_start():
+    scenario = load_scenario(
+        "paper-orbit",
+        assignments=[
+            "orbit.disturbance_std_n=0.0",
+            "perturbation={step_n: [0.1, 0.0, 0.0], step_time_s: 0.0}",
+        ],
+    )
+    loop = build_closed_loop(scenario, "pid")
+    plant, context = loop.systems["plant"], loop.diagram.CreateDefaultContext()
+    for t in (0.0, 5.0, 999.0):
+        context.SetTime(t)
+        got = plant.GetInputPort("disturbance_force").Eval(plant.GetMyContextFromRoot(context))
+        np.testing.assert_array_equal(got, [0.1, 0.0, 0.0])
+
+
 def test_a_perturbed_run_never_flies_in_a_batch():
     plain = load_scenario("paper-orbit")
     perturbed = load_scenario("paper-orbit", assignments=["perturbation={bias_n: [0, 0, 0]}"])

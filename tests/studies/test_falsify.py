@@ -55,10 +55,13 @@ def searched(tmp_path_factory):
     return search, run_falsification(search, Executor(workers=2), log=lambda *a: None)
 
 
-def test_the_search_finds_the_breach_region_that_random_search_at_a_tiny_budget_misses(
+def test_the_search_finds_the_breach_region_within_its_budget_and_random_search_at_4_misses(
     searched, tmp_path
 ):
-    _, summary = searched
+    """The issue's test: CMA-ES finds a violation within 24 evaluations, a random search of a
+    tiny budget (4) finds none. It is not a comparison at equal budgets: at 24 random draws,
+    the top 5 % is hit with probability 71 %."""
+    search, summary = searched
     cma = summary["methods"]["cma"]
     assert cma["violations"] > 0 and cma["best_robustness"] < 0.0
     random = _search(tmp_path, budget=4, methods=("random",))
@@ -70,6 +73,12 @@ def test_the_search_finds_the_breach_region_that_random_search_at_a_tiny_budget_
     # The bias that breached is above the threshold the comment above measured, at its edge.
     assert worst["parameters"]["perturbation.bias_n[0]"] > 58.0
     assert any(e.startswith("perturbation.bias_n[0] at its max") for e in worst["at_edge"])
+    near = {
+        c.label
+        for c in search.coords
+        if min(worst["unit"][c.label], 1 - worst["unit"][c.label]) < 0.01
+    }
+    assert {e.split(" at its ")[0] for e in worst["at_edge"]} == near
 
 
 def test_the_worst_case_file_reruns_to_the_same_robustness(searched, tmp_path):
@@ -89,8 +98,7 @@ def test_the_worst_case_file_reruns_to_the_same_robustness(searched, tmp_path):
     )
     assert code == 0  # a breach is a result (README: exit codes)
     m = json.loads((out / "metrics.json").read_text())["runs"]["pid"]
-    row = {**run_row(m), "duration_s": m["duration_s"]}
-    assert robustness(row) == summary["worst"]["robustness"]  # bit for bit
+    assert robustness(run_row(m)) == summary["worst"]["robustness"]  # bit for bit
 
 
 def test_robustness_is_the_least_normalised_margin_of_the_logged_samples():
@@ -109,6 +117,7 @@ def test_robustness_is_the_least_normalised_margin_of_the_logged_samples():
         ({"status": "breached", "breach_t_s": "25.0", "duration_s": "100.0"}, -0.75),
         ({"status": "stalled", "completed_s": "90.0", "duration_s": "100.0"}, -0.1),
         ({"status": "failed", "completed_s": "0.0", "duration_s": "100.0"}, -1.0),
+        ({"status": "failed", "completed_s": "", "duration_s": ""}, -1.0),  # never flew
         ({"status": "invalid"}, None),
     ],
 )
@@ -137,7 +146,64 @@ def test_a_resumed_search_is_the_search_run_whole(searched, tmp_path):
     assert sum(line.startswith("  cma ") for line in flown) == 12  # only the second half flew
 
 
-def test_a_folder_made_by_another_search_is_refused(searched, tmp_path):
+def _rows_without_wall_time(text):
+    return [{k: v for k, v in r.items() if k != "wall_time_s"} for r in csv.DictReader(text)]
+
+
+def test_a_torn_last_line_is_cut_before_the_search_appends(tmp_path):
+    search = _search(tmp_path, budget=2, methods=("random",))
+    run_falsification(search, Executor(workers=1), log=lambda *a: None)
+    whole = search.csv_path.read_text().splitlines(keepends=True)
+    search.csv_path.write_text("".join(whole[:-1]) + whole[-1][:20])  # killed mid-row
+    run_falsification(search, Executor(workers=1), log=lambda *a: None)
+    resumed = search.csv_path.read_text().splitlines(keepends=True)
+    assert _rows_without_wall_time(resumed) == _rows_without_wall_time(whole)
+
+
+def test_a_smaller_budget_keeps_the_rows_of_a_larger_one(tmp_path):
+    run_falsification(_search(tmp_path, budget=3, methods=("random",)), log=lambda *a: None)
+    small = _search(tmp_path, budget=1, methods=("random",))
+    summary = run_falsification(small, log=lambda *a: None)
+    assert len(small.read_rows()) == 3 and summary["methods"]["random"]["evaluations"] == 1
+
+
+def test_an_invalid_point_is_told_as_worse_than_any_run_and_an_edited_row_is_refused(tmp_path):
+    from ppc_drake.studies.falsify import _columns, _evaluate
+
+    search = _search(tmp_path)
+    unit = [0.5] * len(search.coords)
+    invalid = {**_columns(search, unit), "robustness": "", "status": "invalid"}
+    done = {("cma", 0): invalid}
+    assert _evaluate(search, "cma", 0, 0, [unit], done, Executor(), print) == [2.0]
+    edited = {**invalid, "orbit.mass_kg": "251.0"}
+    with pytest.raises(ScenarioError, match="is not the point this search draws"):
+        _evaluate(search, "cma", 0, 0, [unit], {("cma", 0): edited}, Executor(), print)
+
+
+def test_a_set_on_a_searched_field_is_refused_and_the_box_is_checked_after_the_set(tmp_path):
+    path = tmp_path / "search.yaml"
+    path.write_text(SEARCH)
+    with pytest.raises(ScenarioError, match="orbit.mass_kg is searched"):
+        load_search_config(path, load_scenario("paper-orbit"), ["orbit.mass_kg=260"])
+    # Initial offsets up to 0.2 m fit the file's 0.5 m corridor, not the 0.1 m one of the --set.
+    text = SEARCH.split("parameters:")[0] + "parameters:\n"
+    text += (
+        "  orbit.initial_position_m: !UniformVector {min: [0, 10, 0], max: [0.01, 10.2, 0.01]}\n"
+    )
+    path.write_text(text)
+    assert load_search_config(path, load_scenario("paper-orbit"))
+    with pytest.raises(ScenarioError, match=r"initial_position_m\[1\]: its max is outside"):
+        load_search_config(path, load_scenario("paper-orbit"), ["bound.b=0.1"])
+
+
+def test_an_integer_field_is_refused_as_such(tmp_path):
+    text = SEARCH.split("parameters:")[0] + "parameters:\n"
+    text += "  mpc.horizon_steps: !Uniform {min: 10, max: 40}\n"
+    with pytest.raises(ScenarioError, match="an integer field"):
+        _search(tmp_path, text)
+
+
+def test_a_folder_made_by_another_search_is_refused(tmp_path):
     _search(tmp_path, budget=2, methods=("random",)).prepare()
     other = SEARCH.replace("population: 6", "population: 4")
     with pytest.raises(ScenarioError, match="made with other search"):

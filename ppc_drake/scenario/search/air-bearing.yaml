@@ -3,8 +3,8 @@
 #   unmodelled force from half to twice the preset's 2 mN;
 # - the camera's noise from half to twice its 1 mm, and a latency of up to half a period that
 #   the estimator does not know of;
-# - the initial state within 0.2 m of the path's start (the corridor opens at 0.55 m), with up
-#   to 5 mm/s per axis;
+# - the initial state within 0.2 m per axis of the path's start (the corridor opens at
+#   0.55 m), with up to 5 mm/s per axis;
 # - forces beside the random one, each up to its preset level (2 mN) per axis: a bias, a
 #   sinusoid of free frequency (0.0005-0.05 Hz) and phase, a step at a free time;
 # - the fans: each side of each axis delivering from half to all of the force asked, and the

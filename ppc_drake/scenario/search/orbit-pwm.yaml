@@ -2,12 +2,13 @@
 # - the campaign's dispersions (ppc_drake/scenario/campaigns/orbit-pwm.yaml);
 # - the camera's noise from half to twice its 1 cm, and a latency of up to half a period that
 #   the estimator does not know of;
-# - the initial state within 0.5 m of the path's start ([5, 0, 0] m; the corridor opens at
-#   1.1 m), with up to 1 mm/s per axis (10 mN on 300 kg stops 1 mm/s in 30 s);
+# - the initial state within 0.5 m per axis of the path's start ([5, 0, 0] m; the corridor
+#   opens at 1.1 m), with up to 1 mm/s per axis (10 mN on 300 kg stops 1 mm/s in 30 s);
 # - forces beside the random one, each up to its preset level (0.1 mN) per axis: a bias, a
 #   sinusoid of free frequency (0.0002-0.02 Hz) and phase, a step at a free time;
 # - the thrusters: each side of each axis delivering from half (one of its two thrusters
-#   failed) to all of its pulses, and the force turned by up to 0.02 rad about each axis.
+#   failed) to all of its pulses, and the force turned by up to 0.02 rad about each axis (the
+#   rotation vector's norm up to 0.035 rad, 2 degrees).
 scenario:
   perturbation:
     bias_n: [0.0, 0.0, 0.0]

@@ -1,13 +1,14 @@
 # The admissible set `ppc-drake falsify` searches on paper-orbit (docs/falsify.md):
 # - the campaign's dispersions (ppc_drake/scenario/campaigns/paper-orbit.yaml);
-# - the initial state within 10 m of the planned path's start ([0, 10, 0] m; the corridor opens
-#   at 30.5 m), with up to 0.5 m/s per axis (the path starts at 0.63 m/s along x and z);
+# - the initial state within 10 m per axis of the planned path's start ([0, 10, 0] m; the
+#   corridor opens at 30.5 m), with up to 0.5 m/s per axis (the path starts at 0.63 m/s along x
+#   and z);
 # - forces beside the random one, each up to its preset level (0.1 N) per axis: a bias, a
 #   sinusoid of free frequency (0.001-0.1 Hz, up to the loop's bandwidth) and phase, a step at a
 #   free time;
 # - the actuators: each side of each axis delivering from half (one of the paper's two
 #   thrusters per direction failed) to all of the force asked, and the force turned by up to
-#   0.02 rad (about 1 degree) about each axis.
+#   0.02 rad about each axis (the rotation vector's norm up to 0.035 rad, 2 degrees).
 scenario:
   perturbation:
     bias_n: [0.0, 0.0, 0.0]
