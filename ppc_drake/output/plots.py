@@ -317,7 +317,7 @@ def plot_search_history(path, history, controller):
     _save(fig, path)
 
 
-def plot_falsification(path, convergence, controller):
+def plot_falsification(path, convergence, title):
     """The lowest robustness found so far against the evaluations, per search method; below
     the zero line the corridor was left (or the run stalled or failed)."""
     fig = Figure(figsize=(8, 4.5))
@@ -329,7 +329,7 @@ def plot_falsification(path, convergence, controller):
     ax.axhline(0.0, c="tab:red", lw=1, ls="--", label="corridor left")
     ax.set_xlabel("evaluations")
     ax.set_ylabel("lowest robustness so far (1 - max|e|/e_h; < 0: violated)")
-    ax.set_title(f"falsify {controller}")
+    ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     _save(fig, path)

@@ -388,7 +388,8 @@ def run_falsification(search, executor=Executor(), log=print):
     if worst is not None:
         write_text(search.out / "worst.yaml", _worst_file(search, worst))
     write_json(search.out / "summary.json", summary)
-    plot_falsification(search.out / "convergence.png", summary["convergence"], search.name)
+    title = f"falsify {search.scenario_name}, {search.name}, budget {search.budget} per method"
+    plot_falsification(search.out / "convergence.png", summary["convergence"], title)
     return summary
 
 
