@@ -9,8 +9,10 @@ baseline. Every evaluation is a single run (never batched), so the worst case's 
 reruns it bit for bit.
 """
 
+import csv
 import dataclasses as dc
 import math
+import os
 from pathlib import Path
 
 import numpy as np
@@ -118,7 +120,15 @@ def load_search_config(path, scenario, assignments=()):
         try:
             value = field_value(config.scenario, key)
         except ScenarioError as err:
-            raise ScenarioError(f"parameters: {err}") from None
+            raise ScenarioError(
+                f"parameters: {err} (a null group's fields need the group in "
+                "the search file's scenario block)"
+            ) from None
+        if value is None:
+            raise ScenarioError(
+                f"parameters.{key}: the field is null in the scenario; give it a value in the "
+                "search file's scenario block (e.g. perturbation: {bias_n: [0.0, 0.0, 0.0]})"
+            )
         p = config.parameters[key]
         vector = isinstance(p, UniformVectorX)
         integer = f"parameters.{key}: an integer field ({value!r}); the search is over reals"
@@ -217,8 +227,6 @@ class Falsification:
 
     def read_rows(self):
         """{(method, evaluation): row} of the complete rows of evaluations.csv."""
-        import csv
-
         if not self.csv_path.exists():
             return {}
         text = self.csv_path.read_text()
@@ -250,15 +258,8 @@ class Falsification:
         values = parameter_values(self.config, self.coords, unit)
         return tuple(assignment(k, v) for k, v in values.items())
 
-    def scenario_at(self, unit):
-        """The resolved scenario of a point of the unit box (ScenarioError if invalid)."""
-        return apply_assignments(self.config.scenario, self.assignments(unit))
-
 
 def _append(search, row):
-    import csv
-    import os
-
     new = not search.csv_path.exists()
     with open(search.csv_path, "a", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=search.fieldnames(), extrasaction="ignore")

@@ -224,6 +224,7 @@ def test_a_folder_made_by_another_search_is_refused(tmp_path):
         ("  orbit.mass_kg: !Uniform {min: 300.0, max: 200.0}", "need min < max"),
         ("  orbit.mass_kg: !UniformVector {min: [1], max: [2]}", "a number !Uniform"),
         ("  orbit.massk: !Uniform {min: 1, max: 2}", "not a scenario field"),
+        ("  perturbation.step_n: !UniformVector {min: [0, 0, 0], max: [1, 1, 1]}", "is null"),
         ("  perturbation.bias_n: !UniformVector {min: [0, 0], max: [1, 1]}", "need 3 entries"),
     ],
 )
