@@ -218,20 +218,30 @@ def bench(data):
 
 
 # The towing study flies every controller with the preset's gains; the tuned PID is the same
-# spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml).
-TOWING_FILES = ("towing/summary.json", "towing-pid-tuned/summary.json")
+# spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml), and the
+# barrier-filtered controllers each fly it on their own (report/studies.sh; not yet mpc, whose
+# spread takes hours here).
+TOWING_ALTERNATIVES = ("pid-cbf", "ppc-ff-cbf")
+TOWING_FILES = (
+    "towing/summary.json",
+    "towing-pid-tuned/summary.json",
+    *(f"towing-{c}/summary.json" for c in TOWING_ALTERNATIVES),
+)
 
 
 def _towing_controllers(files):
     """(the preset study's, the tuned PID's) per-controller summaries."""
-    return tuple(files[f]["controllers"] for f in TOWING_FILES)
+    return tuple(files[f]["controllers"] for f in TOWING_FILES[:2])
 
 
 def towing(files):
-    """The towing study's per-controller summary, the tuned PID's row last."""
+    """The towing study's per-controller summary, then the tuned PID's and the alternatives'."""
     rows = []
     preset, tuned = _towing_controllers(files)
-    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"])]:
+    alternatives = [
+        (c, files[f"towing-{c}/summary.json"]["controllers"][c]) for c in TOWING_ALTERNATIVES
+    ]
+    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"]), *alternatives]:
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
             if s["min_clearance_m"] is not None
@@ -451,6 +461,39 @@ def falsification(files):
     )
 
 
+# The barrier filter's assumed mass (report/studies.sh): (controller, cbf.mass_kg) folders.
+CBF_MASS_RUNS = tuple((c, m) for c in ("pid-cbf", "ppc-ff-cbf") for m in (300, 200))
+CBF_MASS_FILES = tuple(f"cbf-mass/{c}-{m}/metrics.json" for c, m in CBF_MASS_RUNS)
+
+
+def cbf_mass(files):
+    """The lightest paper-orbit comparison draw flown with the filter assuming 300 and 200 kg."""
+    rows = []
+    for (controller, mass), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+        m = files[name]["runs"][controller]
+        rows.append(
+            (
+                controller,
+                f"{mass} kg",
+                m["status"],
+                f"{1000 * max(m['steady_max_abs_error_m']):.1f}",
+                f"{m['steady_max_bound_ratio']:.3f}",
+                f"{m['filter_active_samples']} of {m['controller_samples']}",
+            )
+        )
+    return table(
+        (
+            "controller",
+            "the filter assumes",
+            "status",
+            "steady max|e| (mm)",
+            "steady max|e|/e_h",
+            "samples the filter changed",
+        ),
+        rows,
+    )
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -465,6 +508,7 @@ RENDERERS = {
     "walk": (WALK_FILES, walk),
     "alternatives": (("report.json", "bench.json"), alternatives),
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
+    "cbf-mass": (CBF_MASS_FILES, cbf_mass),
 }
 
 
