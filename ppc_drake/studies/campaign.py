@@ -44,7 +44,7 @@ from ppc_drake.scenario import (
 from ppc_drake.simulation.assumptions import table_entries
 from ppc_drake.simulation.batch import BATCH_SIZE, batch_key, simulate_batch
 from ppc_drake.simulation.controllers import PluginError, resolve_controller, resolve_controllers
-from ppc_drake.simulation.metrics import EVENTS, run_metrics, run_row
+from ppc_drake.simulation.metrics import EVENTS, robustness, run_metrics, run_row
 from ppc_drake.simulation.run_status import (
     BREACHED,
     FAILED,
@@ -267,6 +267,11 @@ def _assumption_measures(assumptions):
     return {k: (v["measure"] if v is not None else "") for k, v in zip(ASSUMPTION_COLUMNS, values)}
 
 
+def _worst_robustness(rows):
+    values = [v for v in map(robustness, rows) if v is not None]  # invalid draws have none
+    return min(values) if values else None
+
+
 def wilson_interval(successes, trials, z=1.959964):
     """95 % Wilson score interval of a binomial proportion (no scipy needed)."""
     if trials == 0:
@@ -382,7 +387,7 @@ class Campaign:
         manifest_path = self.out / "campaign.yaml"
         differ = []
         if manifest_path.exists():
-            differ = _differing_sections(manifest_path.read_text(), self.manifest())
+            differ = differing_sections(manifest_path.read_text(), self.manifest())
         elif self.csv_path.exists():
             differ = ["campaign.yaml (missing)"]
         if differ and not replace_stale:
@@ -425,6 +430,7 @@ class Campaign:
             "seed",
             "status",
             "completed_s",
+            "duration_s",
             "breached",
             "breach_t_s",
             "breach_axis",
@@ -480,7 +486,7 @@ def _sections(text):
     return sections
 
 
-def _differing_sections(old, new):
+def differing_sections(old, new):
     """The names of the campaign.yaml sections that differ between two manifests."""
     a, b = _sections(old), _sections(new)
     return [key for key in dict.fromkeys([*b, *a]) if a.get(key) != b.get(key)]
@@ -587,6 +593,9 @@ def summarize(campaign):
                 "runs": int(errors.size),
             },
             "mean_wall_time_s": float(np.mean(walls)) if walls else None,
+            # The lowest corridor robustness of its runs (simulation/metrics.robustness), what
+            # `ppc-drake falsify` searches to minimise: the Monte Carlo's worst case.
+            "worst_robustness": _worst_robustness(mine),
             # The actuators' delivered impulse (sum over axes of the integral of |force|, N s)
             # over the runs that completed: what the controller spends on the same job.
             "median_delivered_impulse_n_s": _median(
