@@ -485,7 +485,7 @@ def cmd_report(args):
         page = build_report(
             args.out,
             campaign_runs=args.campaign_runs,
-            compare_runs=args.compare_runs,
+            compare_runs=args.compare_runs or args.campaign_runs,
             executor=_executor(args),
             log=lambda line: print(line, file=sys.stderr),
         )

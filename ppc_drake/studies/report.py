@@ -774,17 +774,17 @@ def _compare_campaigns(out, compare_runs, executor, log):
     return summaries
 
 
-def build_report(out_dir, *, campaign_runs=100, compare_runs=None, executor=Executor(), log=print):
+def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures;
-    compare_runs (default campaign_runs) sizes the comparison's campaigns."""
+    compare_runs sizes the comparison's campaigns."""
     try:
         example = resolve_controller(EXAMPLE_PLUGIN).name
     except PluginError as err:
         raise PluginError(f"{err} (run the report from the repository's root)") from None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    # The paper's claims' runs; the MPC and the filtered controllers are not in the report yet
-    # (docs/mpc-cbf.md).
+    # The paper's claims' runs; the MPC and the filtered controllers fly in the comparison's
+    # campaigns below.
     flown = (*(c for c in CONTROLLERS if c != "mpc" and c not in FILTERED), EXAMPLE_PLUGIN)
     orbit, orbit_results, orbit_m = _runs("paper-orbit", flown, log)
     plot_tracking_error(
@@ -822,7 +822,7 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=None, executor=Exec
         log,
     )
     bias_campaigns = _bias_campaigns(out, tuned, campaign_runs, executor, log)
-    compare = _compare_campaigns(out, compare_runs or campaign_runs, executor, log)
+    compare = _compare_campaigns(out, compare_runs, executor, log)
     log("  design choices: the RBF grid and the two adaptive-drive readings")
     choice_rows = run_studies(out / "design-choices.csv", executor, log)
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)

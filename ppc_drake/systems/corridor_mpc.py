@@ -74,7 +74,8 @@ class _AxisProgram:
     """One axis's program: its variables and the bindings whose bounds change per sample."""
 
     def __init__(self, mpc, period_s, mass_kg, limited):
-        N, self._N, self._mass = mpc.horizon_steps, mpc.horizon_steps, mass_kg
+        N = self._N = mpc.horizon_steps
+        self._mass = mass_kg
         A, B = sampled_double_integrator(period_s)
         P, _ = terminal_weight(mpc, period_s)
         weights = np.kron(np.eye(N), np.diag([mpc.position_weight, mpc.velocity_weight]))
