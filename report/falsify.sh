@@ -4,13 +4,18 @@
 # (ppc_drake/scenario/search/), each at its scenario's budget per method. Run from the
 # repository's root at the same code as `ppc-drake report` (the table sets it beside the
 # report's campaigns); then `ppc-drake report --readme`. A rerun resumes what is missing.
+# `report/falsify.sh orbit-pwm` searches the named scenarios only; the README's table says which
+# searches are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 40 s here (the
 # MPC's several minutes), a paper-orbit run about 2 s.
 declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=8)
-for scenario in paper-orbit air-bearing orbit-pwm; do
-    for controller in ppc ppc-ff ppc-ff-bias pid mpc pid-cbf ppc-ff-cbf; do
+scenarios=("$@")
+[ ${#scenarios[@]} -gt 0 ] || scenarios=(paper-orbit air-bearing orbit-pwm)
+for scenario in "${scenarios[@]}"; do
+    # The paper's law and the best of the comparison first, the slowest (mpc) last.
+    for controller in ppc ppc-ff-bias ppc-ff ppc-ff-cbf pid-cbf pid mpc; do
         echo "+ ppc-drake falsify $scenario --controller $controller" >&2
         ppc-drake falsify "$scenario" --controller "$controller" --budget "${budget[$scenario]}" \
             --out "report/falsify/$scenario-$controller" >/dev/null

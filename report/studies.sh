@@ -2,38 +2,48 @@
 # The studies beside `ppc-drake report` whose results the README's generated tables read: the
 # towing spread (every controller, the tuned PID) and ppc-ff-bias's walk varied. Run from the
 # repository's root after `ppc-drake report`, at the same code; then `ppc-drake report --readme`.
+# `report/studies.sh towing walk` runs those parts only (cbf-mass reads the report's comparison,
+# so it runs after the report; the others need not wait for it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sim() { echo "+ ppc-drake simulate $*" >&2; ppc-drake simulate "$@" >/dev/null; }
+parts=" ${*:-towing cbf-mass walk} "
+part() { [[ $parts == *" $1 "* ]]; }
 
-sim towing --out report/towing
-sim towing --controller pid --config ppc_drake/scenario/tuned/towing-pid.yaml \
-    --out report/towing-pid-tuned
-# mpc is not in the list yet: its QP at every sample on every axis makes its towing spread
-# take hours here.
-for controller in pid-cbf ppc-ff-cbf; do
-    sim towing --controller "$controller" --out "report/towing-$controller"
-done
-
-# The barrier filter's assumed mass: the comparison campaign's lightest paper-orbit draw
-# (run 4, 217 kg) flown with the filter's default (the PID's nominal 300 kg) and with the
-# campaign's lower mass bound (200 kg).
-for controller in pid-cbf ppc-ff-cbf; do
-    for mass in 300 200; do
-        sim paper-orbit --controller "$controller" \
-            --config report/campaign-paper-orbit-compare/runs/4.yaml --set cbf.mass_kg=$mass \
-            --out "report/cbf-mass/$controller-$mass"
+if part towing; then
+    sim towing --out report/towing
+    sim towing --controller pid --config ppc_drake/scenario/tuned/towing-pid.yaml \
+        --out report/towing-pid-tuned
+    # mpc is not in the list yet: its QP at every sample on every axis makes its towing spread
+    # take hours here.
+    for controller in pid-cbf ppc-ff-cbf; do
+        sim towing --controller "$controller" --out "report/towing-$controller"
     done
-done
+fi
 
-# ppc-ff-bias's walk at a tenth and ten times each preset's rule (the rule's own is 1x).
-sim towing --controller ppc-ff-bias --set bias_estimate.walk_m_s2_per_sqrt_s=3.3e-6 \
-    --out report/walk/towing-0.1x
-sim towing --controller ppc-ff-bias --set bias_estimate.walk_m_s2_per_sqrt_s=3.3e-4 \
-    --out report/walk/towing-10x
-tuned=ppc_drake/scenario/tuned/air-bearing-ppc-ff-bias.yaml
-sim air-bearing --controller ppc-ff-bias --config "$tuned" \
-    --set bias_estimate.walk_m_s2_per_sqrt_s=3e-7 --out report/walk/air-bearing-0.1x
-sim air-bearing --controller ppc-ff-bias --config "$tuned" --out report/walk/air-bearing-1x
-sim air-bearing --controller ppc-ff-bias --config "$tuned" \
-    --set bias_estimate.walk_m_s2_per_sqrt_s=3e-5 --out report/walk/air-bearing-10x
+if part cbf-mass; then
+    # The barrier filter's assumed mass: the comparison campaign's lightest paper-orbit draw
+    # (run 4, 217 kg) flown with the filter's default (the PID's nominal 300 kg) and with the
+    # campaign's lower mass bound (200 kg).
+    for controller in pid-cbf ppc-ff-cbf; do
+        for mass in 300 200; do
+            sim paper-orbit --controller "$controller" \
+                --config report/campaign-paper-orbit-compare/runs/4.yaml --set cbf.mass_kg=$mass \
+                --out "report/cbf-mass/$controller-$mass"
+        done
+    done
+fi
+
+if part walk; then
+    # ppc-ff-bias's walk at a tenth and ten times each preset's rule (the rule's own is 1x).
+    sim towing --controller ppc-ff-bias --set bias_estimate.walk_m_s2_per_sqrt_s=3.3e-6 \
+        --out report/walk/towing-0.1x
+    sim towing --controller ppc-ff-bias --set bias_estimate.walk_m_s2_per_sqrt_s=3.3e-4 \
+        --out report/walk/towing-10x
+    tuned=ppc_drake/scenario/tuned/air-bearing-ppc-ff-bias.yaml
+    sim air-bearing --controller ppc-ff-bias --config "$tuned" \
+        --set bias_estimate.walk_m_s2_per_sqrt_s=3e-7 --out report/walk/air-bearing-0.1x
+    sim air-bearing --controller ppc-ff-bias --config "$tuned" --out report/walk/air-bearing-1x
+    sim air-bearing --controller ppc-ff-bias --config "$tuned" \
+        --set bias_estimate.walk_m_s2_per_sqrt_s=3e-5 --out report/walk/air-bearing-10x
+fi

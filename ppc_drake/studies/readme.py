@@ -380,12 +380,15 @@ def alternatives(files):
 
 
 # The falsification study (report/falsify.sh): every compared controller and the paper's law,
-# on each scenario with a search file, one folder each.
+# on each scenario with a search file, one folder each. A search not run is a row that says so
+# (OPTIONAL), so the table shows which are missing rather than failing.
 FALSIFIED = ("ppc", *COMPARED)
 FALSIFIED_SCENARIOS = ("paper-orbit", "air-bearing", "orbit-pwm")
 FALSIFY_FILES = tuple(
     f"falsify/{s}-{c}/summary.json" for s in FALSIFIED_SCENARIOS for c in FALSIFIED
 )
+
+OPTIONAL = frozenset(FALSIFY_FILES)
 
 
 def _monte_carlo(report, scenario, controller):
@@ -402,6 +405,14 @@ def _monte_carlo(report, scenario, controller):
         entry["breached"] + entry["stalled"] + entry["failed"],
         entry.get("worst_robustness"),
     )
+
+
+def _mc_text(mc):
+    """A Monte Carlo's cell: its runs, those not kept and its worst robustness."""
+    if mc is None:
+        return "no campaign"
+    worst = "-" if mc[2] is None else f"{mc[2]:.3f}"
+    return f"{mc[0]} runs, {mc[1]} not kept, worst {worst}"
 
 
 def _lowest(m):
@@ -423,6 +434,9 @@ def falsification(files):
         for controller in FALSIFIED:
             summary = files[f"falsify/{scenario}-{controller}/summary.json"]
             mc = _monte_carlo(report, scenario, controller)
+            if summary is None:
+                rows.append((scenario, controller, _mc_text(mc), "-", "not searched", "-", "-"))
+                continue
             worst = summary["worst"]
             case = "-"
             if worst is not None:
@@ -433,10 +447,7 @@ def falsification(files):
                 (
                     scenario,
                     controller,
-                    "no campaign"
-                    if mc is None
-                    else f"{mc[0]} runs, {mc[1]} not kept, worst "
-                    + ("-" if mc[2] is None else f"{mc[2]:.3f}"),
+                    _mc_text(mc),
                     summary["budget"],
                     _lowest(summary["methods"]["cma"]),
                     _lowest(summary["methods"]["random"]),
@@ -524,8 +535,10 @@ def render(text, report_dir):
         filenames, renderer = RENDERERS[name]
         single = isinstance(filenames, str)
         for filename in (filenames,) if single else filenames:
+            path = Path(report_dir) / filename
             if filename not in cache:
-                cache[filename] = json.loads((Path(report_dir) / filename).read_text())
+                missing = filename in OPTIONAL and not path.exists()
+                cache[filename] = None if missing else json.loads(path.read_text())
         data = cache[filenames] if single else {f: cache[f] for f in filenames}
         return match.group(1) + renderer(data) + "\n" + match.group(4)
 

@@ -5,8 +5,10 @@ import json
 import re
 from pathlib import Path
 
+import pytest
+
 from ppc_drake.cli import main
-from ppc_drake.studies.readme import BLOCK, _towing_bias_rows, render
+from ppc_drake.studies.readme import BLOCK, FALSIFY_FILES, _towing_bias_rows, render
 from ppc_drake.studies.report import check, provenance
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -132,3 +134,19 @@ def test_the_falsification_table_sets_each_search_beside_its_monte_carlo():
     assert pid[6] == "breached (cma 5); 2 of its values at a range's end"
     assert rows[("paper-orbit", "ppc")][2] == "10 runs, 0 not kept, worst 0.700"
     assert rows[("orbit-pwm", "ppc")][2] == "no campaign"
+    files["falsify/orbit-pwm-mpc/summary.json"] = None  # a search report/falsify.sh did not run
+    rows = {
+        tuple(cells[:2]): cells
+        for cells in (x.strip("| ").split(" | ") for x in falsification(files).splitlines()[2:])
+    }
+    assert rows[("orbit-pwm", "mpc")][4] == "not searched"
+
+
+def test_a_missing_search_renders_as_not_searched_but_a_missing_report_still_fails(tmp_path):
+    text = "<!-- begin generated: falsification -->\n<!-- end generated: falsification -->\n"
+    with pytest.raises(FileNotFoundError, match="report.json"):
+        render(text, tmp_path)
+    (tmp_path / "report.json").write_text(
+        json.dumps({"compare_campaigns": {}, "campaign": {"controllers": {}}})
+    )
+    assert render(text, tmp_path).count("not searched") == len(FALSIFY_FILES)
