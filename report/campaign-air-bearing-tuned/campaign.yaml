@@ -4,7 +4,7 @@ preset: air-bearing
 controllers: [ppc-ff-bias, pid]
 seeds: random_seed + run index, random_seed = 0
 batch: 25 runs per block of run indices
-code: {ppc_drake: 0.1.0, source: 4196390f854a1c8d, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 985549116aa2a497, drake: 1.51.1}
 dispersions:
   table.drag_n_s_m: !Uniform
     min: 0.1
@@ -48,6 +48,7 @@ scenario:
   truss_spread: null
   site: null
   bound: {a: 0.5, T: 300.0, b: 0.05}
+  perturbation: null
   bias_estimate: {acceleration_std_m_s2: 0.0001, walk_m_s2_per_sqrt_s: 3.0e-06}
   ppc:
     K11: 0.5244646854433045

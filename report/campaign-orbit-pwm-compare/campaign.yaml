@@ -4,7 +4,7 @@ preset: orbit-pwm
 controllers: [ppc-ff, ppc-ff-bias, pid, mpc, pid-cbf, ppc-ff-cbf]
 seeds: random_seed + run index, random_seed = 0
 batch: 25 runs per block of run indices
-code: {ppc_drake: 0.1.0, source: 4196390f854a1c8d, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 985549116aa2a497, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 5.0e-05
@@ -73,6 +73,7 @@ scenario:
   truss_spread: null
   site: null
   bound: {a: 1.0, T: 300.0, b: 0.1}
+  perturbation: null
   bias_estimate: {acceleration_std_m_s2: 3.0e-05, walk_m_s2_per_sqrt_s: 1.0e-07}
   ppc:
     K11: 0.015

@@ -4,7 +4,7 @@ preset: paper-orbit
 controllers: [ppc-ff, pid]
 seeds: random_seed + run index, random_seed = 0
 batch: 25 runs per block of run indices
-code: {ppc_drake: 0.1.0, source: 4196390f854a1c8d, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 985549116aa2a497, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05
@@ -43,6 +43,7 @@ scenario:
   truss_spread: null
   site: null
   bound: {a: 30.0, T: 100.0, b: 0.5}
+  perturbation: null
   bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
   ppc:
     K11: 2.8205861344130274

@@ -86,6 +86,7 @@ site:
     size_m: [10.0, 1.0, 1.0]
   truss_points: 31
 bound: {a: 0.5, T: 300.0, b: 0.3}
+perturbation: null
 bias_estimate: {acceleration_std_m_s2: 0.001, walk_m_s2_per_sqrt_s: 3.3e-05}
 ppc:
   K11: 0.2

@@ -30,6 +30,7 @@ truss: null
 truss_spread: null
 site: null
 bound: {a: 0.5, T: 300.0, b: 0.05}
+perturbation: null
 bias_estimate: {acceleration_std_m_s2: 0.0001, walk_m_s2_per_sqrt_s: 3.0e-06}
 ppc:
   K11: 0.5244646854433045

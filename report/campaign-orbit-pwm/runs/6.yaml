@@ -58,6 +58,7 @@ truss: null
 truss_spread: null
 site: null
 bound: {a: 1.0, T: 300.0, b: 0.1}
+perturbation: null
 bias_estimate: {acceleration_std_m_s2: 3.0e-05, walk_m_s2_per_sqrt_s: 1.0e-07}
 ppc:
   K11: 0.015

@@ -28,6 +28,7 @@ truss: null
 truss_spread: null
 site: null
 bound: {a: 30.0, T: 100.0, b: 0.5}
+perturbation: null
 bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
 ppc:
   K11: 2.8205861344130274
