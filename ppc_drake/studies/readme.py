@@ -535,8 +535,8 @@ def render(text, report_dir):
         filenames, renderer = RENDERERS[name]
         single = isinstance(filenames, str)
         for filename in (filenames,) if single else filenames:
-            path = Path(report_dir) / filename
             if filename not in cache:
+                path = Path(report_dir) / filename
                 missing = filename in OPTIONAL and not path.exists()
                 cache[filename] = None if missing else json.loads(path.read_text())
         data = cache[filenames] if single else {f: cache[f] for f in filenames}
