@@ -49,8 +49,8 @@ from ppc_drake.studies.falsify import (
     load_search_config,
     run_falsification,
 )
-from ppc_drake.studies.readme import render
-from ppc_drake.studies.report import build_report, check
+from ppc_drake.studies.readme import block_files, render
+from ppc_drake.studies.report import build_report, check, stale_result_files
 from ppc_drake.studies.towing import TOWING_CONTROLLERS, format_study, summarize_study, write_study
 from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config
 
@@ -470,6 +470,10 @@ def cmd_report(args):
                         "README.md: its generated numbers differ from the report's files "
                         "(ppc-drake report --readme)"
                     )
+                # report.json's provenance covers the report; the studies' and the bench's files
+                # the README reads record their own source.
+                names = [n for n in block_files(readme.read_text(), args.out) if n != "report.json"]
+                problems += stale_result_files(args.out, names)
         for line in problems:
             print(f"report --check: {line}")
         print(

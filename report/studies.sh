@@ -22,15 +22,17 @@ if part towing; then
 fi
 
 if part cbf-mass; then
-    # The barrier filter's assumed mass: the comparison campaign's lightest paper-orbit draw
-    # (run 4, 217 kg) flown with the filter's default (the PID's nominal 300 kg) and with the
-    # campaign's lower mass bound (200 kg).
+    # The barrier filter's masses: the comparison campaign's lightest paper-orbit draw (run 4,
+    # 217 kg) flown with the filter holding for 300 kg only (the PID's nominal mass), for 200 kg
+    # only (the campaign's lower bound), and for the campaign's range (the preset's, 200-300 kg).
+    draw=report/campaign-paper-orbit-compare/runs/4.yaml
     for controller in pid-cbf ppc-ff-cbf; do
         for mass in 300 200; do
-            sim paper-orbit --controller "$controller" \
-                --config report/campaign-paper-orbit-compare/runs/4.yaml --set cbf.mass_kg=$mass \
-                --out "report/cbf-mass/$controller-$mass"
+            sim paper-orbit --controller "$controller" --config "$draw" \
+                --set "cbf.mass_range_kg=[$mass, $mass]" --out "report/cbf-mass/$controller-$mass"
         done
+        sim paper-orbit --controller "$controller" --config "$draw" \
+            --out "report/cbf-mass/$controller-range"
     done
 fi
 

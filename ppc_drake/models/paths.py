@@ -30,6 +30,12 @@ def sinusoid_at(config, t):
     )
 
 
+def sinusoid_peak_acceleration_m_s2(config):
+    """Largest |y_r''| per axis of a SinusoidReference config, in m/s^2."""
+    w = 2.0 * np.pi / np.asarray(config.period_s, dtype=float)
+    return np.abs(np.asarray(config.amplitude_m, dtype=float)) * w**2
+
+
 @dc.dataclass
 class TransferPath:
     """The planned path of the truss root: rest-to-rest minimum-jerk segments through waypoints

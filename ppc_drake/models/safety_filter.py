@@ -3,10 +3,13 @@
 Per axis, the faces are h+ = e_h - e >= 0 and h- = e_h + e >= 0, of relative degree two in the
 force. Asking each to satisfy h'' + 2 w h' + w^2 h >= 0 (the barrier may close no faster than a
 critically damped second-order system of rate w) gives, with e'' = f/m + d - y_r'' and the
-unknown acceleration d taken as at most `margin` in size, one interval per axis:
+unknown acceleration d taken as at most `margin` in size, one interval for f/m per axis:
 
-    m (y_r'' - e_h'' - 2 w (e_h' + e') - w^2 (e_h + e) + margin) <= f
-        <= m (y_r'' + e_h'' + 2 w (e_h' - e') + w^2 (e_h - e) - margin)
+    q_lo = y_r'' - e_h'' - 2 w (e_h' + e') - w^2 (e_h + e) + margin <= f/m
+        <= y_r'' + e_h'' + 2 w (e_h' - e') + w^2 (e_h - e) - margin = q_hi
+
+The mass is known only to lie in [m_lo, m_hi] (a campaign disperses it), so f must keep f/m in
+that interval for every such m: max(m_lo q_lo, m_hi q_lo) <= f <= min(m_lo q_hi, m_hi q_hi).
 
 The filter returns the force closest to the nominal one (least squares) inside that interval and
 the actuator's limits: a QP of one variable per axis, whose solution is the nominal force clipped
@@ -22,16 +25,17 @@ import numpy as np
 
 @dc.dataclass
 class SafetyFilter:
-    """The scenario's `cbf` group: the barrier's rate and margin, and the mass it assumes."""
+    """The scenario's `cbf` group: the barrier's rate and margin, and the masses it allows."""
 
     # w (1/s): the faces close no faster than h'' + 2 w h' + w^2 h = 0 allows; None: the rule of
-    # barrier_rate_1_s (from the actuator and the corridor).
+    # barrier_rate_1_s (from the actuator, the corridor, the path and the mass range).
     rate_1_s: float | None = None
     # The unknown acceleration reserved (m/s^2); None: the disturbance's standard deviation per
-    # unit of the assumed mass (plant.disturbance_std_n / m).
+    # unit of the lightest mass (plant.disturbance_std_n / m_lo).
     margin_m_s2: float | None = None
-    # The mass the barrier assumes (kg); None: the PID's nominal mass (pid.nominal_mass_kg).
-    mass_kg: float | None = None
+    # [m_lo, m_hi] (kg): the masses the barrier must hold for (a campaign's dispersion; the
+    # default is paper-orbit's); None: the PID's nominal mass (pid.nominal_mass_kg) as if known.
+    mass_range_kg: list[float] | None = dc.field(default_factory=lambda: [200.0, 300.0])
 
 
 @dc.dataclass(frozen=True)
@@ -47,12 +51,14 @@ class FilteredForce:
     saturated: np.ndarray
 
 
-def barrier_interval(e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, *, rate, margin, mass):
-    """(low, high) per axis: the forces (N) that keep both faces' barrier condition."""
-    w = rate
-    high = mass * (y_r_ddot + e_h_ddot + 2.0 * w * (e_h_dot - e_dot) + w * w * (e_h - e) - margin)
-    low = mass * (y_r_ddot - e_h_ddot - 2.0 * w * (e_h_dot + e_dot) - w * w * (e_h + e) + margin)
-    return low, high
+def barrier_interval(e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, *, rate, margin, masses):
+    """(low, high) per axis: the forces (N) that keep both faces' barrier condition for every
+    mass in masses = (m_lo, m_hi) (kg)."""
+    w, (m_lo, m_hi) = rate, masses
+    q_hi = y_r_ddot + e_h_ddot + 2.0 * w * (e_h_dot - e_dot) + w * w * (e_h - e) - margin
+    q_lo = y_r_ddot - e_h_ddot - 2.0 * w * (e_h_dot + e_dot) - w * w * (e_h + e) + margin
+    # f/m is monotone in m for a fixed f: the interval's ends are decided at the range's ends.
+    return np.maximum(m_lo * q_lo, m_hi * q_lo), np.minimum(m_lo * q_hi, m_hi * q_hi)
 
 
 def filter_force(nominal, low, high, force_limits=None):
@@ -75,26 +81,58 @@ def filter_force(nominal, low, high, force_limits=None):
     return FilteredForce(force, force != saturated, infeasible, saturated != nominal)
 
 
-def barrier_rate_1_s(config, bound, force_limits, mass):
-    """w (1/s): as configured, or by the rule w^2 b = half the weakest side's acceleration
-    F/m (b the corridor's final half-width), so that near the face the barrier never asks the
-    actuator for more than half of what it has; 0.1 1/s for ideal actuators."""
+def least_rate_1_s(bound, masses, margin, path_acceleration):
+    """w0 (1/s): the slowest barrier that, on the path at rest with the corridor settled, lets
+    through the force that holds the heaviest mass on it: w0^2 b = margin + (m_hi/m_lo - 1)
+    max|y_r''| (b the final half-width, path_acceleration that max in m/s^2)."""
+    m_lo, m_hi = masses
+    return float(np.sqrt((margin + (m_hi / m_lo - 1.0) * path_acceleration) / bound.b))
+
+
+def barrier_rate_1_s(config, bound, force_limits, masses, margin, path_acceleration):
+    """w (1/s): as configured, or by rule. With thrust limits, w^2 b = half the weakest side's
+    acceleration F/m_hi, so that near the face the barrier never asks the actuator for more than
+    half of what it has; with ideal actuators, twice the least rate's excess, w^2 b = margin +
+    2 (m_hi/m_lo - 1) max|y_r''|, and at least 0.1 1/s. Never below the least rate: a slower
+    barrier would refuse the heaviest mass the force that tracks the path."""
     if config.rate_1_s is not None:
         return config.rate_1_s
+    least = least_rate_1_s(bound, masses, margin, path_acceleration)
+    m_lo, m_hi = masses
     if force_limits is None:
-        return 0.1
-    return float(np.sqrt(0.5 * np.min(force_limits) / mass / bound.b))
+        excess = margin + 2.0 * (m_hi / m_lo - 1.0) * path_acceleration
+        return max(0.1, float(np.sqrt(excess / bound.b)), least)
+    return max(float(np.sqrt(0.5 * np.min(force_limits) / m_hi / bound.b)), least)
 
 
 class CorridorBarrier:
-    """The filter for one scenario: the corridor, the assumed mass, the actuator's limits."""
+    """The filter for one scenario: the corridor, the mass range, the actuator's limits."""
 
-    def __init__(self, config, *, bound, mass_kg, force_limits_n, disturbance_std_n):
-        self._bound, self._mass, self._limits = bound, mass_kg, force_limits_n
-        self.rate_1_s = barrier_rate_1_s(config, bound, force_limits_n, mass_kg)
+    def __init__(
+        self, config, *, bound, masses_kg, force_limits_n, disturbance_std_n, path_acceleration
+    ):
+        """masses_kg (m_lo, m_hi), disturbance_std_n (N), path_acceleration max|y_r''| (m/s^2)."""
+        self._bound, self._masses, self._limits = bound, tuple(masses_kg), force_limits_n
+        m_lo = self._masses[0]
         self.margin_m_s2 = (
-            config.margin_m_s2 if config.margin_m_s2 is not None else disturbance_std_n / mass_kg
+            config.margin_m_s2 if config.margin_m_s2 is not None else disturbance_std_n / m_lo
         )
+        self.least_rate_1_s = least_rate_1_s(
+            bound, self._masses, self.margin_m_s2, path_acceleration
+        )
+        self.rate_1_s = barrier_rate_1_s(
+            config, bound, force_limits_n, self._masses, self.margin_m_s2, path_acceleration
+        )
+
+    def account(self):
+        """What the barrier rests on, for metrics.json: its rates (1/s), margin (m/s^2) and
+        mass range (kg)."""
+        return {
+            "rate_1_s": self.rate_1_s,
+            "least_rate_1_s": self.least_rate_1_s,
+            "margin_m_s2": self.margin_m_s2,
+            "mass_range_kg": list(self._masses),
+        }
 
     def apply(self, t, nominal, e, e_dot, y_r_ddot):
         """FilteredForce for the nominal force (n, N) at t (s), error e (m), e_dot (m/s) and
@@ -110,6 +148,6 @@ class CorridorBarrier:
             decay / T**2,
             rate=self.rate_1_s,
             margin=self.margin_m_s2,
-            mass=self._mass,
+            masses=self._masses,
         )
         return filter_force(nominal, low, high, self._limits)

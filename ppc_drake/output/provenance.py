@@ -37,7 +37,8 @@ def versions():
 
 
 def machine():
-    """What a timing was measured on: the CPU, Python, drake, numpy and the platform."""
+    """What a timing was measured on: the CPU, Python, drake, numpy, the platform, and the
+    package's source hash (the code timed)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -54,4 +55,5 @@ def machine():
         "drake": v["drake"],
         "numpy": v["numpy"],
         "platform": platform.platform(),
+        "ppc_drake_source": v["ppc_drake_source"],
     }

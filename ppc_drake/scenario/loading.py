@@ -56,6 +56,8 @@ def unknown_field_hint(message, schema):
         return ""
     names = sorted(_field_names(schema))
     wrong = found.group(1)
+    if wrong in names:  # a field of another group: the message cannot say which one was meant
+        return ""
     same_case = [n for n in names if n.lower() == wrong.lower()]
     close = same_case or difflib.get_close_matches(wrong, names, n=1, cutoff=0.6)
     return f" (did you mean {close[0]!r}?)" if close else ""

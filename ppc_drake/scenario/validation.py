@@ -347,9 +347,13 @@ def _validate_mpc(mpc):
 
 
 def _validate_cbf(cbf):
-    for field in ("rate_1_s", "mass_kg"):
-        if getattr(cbf, field) is not None:
-            _positive(getattr(cbf, field), f"cbf.{field}")
+    if cbf.rate_1_s is not None:
+        _positive(cbf.rate_1_s, "cbf.rate_1_s")
+    if cbf.mass_range_kg is not None:
+        _length(cbf.mass_range_kg, 2, "cbf.mass_range_kg")
+        _positive(cbf.mass_range_kg, "cbf.mass_range_kg")
+        low, high = cbf.mass_range_kg
+        _check(low <= high, "cbf.mass_range_kg", f"must be [low, high], got {cbf.mass_range_kg}")
     if cbf.margin_m_s2 is not None:
         _nonnegative(cbf.margin_m_s2, "cbf.margin_m_s2")
 

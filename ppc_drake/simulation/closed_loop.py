@@ -18,6 +18,7 @@ from pydrake.systems.primitives import (
 from pydrake.trajectories import PiecewisePolynomial
 
 from ppc_drake.models.mpc import corridor_margin_m
+from ppc_drake.models.paths import peak_acceleration_m_s2, sinusoid_peak_acceleration_m_s2
 from ppc_drake.models.ppc_law import PPC_FAMILY, feedforward_mass_kg
 from ppc_drake.models.safety_filter import CorridorBarrier
 from ppc_drake.simulation.controllers import CONTROLLERS, FILTERED, resolve_controller
@@ -90,15 +91,20 @@ def _actuator(scenario, n_axes):
 
 
 def barrier(scenario):
-    """The corridor's barrier filter (models/safety_filter.py) with the PID's nominal mass unless
-    the cbf group names one."""
-    mass = scenario.cbf.mass_kg or scenario.pid.nominal_mass_kg
+    """The corridor's barrier filter (models/safety_filter.py) over the cbf group's mass range,
+    or the PID's nominal mass as if known."""
+    masses = scenario.cbf.mass_range_kg or [scenario.pid.nominal_mass_kg] * 2
+    if scenario.path is not None:
+        peak = peak_acceleration_m_s2(scenario.path)
+    else:
+        peak = sinusoid_peak_acceleration_m_s2(scenario.reference)
     return CorridorBarrier(
         scenario.cbf,
         bound=scenario.bound,
-        mass_kg=mass,
+        masses_kg=masses,
         force_limits_n=scenario.force_limits_n(),
         disturbance_std_n=scenario.plant().disturbance_std_n,
+        path_acceleration=float(np.max(peak)),
     )
 
 

@@ -4,6 +4,8 @@ import numpy as np
 
 from ppc_drake.scenario import RBF_BOX_FIELDS
 from ppc_drake.simulation.assumptions import PPC_FAMILY, assess, broken
+from ppc_drake.simulation.closed_loop import barrier
+from ppc_drake.simulation.controllers import FILTERED
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, NOT_KEPT, OK
 
 
@@ -39,10 +41,11 @@ def run_metrics(result, scenario):
     steady_max = _per_axis(np.abs(error[steady]).max(axis=0)) if complete else None
     steady_rms = _per_axis(np.sqrt((error[steady] ** 2).mean(axis=0))) if complete else None
     ratios = np.abs(error).max(axis=1) / bound[:, 0]
-    ratio = float(ratios.max())
+    ratio, ratio_t = float(ratios.max()), float(t[np.argmax(ratios)])
     steady_ratio = float(ratios[steady].max()) if complete else None
-    if result.breach:
-        ratio = max(ratio, result.breach["error_m"] / result.breach["bound_m"])
+    if result.breach and result.breach["error_m"] / result.breach["bound_m"] >= ratio:
+        ratio = result.breach["error_m"] / result.breach["bound_m"]
+        ratio_t = float(result.breach["t_s"])
     # The force logged at t_k is the one held over (t_{k-1}, t_k]: loggers publish before the
     # controller's update at the same instant.
     commanded = float((np.abs(force[1:]) * np.diff(t)[:, None]).sum())
@@ -63,6 +66,8 @@ def run_metrics(result, scenario):
         "steady_max_abs_error_m": steady_max,
         "steady_rms_error_m": steady_rms,
         "max_bound_ratio": ratio,
+        # When: a floor the start sets (the initial offset) reads as such.
+        "max_bound_ratio_t_s": ratio_t,
         # The whole-run maximum is often the initial offset; the steady one is the margin kept.
         "steady_max_bound_ratio": steady_ratio,
         # What the controller asked for, and what the actuators gave (N s, summed over axes).
@@ -77,6 +82,8 @@ def run_metrics(result, scenario):
         "stopped_early": bool(result.stopped_early),
         # The filtered controllers' and the MPC's account of their samples (docs/mpc-cbf.md).
         **controller_events(s),
+        # What the filtered controllers' barrier rests on (models/safety_filter.py).
+        **({"barrier": barrier(scenario).account()} if result.controller in FILTERED else {}),
         # With thrusters: the propellant used (kg).
         **{k: v for k, v in result.extras.items() if k != "delivered_impulse_n_s"},
         # Which of the guarantee's assumptions the run broke, by how much, first when.
@@ -164,6 +171,7 @@ def run_row(m):
         "breach_axis": breach["axis"] if breach else None,
         "steady_max_abs_error_m": max(steady) if steady else None,
         "max_bound_ratio": m["max_bound_ratio"],
+        "max_bound_ratio_t_s": m["max_bound_ratio_t_s"],
         "steady_max_bound_ratio": m["steady_max_bound_ratio"],
         "commanded_impulse_n_s": m["commanded_impulse_n_s"],
         "delivered_impulse_n_s": m["delivered_impulse_n_s"],

@@ -439,6 +439,7 @@ class Campaign:
         keys += [f"steady_max_abs_error_{a}_m" for a in self.base.axis_names()]
         keys += [
             "max_bound_ratio",
+            "max_bound_ratio_t_s",
             "steady_max_bound_ratio",
             "commanded_impulse_n_s",
             "delivered_impulse_n_s",

@@ -247,6 +247,7 @@ class Falsification:
             "breach_t_s",
             "breach_axis",
             "max_bound_ratio",
+            "max_bound_ratio_t_s",
             "steady_max_abs_error_m",
             "delivered_impulse_n_s",
             "wall_time_s",
@@ -448,13 +449,20 @@ def _worst_entry(search, method, row):
         "evaluation": int(row["evaluation"]),
         "robustness": float(row["robustness"]),
         "status": row["status"],
-        "breach_t_s": float(row["breach_t_s"]) if row["breach_t_s"] else None,
+        "breach_t_s": _float_or_none(row["breach_t_s"]),
+        # When |e|/e_h was largest: at the start, the box's initial offset sets the floor.
+        "max_bound_ratio_t_s": _float_or_none(row.get("max_bound_ratio_t_s")),
         "parameters": values,
         "unit": unit,
         "at_edge": edges,
         "rerun": f"ppc-drake simulate {search.scenario_name} --controller {search.controller} "
         f"--config {search.out / 'worst.yaml'}",
     }
+
+
+def _float_or_none(text):
+    """A CSV cell as a float, or None where it is empty (or absent: a file from older code)."""
+    return float(text) if text not in ("", None) else None
 
 
 def _worst_file(search, worst):

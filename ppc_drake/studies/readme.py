@@ -441,6 +441,8 @@ def falsification(files):
             case = "-"
             if worst is not None:
                 case = f"{worst['status']} ({worst['method']} {worst['evaluation']})"
+                if worst["status"] == "ok" and worst.get("max_bound_ratio_t_s") is not None:
+                    case += f", largest |e|/e_h at t = {worst['max_bound_ratio_t_s']:g} s"
                 if worst["at_edge"]:
                     case += f"; {len(worst['at_edge'])} of its values at a range's end"
             rows.append(
@@ -468,21 +470,25 @@ def falsification(files):
     )
 
 
-# The barrier filter's assumed mass (report/studies.sh): (controller, cbf.mass_kg) folders.
-CBF_MASS_RUNS = tuple((c, m) for c in ("pid-cbf", "ppc-ff-cbf") for m in (300, 200))
-CBF_MASS_FILES = tuple(f"cbf-mass/{c}-{m}/metrics.json" for c, m in CBF_MASS_RUNS)
+# The barrier filter's masses (report/studies.sh): the lightest comparison draw flown with the
+# filter assuming 300 kg, 200 kg, and the campaign's range (the preset's).
+CBF_MASS_CASES = ("300", "200", "range")
+CBF_MASS_RUNS = tuple((c, k) for c in ("pid-cbf", "ppc-ff-cbf") for k in CBF_MASS_CASES)
+CBF_MASS_FILES = tuple(f"cbf-mass/{c}-{k}/metrics.json" for c, k in CBF_MASS_RUNS)
 
 
 def cbf_mass(files):
-    """The lightest paper-orbit comparison draw flown with the filter assuming 300 and 200 kg."""
+    """The lightest paper-orbit comparison draw flown with the filter over each mass range."""
     rows = []
-    for (controller, mass), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+    for (controller, _), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
         m = files[name]["runs"][controller]
         steady = m["steady_max_abs_error_m"]  # None for a run that did not fly its window
+        low, high = m["barrier"]["mass_range_kg"]
         rows.append(
             (
                 controller,
-                f"{mass} kg",
+                f"{low:g} kg" if low == high else f"{low:g}-{high:g} kg",
+                f"{m['barrier']['rate_1_s']:.3f} (least {m['barrier']['least_rate_1_s']:.3f})",
                 m["status"],
                 _mm(max(steady) if steady else None),
                 "-"
@@ -494,7 +500,8 @@ def cbf_mass(files):
     return table(
         (
             "controller",
-            "the filter assumes",
+            "the filter holds for",
+            "barrier rate (1/s)",
             "status",
             "steady max|e| (mm)",
             "steady max|e|/e_h",
@@ -520,6 +527,16 @@ RENDERERS = {
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
     "cbf-mass": (CBF_MASS_FILES, cbf_mass),
 }
+
+
+def block_files(text, report_dir):
+    """The result files (relative to report_dir) the README's generated blocks read, a search
+    not yet run (OPTIONAL and absent) left out."""
+    names = set()
+    for match in BLOCK.finditer(text):
+        filenames = RENDERERS.get(match.group("name"), ((),))[0]
+        names |= {filenames} if isinstance(filenames, str) else set(filenames)
+    return sorted(n for n in names if n not in OPTIONAL or (Path(report_dir) / n).exists())
 
 
 def render(text, report_dir):

@@ -252,6 +252,28 @@ def check(report_dir):
     return problems
 
 
+def stale_result_files(report_dir, filenames):
+    """Lines for the result files (JSON, relative to report_dir) that another code made: each
+    records its source hash under versions (runs, campaigns, searches) or machine (bench)."""
+    now, problems = source_hash(), []
+    for name in filenames:
+        path = Path(report_dir) / name
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, ValueError) as err:
+            problems.append(f"{path}: unreadable ({err})")
+            continue
+        if not isinstance(data, dict):
+            problems.append(f"{path}: not a result file (a JSON object)")
+            continue
+        made = (data.get("versions") or data.get("machine") or {}).get("ppc_drake_source")
+        if made is None:
+            problems.append(f"{path}: records no source hash (made by an older ppc-drake)")
+        elif made != now:
+            problems.append(f"{path}: made by other code: source {made}, this code {now}")
+    return problems
+
+
 def _headline(summary, tuned_summary, literal_m, table_m):
     """The numbers the project README quotes, each from this report's own runs."""
     c, t = summary["controllers"], tuned_summary["controllers"]

@@ -12,6 +12,7 @@ from ppc_drake.models.safety_filter import (
     barrier_interval,
     barrier_rate_1_s,
     filter_force,
+    least_rate_1_s,
 )
 from ppc_drake.scenario.schema import Bound
 
@@ -19,13 +20,17 @@ MASS = 300.0
 BOUND = Bound(a=1.0, T=300.0, b=0.1)
 
 
-def _barrier(limits=None, rate=0.05, margin=0.0):
+MASSES = (MASS, MASS)
+
+
+def _barrier(limits=None, rate=0.05, margin=0.0, masses=MASSES, path_acceleration=0.0):
     return CorridorBarrier(
         SafetyFilter(rate_1_s=rate, margin_m_s2=margin),
         bound=BOUND,
-        mass_kg=MASS,
+        masses_kg=masses,
         force_limits_n=limits,
         disturbance_std_n=0.0,
+        path_acceleration=path_acceleration,
     )
 
 
@@ -44,7 +49,7 @@ def test_the_interval_ends_hold_the_barrier_condition_with_equality():
     e_h_dot = prescribed_bound_rate(t, BOUND)
     e_h_ddot = (prescribed_bound_rate(t + d, BOUND) - prescribed_bound_rate(t - d, BOUND)) / (2 * d)
     low, high = barrier_interval(
-        e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, rate=w, margin=0.0, mass=MASS
+        e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, rate=w, margin=0.0, masses=MASSES
     )
     for sign, f in ((1.0, high), (-1.0, low)):  # h+ = e_h - e and h- = e_h + e
         h, h_dot = e_h - sign * e, e_h_dot - sign * e_dot
@@ -104,8 +109,8 @@ def test_when_barrier_and_limit_cannot_both_hold_it_brakes_at_the_limit_and_says
 
 def test_the_margin_narrows_the_interval_by_mass_times_margin():
     args = dict(e=0.0, e_dot=0.0, y_r_ddot=0.0, e_h=0.5, e_h_dot=0.0, e_h_ddot=0.0, rate=0.1)
-    low0, high0 = barrier_interval(**args, margin=0.0, mass=MASS)
-    low1, high1 = barrier_interval(**args, margin=1e-3, mass=MASS)
+    low0, high0 = barrier_interval(**args, margin=0.0, masses=MASSES)
+    low1, high1 = barrier_interval(**args, margin=1e-3, masses=MASSES)
     assert high0 - high1 == pytest.approx(0.3) and low1 - low0 == pytest.approx(0.3)
 
 
@@ -130,11 +135,89 @@ def test_the_limits_are_per_side():
     assert f.force_n[0] == -0.01 and not f.active[0]
 
 
-def test_the_rate_rule_gives_half_the_weakest_sides_acceleration_at_the_final_width():
-    bound = Bound(a=1.0, T=300.0, b=0.1)
-    assert barrier_rate_1_s(SafetyFilter(), bound, None, MASS) == 0.1  # ideal actuators
-    w = barrier_rate_1_s(SafetyFilter(), bound, np.array([[0.01, 0.04]]), MASS)
+def _barrier_residuals(f, m, e, e_dot, y_r_ddot, e_h, e_h_dot, e_h_ddot, w):
+    """h'' + 2 w h' + w^2 h of both faces (h+ = e_h - e, h- = e_h + e) with e'' = f/m - y_r''."""
+    e_ddot = f / m - y_r_ddot
+    return [
+        (e_h_ddot - sign * e_ddot) + 2 * w * (e_h_dot - sign * e_dot) + w * w * (e_h - sign * e)
+        for sign in (1.0, -1.0)
+    ]
+
+
+def test_over_a_mass_range_every_mass_keeps_the_barrier_and_the_ends_are_tight():
+    """Any force in the interval keeps both faces' condition for every mass of [m_lo, m_hi];
+    at each end of the interval some mass of the range meets a face's with equality."""
+    rng = np.random.default_rng(1)
+    masses, w = (200.0, 300.0), 0.2
+    grid = np.linspace(*masses, 101)
+    checked = 0
+    for _ in range(300):
+        e_h = rng.uniform(0.5, 2.0)
+        args = dict(
+            e=rng.uniform(-0.4, 0.4),
+            e_dot=rng.uniform(-0.02, 0.02),
+            y_r_ddot=rng.uniform(-0.04, 0.04),
+            e_h=e_h,
+            e_h_dot=rng.uniform(-0.01, 0.0),
+            e_h_ddot=rng.uniform(0.0, 1e-4),
+        )
+        low, high = barrier_interval(**args, rate=w, margin=0.0, masses=masses)
+        if low > high:
+            continue
+        for f in (low, high, rng.uniform(low, high)):
+            residuals = np.array([_barrier_residuals(f, m, **args, w=w) for m in grid])
+            assert residuals.min() >= -1e-12
+        # Tight: at the upper end some mass closes a face exactly (the upper face, by sign).
+        assert min(_barrier_residuals(high, m, **args, w=w)[0] for m in masses) == pytest.approx(
+            0.0, abs=1e-12
+        )
+        assert min(_barrier_residuals(low, m, **args, w=w)[1] for m in masses) == pytest.approx(
+            0.0, abs=1e-12
+        )
+        checked += 1
+    assert checked > 200
+
+
+def test_at_the_least_rate_the_heaviest_masss_path_force_just_passes():
+    """On the path at rest, corridor settled (e_h = b): every mass's holding force m y_r'' is
+    inside the interval at the least rate, and the heaviest's is cut just below it."""
+    masses, a, margin = (200.0, 300.0), 0.04, 1e-4
+    bound = Bound(a=1.0, T=10.0, b=0.5)
+    w0 = least_rate_1_s(bound, masses, margin, a)
+    assert w0 * w0 * bound.b == pytest.approx(margin + 0.5 * a)
+    args = dict(e=0.0, e_dot=0.0, y_r_ddot=a, e_h=bound.b, e_h_dot=0.0, e_h_ddot=0.0)
+    low, high = barrier_interval(**args, rate=w0, margin=margin, masses=masses)
+    assert high == pytest.approx(masses[1] * a, rel=1e-12)
+    assert all(low <= m * a <= high * (1 + 1e-12) for m in np.linspace(*masses, 11))
+    _, high = barrier_interval(**args, rate=0.99 * w0, margin=margin, masses=masses)
+    assert high < masses[1] * a
+
+
+def test_the_rate_rules():
+    """Thrusters: w^2 b = half the weakest side's F / m_hi. Ideal: w^2 b = margin + 2 (r - 1)
+    max|y_r''|, at least 0.1. Neither below the least rate; a configured rate as given."""
+    bound, limits = Bound(a=1.0, T=300.0, b=0.1), np.array([[0.01, 0.04]])
+    known = (MASS, MASS)
+    assert barrier_rate_1_s(SafetyFilter(), bound, None, known, 0.0, 0.0) == 0.1
+    w = barrier_rate_1_s(SafetyFilter(), bound, limits, (200.0, MASS), 0.0, 0.0)
     assert w * w * bound.b == pytest.approx(0.5 * 0.01 / MASS)
-    assert (
-        barrier_rate_1_s(SafetyFilter(rate_1_s=0.3), bound, np.array([[0.01, 0.04]]), MASS) == 0.3
+    w = barrier_rate_1_s(SafetyFilter(), bound, None, (200.0, 300.0), 1e-3, 0.04)
+    assert w * w * bound.b == pytest.approx(1e-3 + 2 * 0.5 * 0.04)
+    # A thrust rule slower than the least rate gives way to it.
+    w = barrier_rate_1_s(SafetyFilter(), bound, limits, (100.0, 300.0), 0.0, 0.01)
+    assert w == pytest.approx(least_rate_1_s(bound, (100.0, 300.0), 0.0, 0.01))
+    assert w * w * bound.b > 0.5 * 0.01 / MASS
+    assert barrier_rate_1_s(SafetyFilter(rate_1_s=0.3), bound, limits, known, 0.0, 0.04) == 0.3
+
+
+def test_the_margin_defaults_to_the_disturbance_over_the_lightest_mass():
+    barrier = CorridorBarrier(
+        SafetyFilter(),
+        bound=BOUND,
+        masses_kg=(200.0, 300.0),
+        force_limits_n=None,
+        disturbance_std_n=0.1,
+        path_acceleration=0.0,
     )
+    assert barrier.margin_m_s2 == pytest.approx(0.1 / 200.0)
+    assert barrier.account()["mass_range_kg"] == [200.0, 300.0]

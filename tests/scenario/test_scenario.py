@@ -112,6 +112,13 @@ def test_an_unknown_field_suggests_the_nearest(key, hint):
         load_scenario("paper-orbit", assignments=[f"{key}=1"])
 
 
+def test_a_field_of_another_group_is_not_suggested_as_itself():
+    """cbf.mass_kg (a field of orbit, not of cbf): no "did you mean 'mass_kg'"."""
+    with pytest.raises(ScenarioError) as raised:
+        load_scenario("paper-orbit", assignments=["cbf.mass_kg=1"])
+    assert "mass_kg" in str(raised.value) and "did you mean" not in str(raised.value)
+
+
 def test_field_value_reads_dotted_keys_and_refuses_what_is_not_a_field():
     """The one dotted-key lookup (campaign dispersions, tune ranges): groups are dataclasses or
     pydrake schema classes; a number has no fields, whatever attributes Python gives it."""

@@ -110,6 +110,7 @@ def test_bound_ratio_impulse_and_max_force_of_a_full_run(scenario):
     m = run_metrics(make_result(T_FULL), scenario)
     assert m["breached"] is False and m["breach"] is None
     assert m["max_bound_ratio"] == pytest.approx(0.6, rel=RTOL)
+    assert m["max_bound_ratio_t_s"] == 0.5  # when: the last sample's 0.6/1.0
     assert m["commanded_impulse_n_s"] == pytest.approx(2.05, rel=RTOL)
     assert m["delivered_impulse_n_s"] == m["commanded_impulse_n_s"]  # an ideal force
     assert m["max_force_n"] == 4.0
@@ -155,6 +156,7 @@ def test_breach_record_enters_the_bound_ratio(scenario):
     m = run_metrics(make_result(T_FULL, breach=breach, stopped_early=True), scenario)
     assert m["breached"] is True and m["breach"] == breach
     assert m["max_bound_ratio"] == pytest.approx(0.93 / 0.9, rel=RTOL)
+    assert m["max_bound_ratio_t_s"] == 0.47  # the breach's time, not a sample's
     assert m["stopped_early"] is True
 
 

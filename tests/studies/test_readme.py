@@ -8,8 +8,16 @@ from pathlib import Path
 import pytest
 
 from ppc_drake.cli import main
-from ppc_drake.studies.readme import BLOCK, FALSIFY_FILES, _towing_bias_rows, render
-from ppc_drake.studies.report import check, provenance
+from ppc_drake.output.provenance import versions
+from ppc_drake.studies.readme import (
+    BLOCK,
+    CBF_MASS_FILES,
+    FALSIFY_FILES,
+    _towing_bias_rows,
+    block_files,
+    render,
+)
+from ppc_drake.studies.report import check, provenance, stale_result_files
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -150,3 +158,40 @@ def test_a_missing_search_renders_as_not_searched_but_a_missing_report_still_fai
         json.dumps({"compare_campaigns": {}, "campaign": {"controllers": {}}})
     )
     assert render(text, tmp_path).count("not searched") == len(FALSIFY_FILES)
+
+
+def test_report_check_names_a_result_file_another_code_made(tmp_path):
+    """The files the README's blocks read record their source: one made by other code, one
+    with none (an older bench.json), one unreadable: each named, exit 1; the current one not."""
+    report = tmp_path / "report"
+    (report / "towing").mkdir(parents=True)
+    (report / "report.json").write_text(json.dumps({"provenance": provenance()}))
+    now = versions()
+    (report / "bench.json").write_text(json.dumps({"machine": {"cpu": "x"}}))
+    (report / "towing" / "summary.json").write_text(
+        json.dumps({"versions": {**now, "ppc_drake_source": "0000000000000000"}})
+    )
+    names = ["bench.json", "towing/summary.json"]
+    problems = stale_result_files(report, names)
+    assert len(problems) == 2
+    assert "bench.json: records no source hash" in problems[0]
+    assert "towing/summary.json: made by other code: source 0000000000000000" in problems[1]
+    (report / "bench.json").write_text(
+        json.dumps({"machine": {"ppc_drake_source": now["ppc_drake_source"]}})
+    )
+    (report / "towing" / "summary.json").write_text("{not json")
+    problems = stale_result_files(report, names)
+    assert len(problems) == 1 and "towing/summary.json: unreadable" in problems[0]
+
+
+def test_the_readme_blocks_files_leave_out_a_search_not_run_only(tmp_path):
+    text = (
+        "<!-- begin generated: cbf-mass -->\nx\n<!-- end generated: cbf-mass -->\n"
+        "<!-- begin generated: falsification -->\nx\n<!-- end generated: falsification -->\n"
+    )
+    names = block_files(text, tmp_path)
+    assert set(CBF_MASS_FILES) <= set(names) and "report.json" in names
+    assert not set(FALSIFY_FILES) & set(names)  # none run: left out, rendered as not searched
+    (tmp_path / FALSIFY_FILES[0]).parent.mkdir(parents=True)
+    (tmp_path / FALSIFY_FILES[0]).write_text("{}")
+    assert FALSIFY_FILES[0] in block_files(text, tmp_path)

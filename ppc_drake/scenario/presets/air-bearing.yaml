@@ -55,3 +55,6 @@ ppc:
 bias_estimate:
   acceleration_std_m_s2: 1.0e-4
   walk_m_s2_per_sqrt_s: 3.0e-6
+# The barrier filter holds for every mass the campaign draws (campaigns/air-bearing.yaml).
+cbf:
+  mass_range_kg: [250.0, 300.0]

@@ -59,3 +59,6 @@ simulator_config:
 bias_estimate:
   acceleration_std_m_s2: 3.0e-5
   walk_m_s2_per_sqrt_s: 1.0e-7
+# The barrier filter holds for every mass the campaign draws (campaigns/orbit-pwm.yaml).
+cbf:
+  mass_range_kg: [200.0, 300.0]

@@ -59,3 +59,8 @@ pid:  # Ziegler-Nichols gains of the paper, per unit mass
 bias_estimate:
   acceleration_std_m_s2: 3.3e-4
   walk_m_s2_per_sqrt_s: 5.0e-3
+# The barrier filter (pid-cbf, ppc-ff-cbf; docs/mpc-cbf.md) holds for every mass the campaign
+# draws (campaigns/paper-orbit.yaml): assuming the nominal 300 kg, it refused the light draws the
+# force that tracks the path and fought the nominal law in most samples.
+cbf:
+  mass_range_kg: [200.0, 300.0]

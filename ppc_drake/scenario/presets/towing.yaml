@@ -99,3 +99,7 @@ simulator_config:
 bias_estimate:
   acceleration_std_m_s2: 1.0e-3
   walk_m_s2_per_sqrt_s: 3.3e-5
+# The barrier filter holds for every towed mass of the spread: the tug with the lightest truss
+# (0.2 x 300 kg) to the bound the PPC and the PID use (1200 kg, phi_low_2).
+cbf:
+  mass_range_kg: [360.0, 1200.0]
