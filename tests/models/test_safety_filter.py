@@ -14,7 +14,9 @@ from ppc_drake.models.safety_filter import (
     filter_force,
     least_rate_1_s,
 )
+from ppc_drake.scenario import load_scenario, package_file
 from ppc_drake.scenario.schema import Bound
+from ppc_drake.studies.campaign import load_campaign_config
 
 MASS = 300.0
 BOUND = Bound(a=1.0, T=300.0, b=0.1)
@@ -221,3 +223,28 @@ def test_the_margin_defaults_to_the_disturbance_over_the_lightest_mass():
     )
     assert barrier.margin_m_s2 == pytest.approx(0.1 / 200.0)
     assert barrier.account()["mass_range_kg"] == [200.0, 300.0]
+
+
+@pytest.mark.parametrize(
+    "preset, mass_key",
+    [
+        ("paper-orbit", "orbit.mass_kg"),
+        ("orbit-pwm", "orbit.mass_kg"),
+        ("air-bearing", "table.mass_kg"),
+    ],
+)
+def test_each_presets_filter_holds_for_every_mass_its_campaign_draws(preset, mass_key):
+    """The preset's cbf.mass_range_kg is the campaign file's mass dispersion, read from it."""
+    scenario = load_scenario(preset)
+    config = load_campaign_config(package_file("campaigns", f"{preset}.yaml"), scenario)
+    drawn = config.dispersions[mass_key]
+    assert scenario.cbf.mass_range_kg == [drawn.min, drawn.max]
+
+
+def test_the_towing_filter_holds_from_the_lightest_truss_to_the_mass_bound():
+    """360 kg: the tug with 0.2 of its mass in truss (truss_spread.mass_ratio); 1200 kg: the
+    bound the PPC and the PID assume (1/phi_low_2, pid.nominal_mass_kg)."""
+    s = load_scenario("towing")
+    low, high = s.cbf.mass_range_kg
+    assert low == pytest.approx(s.orbit.mass_kg * (1 + s.truss_spread.mass_ratio[0]))
+    assert high == pytest.approx(1.0 / s.ppc.phi_low_2, rel=1e-3) == s.pid.nominal_mass_kg
