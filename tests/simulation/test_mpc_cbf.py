@@ -77,6 +77,10 @@ def test_the_filter_keeps_the_corridor_the_pid_breaches_and_counts_what_it_could
     assert runs["pid"].status == "breached"
     filtered = run_metrics(runs["pid-cbf"], scenario)
     assert filtered["status"] == "ok" and filtered["max_bound_ratio"] < 1.0
+    # The run records what its barrier rested on: the preset's mass range, the rule's rate.
+    assert filtered["barrier"]["mass_range_kg"] == scenario.cbf.mass_range_kg
+    assert filtered["barrier"]["rate_1_s"] >= filtered["barrier"]["least_rate_1_s"] > 0
+    assert "barrier" not in run_metrics(runs["pid"], scenario)
     assert filtered["filter_active_samples"] > 0
     assert filtered["filter_infeasible_samples"] > 0
     assert filtered["controller_samples"] == len(runs["pid-cbf"].series["t"]) - 1
