@@ -3,7 +3,9 @@
 # paper's law and every compared controller, on each scenario with a default search file
 # (ppc_drake/scenario/search/), each at its scenario's budget per method. Run from the
 # repository's root at the same code as `ppc-drake report` (the table sets it beside the
-# report's campaigns); then `ppc-drake report --readme`. A rerun resumes what is missing.
+# report's campaigns); then `ppc-drake report --readme`. A rerun at the same code resumes what
+# is missing; a search folder made by other code is refused, not redone (its evaluations would
+# mix two codes): after a change to the package, delete report/falsify/ first.
 # `report/falsify.sh orbit-pwm` searches the named scenarios only; the README's table says which
 # searches are missing.
 set -euo pipefail

@@ -59,7 +59,10 @@ ppc:
 pid: {kp: 3.6902605988126993, ki: 0.12383889113118066, kd: 1.6481229099440449, nominal_mass_kg: 300.0}
 mpc: {horizon_steps: 30, position_weight: 1.0, velocity_weight: 0.0, effort_weight: 10.0, fuel_weight: 0.0,
   slack_weight: 1000000.0, mass_kg: null, margin_sigmas: 3.0}
-cbf: {rate_1_s: null, margin_m_s2: null, mass_kg: null}
+cbf:
+  rate_1_s: null
+  margin_m_s2: null
+  mass_range_kg: [200.0, 300.0]
 controller_gains: {}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
   start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-bias (cma evaluation 30), robustness 0.31735056646409876, ok
+# ppc-drake falsify: the worst case found for ppc-ff-bias (cma evaluation 30), robustness 0.3173505700863515, ok
 # rerun: ppc-drake simulate paper-orbit --controller ppc-ff-bias --config report/falsify/paper-orbit-ppc-ff-bias/worst.yaml
 description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
 name: paper-orbit
@@ -9,13 +9,13 @@ steady_from_s: null
 steady_fraction: 0.5
 max_steps_per_period: 5000
 orbit:
-  mass_kg: 296.41003455634853
+  mass_kg: 296.4100345455318
   gravitational_parameter_m3_s2: 398600440000000.0
   orbit_radius_m: 6771393.0
-  disturbance_std_n: 0.14650715516887552
+  disturbance_std_n: 0.1465071551639201
   disturbance_period_s: 0.1
-  initial_position_m: [5.025295946214829, 10.31481267400327, -0.13680907530541297]
-  initial_velocity_m_s: [0.04208722600519155, -0.2947768748212216, -0.2603077230073129]
+  initial_position_m: [5.025295944572562, 10.314812672378437, -0.1368090799306252]
+  initial_velocity_m_s: [0.04208722584651936, -0.29477687498997, -0.2603077231520756]
 table: null
 thrusters: null
 servo_fans: null
@@ -31,15 +31,15 @@ truss_spread: null
 site: null
 bound: {a: 30.0, T: 100.0, b: 0.5}
 perturbation:
-  bias_n: [-0.095172636276185, -0.022956669168765653, -0.06373654716994084]
-  sine_amplitude_n: [0.009357655478451762, 0.061994481194839884, 0.07275187361807611]
-  sine_frequency_hz: [0.08952781805592641, 0.046315380483540655, 0.05015098006047149]
-  sine_phase_rad: [5.538970426142108, 3.5606610835011554, 1.7078827642928127]
-  step_n: [0.04494168679877142, 0.03920780653190853, -0.003395030998115625]
-  step_time_s: 627.2030930858892
-  side_scale: [0.5531660099910041, 0.56384401172311, 0.5512042061941158, 0.501203376794991, 0.8980945498658361,
-    0.7465619812904699]
-  misalignment_rad: [-0.014992278569853176, -0.016366461457182985, 0.011449367568004697]
+  bias_n: [-0.09517263626378333, -0.0229566691751434, -0.06373654716905369]
+  sine_amplitude_n: [0.00935765549982323, 0.0619944811746943, 0.07275187362718441]
+  sine_frequency_hz: [0.08952781805257144, 0.046315380492617936, 0.05015098004267007]
+  sine_phase_rad: [5.538970425916525, 3.5606610844499786, 1.7078827647043267]
+  step_n: [0.04494168677506377, 0.039207806531670275, -0.003395031001215354]
+  step_time_s: 627.2030930437091
+  side_scale: [0.5531660100738237, 0.5638440117721111, 0.551204206202855, 0.5012033768202657, 0.8980945499273343,
+    0.7465619812185802]
+  misalignment_rad: [-0.014992278568782741, -0.016366461460087953, 0.011449367570057472]
 bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
 ppc:
   K11: 5.0
@@ -70,7 +70,10 @@ ppc:
 pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
 mpc: {horizon_steps: 30, position_weight: 1.0, velocity_weight: 0.0, effort_weight: 10.0, fuel_weight: 0.0,
   slack_weight: 1000000.0, mass_kg: null, margin_sigmas: 3.0}
-cbf: {rate_1_s: null, margin_m_s2: null, mass_kg: null}
+cbf:
+  rate_1_s: null
+  margin_m_s2: null
+  mass_range_kg: [200.0, 300.0]
 controller_gains: {}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
   start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}

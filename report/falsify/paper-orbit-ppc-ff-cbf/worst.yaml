@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 16), robustness -0.6854064904092826, stalled
+# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 30), robustness 0.14419071867917865, ok
 # rerun: ppc-drake simulate paper-orbit --controller ppc-ff-cbf --config report/falsify/paper-orbit-ppc-ff-cbf/worst.yaml
 description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
 name: paper-orbit
@@ -9,13 +9,13 @@ steady_from_s: null
 steady_fraction: 0.5
 max_steps_per_period: 5000
 orbit:
-  mass_kg: 298.95293466725786
+  mass_kg: 290.8172734068595
   gravitational_parameter_m3_s2: 398600440000000.0
   orbit_radius_m: 6771393.0
-  disturbance_std_n: 0.17678103142886725
+  disturbance_std_n: 0.19588375587384882
   disturbance_period_s: 0.1
-  initial_position_m: [-4.896432581587744, 17.35093658643654, 9.98515406535158]
-  initial_velocity_m_s: [-0.2786624140620159, 0.056406384191025394, 0.05127618771930842]
+  initial_position_m: [0.9688088036329461, 19.6199934888503, 6.701244412661072]
+  initial_velocity_m_s: [-0.16950338698523904, -0.49828830240905614, 0.16910082401658044]
 table: null
 thrusters: null
 servo_fans: null
@@ -31,15 +31,15 @@ truss_spread: null
 site: null
 bound: {a: 30.0, T: 100.0, b: 0.5}
 perturbation:
-  bias_n: [-0.006970632988730852, -0.04313656552720635, 0.09711550283007633]
-  sine_amplitude_n: [0.06196012428640103, 0.02680838482788325, 0.08733013291909549]
-  sine_frequency_hz: [0.08273016664229305, 0.07821438504555733, 0.09853994375180064]
-  sine_phase_rad: [5.1113247527850785, 3.5424497280611105, 4.849955978493234]
-  step_n: [0.030833557312672205, -0.02360575468215345, -0.015672961104099672]
-  step_time_s: 479.77090219115627
-  side_scale: [0.8222058376116448, 0.7262010770312657, 0.5001233595325179, 0.5131217540457766, 0.6071172794675816,
-    0.8151428652244682]
-  misalignment_rad: [0.013041759940329457, -0.019937711091670064, -0.0008853334087808654]
+  bias_n: [-0.05805614854416106, 0.011638593162970584, 0.05832309728437168]
+  sine_amplitude_n: [0.057192761966650164, 0.06717879941617654, 0.011506366929885437]
+  sine_frequency_hz: [0.08416284638995224, 0.0661206544047704, 0.03545293458595691]
+  sine_phase_rad: [5.147996305750259, 3.904163289676433, 6.084813038252885]
+  step_n: [0.0001910288224871992, -0.06951039238587281, -0.013530135128104304]
+  step_time_s: 298.6304632276735
+  side_scale: [0.8963376171396524, 0.5294414007859529, 0.5000526092858274, 0.800875606899959, 0.9144462929143538,
+    0.87792748312768]
+  misalignment_rad: [-0.012636461511050748, 0.013142807700906405, -0.00508895326211046]
 bias_estimate: {acceleration_std_m_s2: 0.00033, walk_m_s2_per_sqrt_s: 0.005}
 ppc:
   K11: 5.0
@@ -70,7 +70,10 @@ ppc:
 pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
 mpc: {horizon_steps: 30, position_weight: 1.0, velocity_weight: 0.0, effort_weight: 10.0, fuel_weight: 0.0,
   slack_weight: 1000000.0, mass_kg: null, margin_sigmas: 3.0}
-cbf: {rate_1_s: null, margin_m_s2: null, mass_kg: null}
+cbf:
+  rate_1_s: null
+  margin_m_s2: null
+  mass_range_kg: [200.0, 300.0]
 controller_gains: {}
 simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
   start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}

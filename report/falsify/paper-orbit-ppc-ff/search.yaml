@@ -37,7 +37,7 @@ parameters:
   perturbation.step_n[1]: [-0.1, 0.1]
   perturbation.step_n[2]: [-0.1, 0.1]
   perturbation.step_time_s: [0.0, 1000.0]
-code: {ppc_drake: 0.1.0, source: 985549116aa2a497, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 20952c2a19a890ec, drake: 1.51.1}
 scenario:
   description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
   name: paper-orbit
@@ -108,7 +108,10 @@ scenario:
   pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
   mpc: {horizon_steps: 30, position_weight: 1.0, velocity_weight: 0.0, effort_weight: 10.0, fuel_weight: 0.0,
     slack_weight: 1000000.0, mass_kg: null, margin_sigmas: 3.0}
-  cbf: {rate_1_s: null, margin_m_s2: null, mass_kg: null}
+  cbf:
+    rate_1_s: null
+    margin_m_s2: null
+    mass_range_kg: [200.0, 300.0]
   controller_gains: {}
   simulator_config: {integration_scheme: runge_kutta3, max_step_size: 0.1, accuracy: 0.0001, use_error_control: true,
     start_time: 0.0, target_realtime_rate: 0.0, publish_every_time_step: false}
