@@ -533,8 +533,8 @@ def block_files(text, report_dir):
     """The result files (relative to report_dir) the README's generated blocks read, a search
     not yet run (OPTIONAL and absent) left out."""
     names = set()
-    for match in BLOCK.finditer(text):
-        filenames = RENDERERS.get(match.group("name"), ((),))[0]
+    for match in BLOCK.finditer(text):  # names render has accepted: each is a RENDERERS key
+        filenames = RENDERERS[match.group("name")][0]
         names |= {filenames} if isinstance(filenames, str) else set(filenames)
     return sorted(n for n in names if n not in OPTIONAL or (Path(report_dir) / n).exists())
 
