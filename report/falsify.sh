@@ -11,8 +11,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 40 s here (the
-# MPC's several minutes), a paper-orbit run about 2 s.
-declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=8)
+# MPC's several minutes), a paper-orbit run about 2 s. On orbit-pwm, 16 is two CMA-ES
+# generations of 8: about 25 minutes per controller on 2 cores, the MPC's over an hour.
+declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=16)
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(paper-orbit air-bearing orbit-pwm)
 for scenario in "${scenarios[@]}"; do

@@ -22,17 +22,32 @@ if part towing; then
 fi
 
 if part cbf-mass; then
-    # The barrier filter's masses: the comparison campaign's lightest paper-orbit draw (run 4,
-    # 217 kg) flown with the filter holding for 300 kg only (the PID's nominal mass), for 200 kg
-    # only (the campaign's lower bound), and for the campaign's range (the preset's, 200-300 kg).
-    draw=report/campaign-paper-orbit-compare/runs/4.yaml
+    # The barrier filter's masses, on the comparison campaign's lightest paper-orbit draw (run 4,
+    # 217 kg) and its heaviest (run 1, 293 kg): the filter holding for the campaign's range (the
+    # preset's, 200-300 kg, at its rule's rate) and for 200 kg only (the campaign's lower bound)
+    # at that rate; on the lightest, also 300 kg only (the PID's nominal mass) and 200 kg only at
+    # 0.1 1/s, and the range at 0.1 1/s (below its least rate), so that the table tells the
+    # masses from the rate.
+    compare=report/campaign-paper-orbit-compare/runs
     for controller in pid-cbf ppc-ff-cbf; do
-        for mass in 300 200; do
-            sim paper-orbit --controller "$controller" --config "$draw" \
-                --set "cbf.mass_range_kg=[$mass, $mass]" --out "report/cbf-mass/$controller-$mass"
+        for run in 4 1; do
+            out=report/cbf-mass/$run-$controller
+            sim paper-orbit --controller "$controller" --config "$compare/$run.yaml" \
+                --out "$out-range"
+            rate=$(python -c "import json, sys
+print(repr(json.load(open(sys.argv[1]))['runs'][sys.argv[2]]['barrier']['rate_1_s']))" \
+                "$out-range/metrics.json" "$controller")
+            sim paper-orbit --controller "$controller" --config "$compare/$run.yaml" \
+                --set "cbf.mass_range_kg=[200, 200]" --set "cbf.rate_1_s=$rate" --out "$out-200"
         done
-        sim paper-orbit --controller "$controller" --config "$draw" \
-            --out "report/cbf-mass/$controller-range"
+        out=report/cbf-mass/4-$controller
+        for mass in 300 200; do
+            sim paper-orbit --controller "$controller" --config "$compare/4.yaml" \
+                --set "cbf.mass_range_kg=[$mass, $mass]" --set cbf.rate_1_s=0.1 \
+                --out "$out-$mass-slow"
+        done
+        sim paper-orbit --controller "$controller" --config "$compare/4.yaml" \
+            --set cbf.rate_1_s=0.1 --out "$out-range-slow"
     done
 fi
 

@@ -470,23 +470,34 @@ def falsification(files):
     )
 
 
-# The barrier filter's masses (report/studies.sh): the lightest comparison draw flown with the
-# filter assuming 300 kg, 200 kg, and the campaign's range (the preset's).
-CBF_MASS_CASES = ("300", "200", "range")
-CBF_MASS_RUNS = tuple((c, k) for c in ("pid-cbf", "ppc-ff-cbf") for k in CBF_MASS_CASES)
-CBF_MASS_FILES = tuple(f"cbf-mass/{c}-{k}/metrics.json" for c, k in CBF_MASS_RUNS)
+# The barrier filter's masses (report/studies.sh cbf-mass): (draw, case) per controller, the
+# draw a run of the paper-orbit comparison campaign, the case the masses and rate it holds for.
+CBF_MASS_CASES = (
+    ("4", "300-slow"),
+    ("4", "200-slow"),
+    ("4", "range-slow"),
+    ("4", "200"),
+    ("4", "range"),
+    ("1", "200"),
+    ("1", "range"),
+)
+CBF_MASS_RUNS = tuple(
+    (c, run, case) for c in ("pid-cbf", "ppc-ff-cbf") for run, case in CBF_MASS_CASES
+)
+CBF_MASS_FILES = tuple(f"cbf-mass/{run}-{c}-{case}/metrics.json" for c, run, case in CBF_MASS_RUNS)
 
 
 def cbf_mass(files):
-    """The lightest paper-orbit comparison draw flown with the filter over each mass range."""
+    """Comparison draws flown with the barrier filter holding for each mass range and rate."""
     rows = []
-    for (controller, _), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+    for (controller, run, _), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
         m = files[name]["runs"][controller]
         steady = m["steady_max_abs_error_m"]  # None for a run that did not fly its window
         low, high = m["barrier"]["mass_range_kg"]
         rows.append(
             (
                 controller,
+                f"run {run}",
                 f"{low:g} kg" if low == high else f"{low:g}-{high:g} kg",
                 f"{m['barrier']['rate_1_s']:.3f} (least {m['barrier']['least_rate_1_s']:.3f})",
                 m["status"],
@@ -495,17 +506,20 @@ def cbf_mass(files):
                 if m["steady_max_bound_ratio"] is None
                 else f"{m['steady_max_bound_ratio']:.3f}",
                 f"{m['filter_active_samples']} of {m['controller_samples']}",
+                str(m["filter_infeasible_samples"]),
             )
         )
     return table(
         (
             "controller",
+            "draw",
             "the filter holds for",
             "barrier rate (1/s)",
             "status",
             "steady max|e| (mm)",
             "steady max|e|/e_h",
             "samples the filter changed",
+            "infeasible samples",
         ),
         rows,
     )

@@ -60,7 +60,7 @@ pid: {kp: 0.3399, ki: 0.01098, kd: 2.533, nominal_mass_kg: 300.0}
 mpc: {horizon_steps: 30, position_weight: 1.0, velocity_weight: 0.0, effort_weight: 10.0, fuel_weight: 0.0,
   slack_weight: 1000000.0, mass_kg: null, margin_sigmas: 3.0}
 cbf:
-  rate_1_s: null
+  rate_1_s: 0.2842670705359632
   margin_m_s2: null
   mass_range_kg: [200.0, 200.0]
 controller_gains: {}
