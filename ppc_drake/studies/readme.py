@@ -470,6 +470,72 @@ def falsification(files):
     )
 
 
+def _worst_text(worst):
+    """What a search's worst case did: kept the corridor (and where it came closest) or not."""
+    if worst["status"] == "ok":
+        return f"kept, largest |e|/e_h at t = {worst['max_bound_ratio_t_s']:g} s"
+    if worst["breach_t_s"] is not None:
+        return f"{worst['status']} at t = {worst['breach_t_s']:g} s"
+    return worst["status"]
+
+
+def falsification_worst(files):
+    """Which searches found a violation, and each search's worst case: what it did, the values
+    it sits at a range's end of, and the command that reruns it."""
+    searched, violated, rows = 0, [], []
+    for scenario in FALSIFIED_SCENARIOS:
+        for controller in FALSIFIED:
+            summary = files[f"falsify/{scenario}-{controller}/summary.json"]
+            if summary is None:
+                continue
+            searched += 1
+            methods = summary["methods"]
+            if any(m["violations"] for m in methods.values()):
+                violated.append(
+                    f"{scenario} {controller} ("
+                    + ", ".join(
+                        f"{name} {m['violations']} of {m['evaluations']}"
+                        for name, m in methods.items()
+                    )
+                    + ")"
+                )
+            worst = summary["worst"]
+            if worst is None:
+                rows.append((scenario, controller, "none scored", "-", "-", "-"))
+                continue
+            rows.append(
+                (
+                    scenario,
+                    controller,
+                    _worst_text(worst),
+                    f"{worst['robustness']:.3f}",
+                    "; ".join(worst["at_edge"]) or "none",
+                    f"`{worst['rerun']}`",
+                )
+            )
+    lines = [
+        f"Searches run: {searched} of {len(FALSIFIED_SCENARIOS) * len(FALSIFIED)}. "
+        + (
+            "A violation (breach, stall or failure) was found in: " + "; ".join(violated) + "."
+            if violated
+            else "None found a violation."
+        ),
+        "",
+        table(
+            (
+                "scenario",
+                "controller",
+                "worst case",
+                "robustness",
+                "its values at a range's end",
+                "rerun",
+            ),
+            rows,
+        ),
+    ]
+    return "\n".join(lines)
+
+
 # The barrier filter's masses (report/studies.sh cbf-mass): (draw, case) per controller, the
 # draw a run of the paper-orbit comparison campaign, the case the masses and rate it holds for.
 CBF_MASS_CASES = (
@@ -539,6 +605,7 @@ RENDERERS = {
     "walk": (WALK_FILES, walk),
     "alternatives": (("report.json", "bench.json"), alternatives),
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
+    "falsification-worst": (FALSIFY_FILES, falsification_worst),
     "cbf-mass": (CBF_MASS_FILES, cbf_mass),
 }
 

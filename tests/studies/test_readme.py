@@ -15,6 +15,7 @@ from ppc_drake.studies.readme import (
     FALSIFY_FILES,
     _towing_bias_rows,
     block_files,
+    falsification_worst,
     render,
 )
 from ppc_drake.studies.report import check, provenance, stale_result_files
@@ -195,3 +196,31 @@ def test_the_readme_blocks_files_leave_out_a_search_not_run_only(tmp_path):
     (tmp_path / FALSIFY_FILES[0]).parent.mkdir(parents=True)
     (tmp_path / FALSIFY_FILES[0]).write_text("{}")
     assert FALSIFY_FILES[0] in block_files(text, tmp_path)
+
+
+def test_the_worst_case_block_names_every_search_that_found_a_violation_and_only_those():
+    def summary(violations, status, breach_t_s):
+        method = {"violations": violations, "evaluations": 16}
+        worst = {
+            "status": status,
+            "robustness": -0.25 if violations else 0.5,
+            "breach_t_s": breach_t_s,
+            "max_bound_ratio_t_s": 12.5,
+            "at_edge": ["orbit.mass_kg at its max (300)"] if violations else [],
+            "rerun": "ppc-drake simulate x --config w.yaml",
+        }
+        return {"methods": {"cma": method, "random": {**method, "violations": 0}}, "worst": worst}
+
+    files = dict.fromkeys(FALSIFY_FILES)
+    files["falsify/orbit-pwm-pid/summary.json"] = summary(3, "breached", 3000.0)
+    files["falsify/paper-orbit-ppc/summary.json"] = summary(0, "ok", None)
+    text = falsification_worst(files)
+    first = text.splitlines()[0]
+    assert first == (
+        f"Searches run: 2 of {len(FALSIFY_FILES)}. A violation (breach, stall or failure) was "
+        "found in: orbit-pwm pid (cma 3 of 16, random 0 of 16)."
+    )
+    assert "| orbit-pwm | pid | breached at t = 3000 s | -0.250 | orbit.mass_kg at its max" in text
+    assert "| paper-orbit | ppc | kept, largest \\|e\\|/e_h at t = 12.5 s | 0.500 | none |" in text
+    files["falsify/orbit-pwm-pid/summary.json"] = None
+    assert "None found a violation." in falsification_worst(files)
