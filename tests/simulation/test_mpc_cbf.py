@@ -106,3 +106,56 @@ def test_the_held_force_is_the_filters_for_what_the_pid_saw(orbit_pwm):
         # The held force is feasible where the record says the sample was: the same verdict.
         np.testing.assert_array_equal(again.infeasible, ~feasible)
         assert np.all(force[k + 1] >= -limits[:, 0]) and np.all(force[k + 1] <= limits[:, 1])
+
+
+def test_where_the_filter_did_not_act_the_held_force_is_the_pids_own_law():
+    """The filter works on the PID's command: at every sample it neither changed nor clipped,
+    the held force is -m (kp e + ki T sum(e) + kd e') written out from the logged errors; where
+    it acted (the start, on paper-orbit), the force is not that."""
+    scenario = pd.load_scenario("paper-orbit", assignments=["duration_s=60"])
+    result, n, g = pd.simulate(scenario, "pid-cbf"), 3, scenario.pid
+    x, ref = _seen(result, n)
+    e, e_dot = x[:-1, :n] - ref[:-1, :n], x[:-1, n:] - ref[:-1, n : 2 * n]
+    integral = scenario.control_period_s * np.cumsum(e, axis=0)
+    law = -g.nominal_mass_kg * (g.kp * e + g.ki * integral + g.kd * e_dot)
+    held, acted = result.series["force"][1:], result.series["safety_filter"][1:].any(axis=1)
+    assert 0 < acted.sum() < 0.1 * len(acted)
+    np.testing.assert_allclose(held[~acted], law[~acted], rtol=1e-12, atol=1e-12)
+    assert np.all(np.any(held[acted] != law[acted], axis=1))
+
+
+def _peak_path_acceleration(reference):
+    """max over the axes of A (2 pi / P)^2 (m/s^2), the sinusoid path's peak acceleration."""
+    amplitude, period = np.array(reference.amplitude_m), np.array(reference.period_s)
+    return float(np.max(amplitude * (2 * np.pi / period) ** 2))
+
+
+def test_the_closed_loops_barrier_rests_on_the_scenarios_corridor_path_disturbance_and_thrust():
+    """barrier(scenario) against the rules written out from the preset's own fields: orbit-pwm's
+    thrusters (the weakest side: its two 5 mN thrusters), paper-orbit's ideal forces; and a
+    scenario without a mass range holds for the PID's nominal mass."""
+    pwm = pd.load_scenario("orbit-pwm")
+    m_lo, m_hi = pwm.cbf.mass_range_kg
+    margin = pwm.orbit.disturbance_std_n / m_lo
+    least = np.sqrt((margin + (m_hi / m_lo - 1) * _peak_path_acceleration(pwm.reference)) / 0.1)
+    side = sum(t.thrust_n for t in pwm.thrusters.thrusters if t.direction == [1.0, 0.0, 0.0])
+    thrust_rule = np.sqrt(0.5 * side / m_hi / pwm.bound.b)
+    account = barrier(pwm).account()
+    assert account["margin_m_s2"] == pytest.approx(margin, rel=1e-12)
+    assert account["least_rate_1_s"] == pytest.approx(least, rel=1e-12)
+    assert account["rate_1_s"] == pytest.approx(max(thrust_rule, least), rel=1e-12)
+    assert thrust_rule > least  # orbit-pwm's rate is the thrust rule's
+
+    orbit = pd.load_scenario("paper-orbit")
+    m_lo, m_hi = orbit.cbf.mass_range_kg
+    margin = orbit.orbit.disturbance_std_n / m_lo
+    peak = _peak_path_acceleration(orbit.reference)
+    ideal = np.sqrt((margin + 2 * (m_hi / m_lo - 1) * peak) / orbit.bound.b)
+    assert barrier(orbit).rate_1_s == pytest.approx(max(0.1, ideal), rel=1e-12)
+
+    known = pd.load_scenario(
+        "paper-orbit", assignments=["cbf.mass_range_kg=null", "pid.nominal_mass_kg=250"]
+    )
+    nominal = known.pid.nominal_mass_kg
+    assert barrier(known).account()["mass_range_kg"] == [nominal, nominal]
+    assert barrier(known).margin_m_s2 == pytest.approx(known.orbit.disturbance_std_n / nominal)
