@@ -33,14 +33,22 @@ population: 6
 """
 
 
-def _search(tmp_path, text=SEARCH, budget=12, methods=("cma", "random"), folder="search"):
+def _search(
+    tmp_path,
+    text=SEARCH,
+    budget=12,
+    methods=("cma", "random"),
+    folder="search",
+    controller="pid",
+    assignments=(),
+):
     path = tmp_path / "search.yaml"
     path.write_text(text)
-    config = load_search_config(path, load_scenario("paper-orbit"))
+    config = load_search_config(path, load_scenario("paper-orbit"), assignments)
     return Falsification(
         tmp_path / folder,
         scenario_name="paper-orbit",
-        controller="pid",
+        controller=controller,
         config=config,
         budget=budget,
         methods=methods,
@@ -226,6 +234,25 @@ def test_a_folder_made_by_another_search_is_refused(tmp_path):
         ("  orbit.massk: !Uniform {min: 1, max: 2}", "not a scenario field"),
         ("  perturbation.step_n: !UniformVector {min: [0, 0, 0], max: [1, 1, 1]}", "is null"),
         ("  perturbation.bias_n: !UniformVector {min: [0, 0], max: [1, 1]}", "need 3 entries"),
+        ("  orbit.mass_kg: !Uniform {min: -.inf, max: 300.0}", r"need min < max, got \[-inf, "),
+        ("  orbit.mass_kg: !Uniform {min: 250.0, max: .inf}", r"need min < max, got \[250.0, inf"),
+        ("  orbit.mass_kg: !Uniform {min: .nan, max: 300.0}", r"need min < max, got \[nan, "),
+        (
+            "  orbit.mass_kg: !Uniform {min: 250.0, max: 300.0}\npopulation: 1",
+            "population: need at least 2, got 1",
+        ),
+        (
+            "  orbit.mass_kg: !Uniform {min: 250.0, max: 300.0}\ninitial_step: 0.0",
+            "initial_step: need 0 < initial_step <= 1, got 0.0",
+        ),
+        (
+            "  orbit.mass_kg: !Uniform {min: 250.0, max: 300.0}\ninitial_step: 1.5",
+            "initial_step: need 0 < initial_step <= 1, got 1.5",
+        ),
+        (
+            "  orbit.mass_kg: !Uniform {min: 250.0, max: 300.0}\ninitial_step: -0.3",
+            "initial_step: need 0 < initial_step <= 1, got -0.3",
+        ),
     ],
 )
 def test_a_range_the_scenario_does_not_allow_is_refused(tmp_path, parameters, message):
@@ -268,3 +295,312 @@ def test_process_and_dask_executors_give_the_same_search(tmp_path):
             ]
     assert len(rows["process"]) == 12  # CMA-ES's generation of 6 and the random search's 6
     assert rows["process"] == rows["dask"]
+
+
+def test_the_least_population_and_the_largest_initial_step_are_accepted(tmp_path):
+    text = SEARCH.replace("population: 6", "population: 2\ninitial_step: 1.0")
+    search = _search(tmp_path, text)
+    assert search.config.population == 2 and search.config.initial_step == 1.0
+
+
+# The literal box of SEARCH, per column of evaluations.csv.
+BOX = {
+    "orbit.mass_kg": (250.0, 300.0),
+    "perturbation.bias_n[0]": (0.0, 64.0),
+    "perturbation.bias_n[1]": (-0.01, 0.01),
+    "perturbation.bias_n[2]": (-0.01, 0.01),
+}
+
+
+def _row(method, evaluation, status, robustness, **columns):
+    """A row of evaluations.csv as read_rows reads it back (text), at the box's centre."""
+    row = dict.fromkeys(["max_bound_ratio", "breach_t_s", "max_bound_ratio_t_s", "completed_s"], "")
+    row.update({label: repr((low + high) / 2) for label, (low, high) in BOX.items()})
+    row.update(method=method, evaluation=str(evaluation), generation="0", status=status)
+    row.update(robustness=robustness, duration_s="30.0", **columns)
+    return row
+
+
+def test_the_summary_of_hand_made_rows(tmp_path):
+    """cma: ok 0.3 at 0, invalid at 1, breached -0.2 at 2 (3 of the budget of 4); random: ok
+    0.4 at 0, breached -0.5 at 1, ok 0.1 at 2, stalled -0.3 at 3 (the whole budget)."""
+    search = _search(tmp_path, budget=4)
+    rows = [
+        _row("cma", 0, "ok", "0.3", max_bound_ratio="0.7"),
+        _row("cma", 1, "invalid", ""),
+        _row("cma", 2, "breached", "-0.2", breach_t_s="24.0"),
+        _row("random", 0, "ok", "0.4", max_bound_ratio="0.6"),
+        _row("random", 1, "breached", "-0.5", breach_t_s="15.0", max_bound_ratio_t_s="15.0"),
+        _row("random", 2, "ok", "0.1", max_bound_ratio="0.9"),
+        _row("random", 3, "stalled", "-0.3", completed_s="21.0"),
+    ]
+    from ppc_drake.studies.falsify import summarize
+
+    summary = summarize(search, rows)
+    assert summary["methods"] == {
+        "cma": {
+            "evaluations": 3,
+            "complete": False,  # 3 of 4, and CMA-ES did not stop
+            "stopped": None,
+            "invalid": 1,
+            "violations": 1,
+            "first_violation": 2,
+            "best_robustness": -0.2,
+            "best_evaluation": 2,
+        },
+        "random": {
+            "evaluations": 4,
+            "complete": True,
+            "stopped": None,
+            "invalid": 0,
+            "violations": 2,
+            "first_violation": 1,  # not 3, the last
+            "best_robustness": -0.5,
+            "best_evaluation": 1,
+        },
+    }
+    # The lowest so far, at each scored evaluation (cma's invalid 1 has no score).
+    assert summary["convergence"] == {
+        "cma": [(0, 0.3), (2, -0.2)],
+        "random": [(0, 0.4), (1, -0.5), (2, -0.5), (3, -0.5)],
+    }
+    worst = summary["worst"]  # random's -0.5 is below cma's -0.2
+    assert {k: worst[k] for k in ("method", "evaluation", "robustness", "status")} == {
+        "method": "random",
+        "evaluation": 1,
+        "robustness": -0.5,
+        "status": "breached",
+    }
+    assert worst["breach_t_s"] == 15.0 and worst["max_bound_ratio_t_s"] == 15.0
+    assert worst["parameters"] == {
+        "orbit.mass_kg": 275.0,
+        "perturbation.bias_n[0]": 32.0,
+        "perturbation.bias_n[1]": 0.0,
+        "perturbation.bias_n[2]": 0.0,
+    }
+    assert worst["at_edge"] == []  # the box's centre
+    assert worst["rerun"] == (
+        f"ppc-drake simulate paper-orbit --controller pid --config {search.out / 'worst.yaml'}"
+    )
+    assert (summary["scenario"], summary["controller"], summary["budget"]) == (
+        "paper-orbit",
+        "pid",
+        4,
+    )
+    # cma's rows reach the budget: complete.
+    summary = summarize(search, [*rows, _row("cma", 3, "ok", "0.5", max_bound_ratio="0.5")])
+    assert summary["methods"]["cma"]["complete"] is True
+    assert summary["methods"]["cma"]["evaluations"] == 4
+    # Only cma's rows: its -0.2 is the worst.
+    summary = summarize(search, rows[:3])
+    assert (summary["worst"]["method"], summary["worst"]["evaluation"]) == ("cma", 2)
+    assert summary["methods"]["random"]["best_robustness"] is None
+    assert summary["convergence"]["random"] == []
+
+
+def test_the_worst_entry_names_each_value_within_1_percent_of_a_ranges_end(tmp_path):
+    """mass 250.1 is 0.2 % above its min, bias[0] 0.32 is 0.5 % above its min, bias[2] 0.0099
+    is 0.5 % below its max; bias[1] -0.0097 is 1.5 % above its min: not at the edge."""
+    from ppc_drake.studies.falsify import _worst_entry
+
+    search = _search(tmp_path)
+    row = _row(
+        "cma",
+        5,
+        "ok",
+        "0.25",
+        max_bound_ratio="0.75",
+        max_bound_ratio_t_s="3.5",
+        **{
+            "orbit.mass_kg": "250.1",
+            "perturbation.bias_n[0]": "0.32",
+            "perturbation.bias_n[1]": "-0.0097",
+            "perturbation.bias_n[2]": "0.0099",
+        },
+    )
+    worst = _worst_entry(search, "cma", row)
+    assert worst["at_edge"] == [
+        "orbit.mass_kg at its min (250.1)",
+        "perturbation.bias_n[0] at its min (0.32)",
+        "perturbation.bias_n[2] at its max (0.0099)",
+    ]
+    assert worst["unit"] == pytest.approx(
+        {
+            "orbit.mass_kg": 0.1 / 50,
+            "perturbation.bias_n[0]": 0.32 / 64,
+            "perturbation.bias_n[1]": 0.0003 / 0.02,
+            "perturbation.bias_n[2]": 0.0199 / 0.02,
+        }
+    )
+    assert worst["breach_t_s"] is None and worst["max_bound_ratio_t_s"] == 3.5
+    assert (worst["evaluation"], worst["robustness"], worst["status"]) == (5, 0.25, "ok")
+
+
+def test_the_worst_cases_unit_position_is_its_place_in_the_literal_box(searched):
+    """From the worst case's raw values and SEARCH's literal bounds: where it sits in each
+    range, and the ranges whose end it is within 1 % of."""
+    search, summary = searched
+    worst = summary["worst"]
+    assert set(worst["parameters"]) == set(BOX)
+    expected = {
+        label: (worst["parameters"][label] - low) / (high - low)
+        for label, (low, high) in BOX.items()
+    }
+    assert worst["unit"] == pytest.approx(expected, abs=1e-12)
+    edges = [
+        f"{label} at its {'min' if u < 0.5 else 'max'} ({worst['parameters'][label]:g})"
+        for label, u in expected.items()
+        if u < 0.01 or u > 0.99
+    ]
+    assert worst["at_edge"] == edges
+    # The values are the evaluated ones: the worst's row of evaluations.csv.
+    with open(search.csv_path) as f:
+        (row,) = [
+            r
+            for r in csv.DictReader(f)
+            if (r["method"], r["evaluation"]) == (worst["method"], str(worst["evaluation"]))
+        ]
+    assert {label: float(row[label]) for label in BOX} == worst["parameters"]
+
+
+def _refusal(tmp_path, **kwargs):
+    """Prepare a folder for SEARCH with pid, then for the search `kwargs` change: the refusal."""
+    _search(tmp_path, budget=2, methods=("random",)).prepare()
+    _search(tmp_path, budget=5, methods=("random",)).prepare()  # the same search: accepted
+    with pytest.raises(ScenarioError) as err:
+        _search(tmp_path, budget=2, methods=("random",), **kwargs).prepare()
+    return str(err.value)
+
+
+REFUSED = "(see its search.yaml); use another folder, or delete it"
+
+
+def test_a_folder_made_for_another_controller_is_refused(tmp_path):
+    assert _refusal(tmp_path, controller="ppc") == (
+        f"--out {tmp_path / 'search'}: its evaluations were made with other controller {REFUSED}"
+    )
+
+
+def test_a_folder_made_with_another_scenario_field_is_refused(tmp_path):
+    assert _refusal(tmp_path, assignments=["duration_s=20"]) == (
+        f"--out {tmp_path / 'search'}: its evaluations were made with other scenario {REFUSED}"
+    )
+
+
+def test_evaluations_without_their_search_file_are_refused(tmp_path):
+    lone = tmp_path / "lone"
+    lone.mkdir()
+    (lone / "evaluations.csv").write_text("method,evaluation\ncma,0\n")
+    with pytest.raises(ScenarioError) as err:
+        _search(tmp_path, budget=2, folder="lone").prepare()
+    assert str(err.value) == f"--out {lone}: evaluations.csv without its search.yaml"
+    assert sorted(p.name for p in lone.iterdir()) == ["evaluations.csv"]  # nothing written
+
+
+def _fake_map_runs(calls, score=None):
+    """map_runs that flies nothing: each run keeps the corridor with |e|/e_h rising with the
+    mass and bias[0] (or `score`'s robustness for every run); `calls` gets each task's index."""
+
+    def map_runs(tasks, on_result, executor=None, **kwargs):
+        for task in tasks:
+            calls.append(task.index)
+            values = dict(a.split("=", 1) for a in task.assignments)
+            mass = float(values["orbit.mass_kg"])
+            bias = json.loads(values["perturbation.bias_n"])
+            ratio = 0.1 + 0.4 * (mass - 250.0) / 50.0 + 0.4 * bias[0] / 64.0
+            if score is not None:
+                ratio = 1.0 - score
+            on_result(task, {"status": "ok", "max_bound_ratio": ratio, "duration_s": 30.0})
+
+    return map_runs
+
+
+def _csv_rows(search):
+    with open(search.csv_path) as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_budget_that_is_not_a_multiple_of_the_population(tmp_path, monkeypatch):
+    """Population 6, budget 7: the second generation is cut to 1 (and not told); resumed to
+    12, the rows are those of one search of 12, and only the 5 + 5 missing ones fly."""
+    import cma
+
+    import ppc_drake.studies.falsify as falsify
+
+    calls, told = [], []
+    monkeypatch.setattr(falsify, "map_runs", _fake_map_runs(calls))
+    tell = cma.CMAEvolutionStrategy.tell
+
+    def counted_tell(es, solutions, *args, **kwargs):
+        told.append(len(solutions))
+        return tell(es, solutions, *args, **kwargs)
+
+    monkeypatch.setattr(cma.CMAEvolutionStrategy, "tell", counted_tell)
+    quiet = dict(executor=Executor(workers=1), log=lambda *a: None)
+    short = _search(tmp_path, budget=7, folder="resumed")
+    summary = run_falsification(short, **quiet)
+    rows = _csv_rows(short)
+    assert [(r["method"], r["evaluation"], r["generation"]) for r in rows] == [
+        *(("cma", str(i), "0" if i < 6 else "1") for i in range(7)),
+        *(("random", str(i), "0") for i in range(7)),
+    ]
+    assert summary["methods"]["cma"]["evaluations"] == 7
+    assert told == [6]  # the generation of 1 is not told
+    assert summary["methods"]["cma"]["complete"] and summary["methods"]["cma"]["stopped"] is None
+    calls.clear()
+    run_falsification(_search(tmp_path, budget=12, folder="resumed"), **quiet)
+    assert calls == [7, 8, 9, 10, 11, 7, 8, 9, 10, 11]  # cma's, then random's
+    whole = _search(tmp_path, budget=12, folder="whole")
+    run_falsification(whole, **quiet)
+    resumed = _csv_rows(_search(tmp_path, budget=12, folder="resumed"))
+    assert len(resumed) == 24 and resumed == _csv_rows(whole)
+    assert [r["generation"] for r in resumed[:12]] == ["0"] * 6 + ["1"] * 6
+
+
+def test_cma_stops_early_on_a_flat_robustness_and_says_why(tmp_path, monkeypatch):
+    import ppc_drake.studies.falsify as falsify
+
+    calls, lines = [], []
+    monkeypatch.setattr(falsify, "map_runs", _fake_map_runs(calls, score=0.75))
+    search = _search(tmp_path, budget=30, methods=("cma",))
+    summary = run_falsification(search, Executor(workers=1), log=lines.append)
+    cma = summary["methods"]["cma"]
+    assert len(calls) == cma["evaluations"] == len(_csv_rows(search))
+    assert cma["evaluations"] < 30 and cma["evaluations"] % 6 == 0  # whole generations
+    stopped = cma["stopped"]
+    assert stopped and all(isinstance(k, str) and isinstance(v, str) for k, v in stopped.items())
+    assert cma["complete"] is True  # stopped, not cut short
+    assert f"  cma: stopped after {cma['evaluations']} evaluations ({', '.join(stopped)})" in lines
+    assert json.loads((search.out / "summary.json").read_text())["methods"]["cma"] == cma
+    assert cma["best_robustness"] == 0.75 and summary["convergence"]["cma"][-1][1] == 0.75
+
+
+def test_the_command_line_search_writes_both_methods_in_one_folder(tmp_path, capsys):
+    """Population 2 from the file, budget 3: CMA-ES's generations 0, 0, 1, and the random
+    search's 3, in one evaluations.csv, with the summary, the worst case and the plot."""
+    (tmp_path / "search.yaml").write_text(SEARCH.replace("population: 6", "population: 2"))
+    out = tmp_path / "out"
+    argv = ["falsify", "--controller", "pid", "--budget", "3", "--out", str(out)]
+    argv += ["--config", str(tmp_path / "search.yaml"), "--workers", "2"]
+    assert main([*argv, "--executor", "process"]) == 0
+    with open(out / "evaluations.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [(r["method"], r["evaluation"], r["generation"]) for r in rows] == [
+        ("cma", "0", "0"),
+        ("cma", "1", "0"),
+        ("cma", "2", "1"),
+        ("random", "0", "0"),
+        ("random", "1", "0"),
+        ("random", "2", "0"),
+    ]
+    for r in rows:
+        assert all(BOX[k][0] <= float(r[k]) <= BOX[k][1] for k in BOX)
+        assert r["status"] in ("ok", "breached") and r["robustness"]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["budget"] == 3 and set(summary["methods"]) == {"cma", "random"}
+    assert all(m["evaluations"] == 3 and m["complete"] for m in summary["methods"].values())
+    assert {"search.yaml", "worst.yaml", "convergence.png"} <= {p.name for p in out.iterdir()}
+    assert "population: 2" in (out / "search.yaml").read_text()
+    printed = capsys.readouterr().out
+    assert "falsify paper-orbit pid cma: 3 evaluations" in printed
+    assert "falsify paper-orbit pid random: 3 evaluations" in printed
