@@ -1,4 +1,5 @@
-"""The MPC's numpy model: its Riccati solution against Drake's, and the tightening rule."""
+"""The MPC's numpy model: its Riccati solution against Drake's, and the tightening rule; the MPC
+the closed loop builds: its mass and its margin against the docs' rules, computed anew."""
 
 import numpy as np
 import pytest
@@ -7,6 +8,7 @@ from pydrake.math import DiscreteAlgebraicRiccatiEquation
 from ppc_drake.models.mpc import Mpc, corridor_margin_m, riccati, sampled_double_integrator
 from ppc_drake.models.sensing import steady_state_predicted_covariance
 from ppc_drake.scenario import load_scenario
+from ppc_drake.simulation.closed_loop import build_closed_loop, mpc_program
 
 
 @pytest.mark.parametrize("weights", [(1.0, 0.0, 10.0), (5.0, 2.0, 0.1), (1e-3, 1.0, 100.0)])
@@ -36,3 +38,112 @@ def test_with_a_camera_the_margin_adds_its_estimates_steady_error():
     assert margin == pytest.approx(3.0 * np.sqrt(sigma_w**2 + P[0, 0]), rel=1e-12)
     # Narrower than the camera's raw noise: the filter averages frames.
     assert margin < 3.0 * c.noise_std_m
+
+
+# The MPC the closed loop builds, against the docs (docs/mpc-cbf.md, "The model both use" and
+# "The tightening rule"): it assumes pid.nominal_mass_kg unless mpc.mass_kg names another, and
+# tightens the corridor by margin_sigmas x sqrt(sigma_est^2 + sigma_w^2), sigma_w = (sigma_d/m)
+# T^2/2, sigma_est^2 the position variance of the camera filter's steady-state estimate error.
+# The nominal mass is set to 250 kg, so that it is neither the plant's 300 kg nor the default.
+NOMINAL = ("pid.nominal_mass_kg=250",)
+
+
+@pytest.fixture(scope="module")
+def orbit_pwm_loop():
+    scenario = load_scenario("orbit-pwm", assignments=NOMINAL)
+    assert scenario.orbit.mass_kg == 300.0 and scenario.mpc.mass_kg is None
+    return scenario, build_closed_loop(scenario, "mpc")
+
+
+def _estimate_error_covariance(camera):
+    """The steady covariance of the camera filter's output error, from Drake's Riccati solver:
+    per axis x+ = A x + G w, y = C x + v (w ~ N(0, acceleration_std^2) held over the period,
+    v ~ N(0, noise_std^2)), the predictor's covariance P = A P A' - A P C' (C P C' + V)^-1
+    C P A' + W (the dual of the control equation: DARE(A', C', W, V)), then propagated
+    prediction_periods ahead: A^d P A^d' + sum_{j<d} A^j W A^j'. Returns it and the gain."""
+    Tc = camera.period_s
+    A = np.array([[1.0, Tc], [0.0, 1.0]])
+    G = np.array([[Tc**2 / 2.0], [Tc]])
+    C = np.array([[1.0, 0.0]])
+    W = camera.acceleration_std_m_s2**2 * (G @ G.T)
+    V = np.array([[camera.noise_std_m**2]])
+    P = DiscreteAlgebraicRiccatiEquation(A.T, C.T, W, V)
+    gain = A @ P @ C.T / (C @ P @ C.T + V)
+    ahead = P
+    for _ in range(camera.prediction_periods):
+        ahead = A @ ahead @ A.T + W
+    return ahead, gain, A, C
+
+
+def _expected_margin(scenario, mass):
+    T = scenario.control_period_s
+    sigma_w = 0.5 * scenario.plant().disturbance_std_n / mass * T**2
+    variance = sigma_w**2
+    if scenario.camera is not None:
+        variance += _estimate_error_covariance(scenario.camera)[0][0, 0]
+    return scenario.mpc.margin_sigmas * np.sqrt(variance)
+
+
+def _tightening(program, scenario, t, e, e_dot):
+    """The margin the program's corridor rows hold: one sample solved by the QP on every axis,
+    then e_h(t_k) (closed form) minus the rows' upper bounds, per axis (n, N)."""
+    N = scenario.mpc.horizon_steps
+    T, b = scenario.control_period_s, scenario.bound
+    move = program.move(t, e, e_dot, np.zeros((N, len(e))))
+    assert move.solved and move.qp
+    e_h = b.a * np.exp(-(t + T * np.arange(1, N + 1)) / b.T) + b.b
+    return np.array([e_h - axis._corridor.evaluator().upper_bound()[:N] for axis in program._axes])
+
+
+def test_the_closed_loops_camera_filter_is_the_model_of_the_margin(orbit_pwm_loop):
+    """The margin's covariance is that of the filter the loop flies: its state matrix
+    A - L C, per axis stacked over the three axes, with L the gain of _estimate_error_covariance."""
+    scenario, loop = orbit_pwm_loop
+    _, gain, A, C = _estimate_error_covariance(scenario.camera)
+    kalman = loop.systems["estimator"].GetSubsystemByName("kalman_filter")
+    np.testing.assert_allclose(kalman.A(), np.kron(A - gain @ C, np.eye(3)), rtol=1e-9, atol=1e-12)
+
+
+def test_the_closed_loops_mpc_assumes_the_pids_nominal_mass(orbit_pwm_loop):
+    """From zero error the LQR plan is a = 0, so the move is f = m y_r'' (inside the 10 mN and
+    the corridor: the plan's move, m exactly)."""
+    scenario, loop = orbit_pwm_loop
+    program = loop.systems["controller"]._program
+    path_ddot = np.tile([1e-5, -2e-5, 3e-5], (scenario.mpc.horizon_steps, 1))
+    move = program.move(100.0, np.zeros(3), np.zeros(3), path_ddot)
+    assert move.solved
+    np.testing.assert_allclose(move.force_n, 250.0 * path_ddot[0], rtol=1e-15)
+
+
+def test_the_closed_loops_mpc_tightens_the_corridor_by_the_documented_rule(orbit_pwm_loop):
+    """0.2 m off at t = 0 the LQR plan asks for more than 10 mN: every axis is solved, and its
+    corridor rows are e_h - margin with the rule's margin (the camera's 1 cm noise makes it
+    2.7 mm; the disturbance's share is 2e-9 m)."""
+    scenario, loop = orbit_pwm_loop
+    program = loop.systems["controller"]._program
+    margin = _tightening(program, scenario, 0.0, np.full(3, 0.2), np.zeros(3))
+    expected = _expected_margin(scenario, 250.0)
+    assert 2e-3 < expected < 3e-3
+    np.testing.assert_allclose(margin, expected, rtol=1e-9)
+
+
+def test_a_configured_mpc_mass_replaces_the_nominal_one():
+    scenario = load_scenario("orbit-pwm", assignments=NOMINAL + ("mpc.mass_kg=220",))
+    program = mpc_program(scenario, 3)
+    path_ddot = np.tile([1e-5, -2e-5, 3e-5], (scenario.mpc.horizon_steps, 1))
+    move = program.move(100.0, np.zeros(3), np.zeros(3), path_ddot)
+    np.testing.assert_allclose(move.force_n, 220.0 * path_ddot[0], rtol=1e-15)
+
+
+def test_without_a_camera_the_closed_loops_margin_is_the_disturbance_over_the_mpcs_mass():
+    """paper-orbit: the margin is 3 sigma_w alone, which scales with 1/m: the MPC's 250 kg, not
+    the plant's 300 kg. Leaving the corridor at 0.1 m/s 1 cm inside it makes the plan break it."""
+    scenario = load_scenario("paper-orbit", assignments=NOMINAL)
+    assert scenario.camera is None and scenario.orbit.mass_kg == 300.0
+    t = 1000.0
+    e_h = scenario.bound.a * np.exp(-t / scenario.bound.T) + scenario.bound.b
+    program = mpc_program(scenario, 3)
+    margin = _tightening(program, scenario, t, np.full(3, e_h - 0.01), np.full(3, 0.1))
+    expected = 3.0 * 0.5 * scenario.orbit.disturbance_std_n / 250.0 * scenario.control_period_s**2
+    np.testing.assert_allclose(_expected_margin(scenario, 250.0), expected, rtol=1e-15)
+    np.testing.assert_allclose(margin, expected, rtol=1e-9)
