@@ -375,8 +375,19 @@ def alternatives(files):
     """The comparison of every controller per scenario (report.json's campaigns, bench.json's
     compute per sample) and the recommendation the report made from the same campaigns."""
     report, bench_data = files["report.json"], files["bench.json"]
-    rows = comparison_rows(report["compare_campaigns"], bench_data.get("qp_costs", {}))
-    return table(COMPARE_HEADER, rows) + "\n\n" + "\n".join(report["recommendation"])
+    costs = bench_data.get("qp_costs", {})
+    rows = comparison_rows(report["compare_campaigns"], costs)
+    note = [
+        "The MPC's compute column is the QP solved at every sample of a bench run "
+        "(`report/bench.json`). The controller itself solves it only where the unconstrained "
+        "(LQR) plan would break a constraint, its default:"
+    ] + [
+        f"- {scenario}: the QP was needed on {c['qp_samples']} of {c['samples']} samples; "
+        f"with that shortcut a sample takes {c['with_shortcut']['median_ms']:.2f} ms median, "
+        f"{c['with_shortcut']['worst_ms']:.2f} ms worst."
+        for scenario, c in costs.items()
+    ]
+    return "\n".join([table(COMPARE_HEADER, rows), "", *note, "", *report["recommendation"]])
 
 
 # The falsification study (report/falsify.sh): every compared controller and the paper's law,
@@ -389,6 +400,9 @@ FALSIFY_FILES = tuple(
 )
 
 OPTIONAL = frozenset(FALSIFY_FILES)
+# A search writes its summary.json when it ends: a folder without one was not searched, or its
+# search did not finish (a rerun of report/falsify.sh resumes it).
+NO_SEARCH = "no summary: not searched, or not finished"
 
 
 def _monte_carlo(report, scenario, controller):
@@ -435,7 +449,7 @@ def falsification(files):
             summary = files[f"falsify/{scenario}-{controller}/summary.json"]
             mc = _monte_carlo(report, scenario, controller)
             if summary is None:
-                rows.append((scenario, controller, _mc_text(mc), "-", "not searched", "-", "-"))
+                rows.append((scenario, controller, _mc_text(mc), "-", NO_SEARCH, "-", "-"))
                 continue
             worst = summary["worst"]
             case = "-"

@@ -13,6 +13,7 @@ from ppc_drake.studies.readme import (
     BLOCK,
     CBF_MASS_FILES,
     FALSIFY_FILES,
+    NO_SEARCH,
     _towing_bias_rows,
     block_files,
     falsification_worst,
@@ -148,7 +149,7 @@ def test_the_falsification_table_sets_each_search_beside_its_monte_carlo():
         tuple(cells[:2]): cells
         for cells in (x.strip("| ").split(" | ") for x in falsification(files).splitlines()[2:])
     }
-    assert rows[("orbit-pwm", "mpc")][4] == "not searched"
+    assert rows[("orbit-pwm", "mpc")][4] == NO_SEARCH
 
 
 def test_a_missing_search_renders_as_not_searched_but_a_missing_report_still_fails(tmp_path):
@@ -158,7 +159,7 @@ def test_a_missing_search_renders_as_not_searched_but_a_missing_report_still_fai
     (tmp_path / "report.json").write_text(
         json.dumps({"compare_campaigns": {}, "campaign": {"controllers": {}}})
     )
-    assert render(text, tmp_path).count("not searched") == len(FALSIFY_FILES)
+    assert render(text, tmp_path).count(NO_SEARCH) == len(FALSIFY_FILES)
 
 
 def test_report_check_names_a_result_file_another_code_made(tmp_path):
