@@ -3,6 +3,7 @@ to the integrator's accuracy; a run that breaches ends alone; a batch that fails
 
 import dataclasses as dc
 import math
+import re
 
 import numpy as np
 import pytest
@@ -376,3 +377,109 @@ def test_run_tasks_returns_no_row_for_a_run_not_kept(tmp_path):
     rows = run_tasks(tasks, keep=[False, True, False])
     assert rows[0] is None and rows[2] is None
     assert rows[1]["run"] == 1 and rows[1]["status"] == "invalid"
+
+
+def test_an_rbfnn_only_run_flies_on_past_its_breach_in_a_batch_as_it_does_alone():
+    """rbfnn-only has no transformed error, so its law is defined past the corridor: alone, a
+    breach is recorded and the run flies to its end (closed_loop.py, stop_on_breach). In a batch
+    it must too, not end at its breach like the PPC's runs. Truth: the single runs."""
+    scenarios = _scenarios([0.1, 5e4], duration_s=10.0)
+    batched = simulate_batch(scenarios, "rbfnn-only")
+    singles = [simulate(s, "rbfnn-only") for s in scenarios]
+    assert [r.status for r in singles] == ["ok", "breached"]
+    assert singles[1].sim_time_s == 10.0 and singles[1].breach["t_s"] < 5.0  # flew on
+    assert len({r.integrator_steps for r in batched}) == 1  # one flight, no split
+    for b, s, scenario in zip(batched, singles, scenarios):
+        _compare(b, s, scenario)
+        assert b.stopped_early == s.stopped_early
+
+
+def test_a_run_whose_law_refused_a_sample_inside_the_corridor_fails_at_that_sample(monkeypatch):
+    """The law refusing a sample (non-finite) while the sampled error is inside the corridor
+    is a failure, not a breach (simulate() decides so: no crossing, stopped early -> failed).
+    The flight is the real one; only its end is read as if run 1's law had refused the sample
+    of 5 s: that run must end there, failed, with no breach and no steady numbers (its window
+    [5, 10] s was not flown), its series its own up to 5 s, the others untouched."""
+    scenarios = _scenarios([0.1, 0.2, 0.05], duration_s=10.0)
+    flown = []
+    real_advance, real_times = batch.advance, PpcRbfnnSampler.undefined_times
+
+    def advance(*args, **kwargs):
+        result = real_advance(*args, **kwargs)
+        flown.append(True)
+        return result
+
+    def undefined_times(self, context):
+        times = real_times(self, context)
+        if flown:  # read after the flight (by _fly): run 1 refused at 5 s
+            times[1] = 5.0
+        return times
+
+    monkeypatch.setattr(batch, "advance", advance)
+    monkeypatch.setattr(PpcRbfnnSampler, "undefined_times", undefined_times)
+    batched = simulate_batch(scenarios, "ppc")
+    monkeypatch.undo()
+    singles = [simulate(s, "ppc") for s in scenarios]
+    assert len(flown) == 1 and len({r.integrator_steps for r in batched}) == 1  # no split
+    assert [r.status for r in batched] == ["ok", "failed", "ok"]
+    failed, single = batched[1], singles[1]
+    assert failed.breach is None and failed.stopped_early and failed.sim_time_s == 5.0
+    assert failed.status_message.startswith("PPC law undefined at t=5 s")
+    t = failed.series["t"]
+    period = scenarios[1].control_period_s
+    assert 5.0 - period < t[-1] <= 5.0
+    n = len(t)
+    np.testing.assert_array_equal(t, single.series["t"][:n])
+    np.testing.assert_allclose(
+        failed.series["error"], single.series["error"][:n], rtol=0, atol=STATE_TOL_M
+    )
+    # The message gives its last sample's max |e|/e_h, inside (< 1): the single run's to the
+    # state tolerance over e_h, plus the message's 6 significant digits.
+    bound = single.series["bound"][n - 1, 0]
+    ratio = np.abs(single.series["error"][n - 1]).max() / bound
+    said = float(re.search(r"\|e\|/e_h = ([-+.0-9e]+)", failed.status_message).group(1))
+    assert ratio < 1.0 and said == pytest.approx(ratio, rel=1e-5, abs=STATE_TOL_M / bound)
+    m = run_metrics(failed, scenarios[1])
+    assert m["status"] == "failed" and m["steady_max_abs_error_m"] is None
+    for k in (0, 2):
+        _compare(batched[k], singles[k], scenarios[k])
+
+
+@pytest.mark.parametrize(
+    "assignment",
+    [
+        "camera={}",
+        "thrusters={}",
+        "servo_fans={}",
+        "perturbation={}",
+        "truss={}",
+        "ppc.adaptive_drive=continuous",
+    ],
+)
+def test_a_run_the_engine_cannot_fly_is_never_batched_and_flies_alone(tmp_path, assignment):
+    """The batch Diagram has the CW plant with ideal forces, the true state and held drives
+    only (build_batch): a run with a camera, actuators, a perturbation, a truss or continuous
+    adaptive laws has no batch key, so a campaign flies it alone: its row is then its single
+    run's to the bit (the wall time aside). A camera run batched would fly on the true state."""
+    a, b = _scenarios([0.1, 0.2])
+    assert batch_key(a, "ppc") is not None  # the same runs without it do batch
+    overlay = "duration_s: 2.0\n"
+    tasks = [
+        RunTask(
+            "paper-orbit",
+            overlay,
+            (f"random_seed={i}", assignment),
+            i,
+            "ppc",
+            str(tmp_path / f"{i}-ppc.npy"),
+        )
+        for i in range(2)
+    ]
+    scenario = load_scenario("paper-orbit", (), tasks[0].assignments, overlay_text=overlay)
+    assert batch_key(scenario, "ppc") is None
+    assert [len(g) for g in batch_groups(tasks, 25)] == [1, 1]
+    if assignment == "camera={}":  # the cheapest of them to fly (0.1 s a run)
+        timing = {"wall_time_s"}
+        rows = [{k: v for k, v in r.items() if k not in timing} for r in run_tasks(tasks)]
+        alone = [{k: v for k, v in run_task(t).items() if k not in timing} for t in tasks]
+        assert rows == alone

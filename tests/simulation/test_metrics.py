@@ -239,3 +239,14 @@ def test_the_controller_events_count_samples_from_the_second_row_once_each():
     status = np.array([[1, 1, 0], [0, 1, 0], [1, 0, 0], [1, 1, 1]], dtype=float)
     events = controller_events({"t": np.arange(4.0), "mpc_status": status})
     assert (events["qp_samples"], events["qp_failed_samples"], events["slack_samples"]) == (2, 1, 1)
+
+
+def test_the_steady_bound_ratio_is_the_margin_kept_inside_the_window_only(scenario):
+    """e_h at t = 0.2 lowered to 0.7: |e|/e_h there is 0.6/0.7 = 0.857, the run's largest, and
+    before the window. The steady ratio is over t = 0.3, 0.4, 0.5 only:
+    max(0.4/1.4, 0.5/1.2, 0.6/1.0) = 0.6 at t = 0.5; the whole run's 0.857 at t = 0.2."""
+    bound = [2.0, 1.8, 0.7, 1.4, 1.2, 1.0]
+    m = run_metrics(make_result(T_FULL, bound=bound), scenario)
+    assert m["max_bound_ratio"] == pytest.approx(0.6 / 0.7, rel=RTOL)
+    assert m["max_bound_ratio_t_s"] == 0.2
+    assert m["steady_max_bound_ratio"] == pytest.approx(0.6, rel=RTOL)

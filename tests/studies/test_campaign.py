@@ -7,11 +7,21 @@ import signal
 import subprocess
 import sys
 import time
+from statistics import NormalDist
 
+import numpy as np
 import pytest
 
 from ppc_drake.cli import main
-from ppc_drake.studies.campaign import wilson_interval
+from ppc_drake.scenario import load_scenario
+from ppc_drake.studies.campaign import (
+    Campaign,
+    CampaignConfig,
+    format_summary,
+    summarize,
+    wilson_interval,
+)
+from ppc_drake.studies.verdicts import corridor_verdict
 from tests.cases import STATE_TOL_M
 
 CAMPAIGN_FILE = """\
@@ -474,3 +484,220 @@ def test_the_filtered_and_mpc_runs_count_their_samples_in_rows_and_summary(tmp_p
         for key in keys:
             assert int(mine[1][key]) == alone[controller][key]
     assert summary["mpc"]["controller_events"]["qp_samples"] > 0  # the thrust limit binds
+
+
+# The summary and the resume, on results.csv files written by hand (no simulation): each number
+# below is worked out in the comments, so that a count, a rate, an interval or a missing run that
+# summarize or the resume got wrong fails here.
+def _hand_campaign(tmp_path, runs, controllers=("ppc", "pid")):
+    config = CampaignConfig(scenario=load_scenario("paper-orbit"))
+    return Campaign(
+        tmp_path / "c",
+        scenario_name="paper-orbit",
+        runs=runs,
+        controllers=list(controllers),
+        config=config,
+    )
+
+
+def _write_rows(campaign, rows, torn=""):
+    """results.csv as Campaign writes it (csv's own line ends), then `torn`, a line cut short."""
+    campaign.out.mkdir(parents=True, exist_ok=True)
+    with open(campaign.csv_path, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=campaign.fieldnames())
+        writer.writeheader()
+        writer.writerows(rows)
+        f.write(torn)
+
+
+def _hand_row(run, controller, status, **values):
+    base = {"run": run, "controller": controller, "status": status, "duration_s": 1000.0}
+    if status != "invalid":
+        base.update(seed=run, completed_s=1000.0, wall_time_s=1.0)
+    return {**base, **values}
+
+
+def _wilson_by_quadratic(k, n):
+    """The 95 % Wilson interval as the two roots in p of (k/n - p)^2 = z^2 p (1 - p) / n, i.e.
+    (1 + z^2/n) p^2 - (2 k/n + z^2/n) p + (k/n)^2 = 0, with z the normal 0.975 quantile."""
+    z, p = NormalDist().inv_cdf(0.975), k / n
+    roots = np.roots([1 + z**2 / n, -(2 * p + z**2 / n), p**2])
+    return sorted(float(r.real) for r in roots)
+
+
+def test_summary_counts_rates_intervals_and_an_incomplete_controller_from_hand_rows(tmp_path):
+    """A 6-run campaign whose folder also holds run 6 of an earlier, larger command.
+
+    ppc, runs 0-5: ok, breached at 250 s, stalled at 600 s, ok, failed at 800 s, invalid:
+    simulated 5 (the invalid draw is not), breach rate 1/5, breach-or-stall rate 3/5 (stalled
+    and failed count: the corridor was not kept to the end). Run 6 (breached at 100 s) is not
+    this campaign's and must change nothing. Steady errors of the runs that flew their window:
+    0.010, 0.020 -> numpy's linear percentiles p5 = 0.010 + 0.05 x 0.010 = 0.0105, p50 = 0.015,
+    p95 = 0.0195. Robustness (metrics.robustness): ok 1 - 0.4 = 0.6 and 1 - 0.5 = 0.5, breached
+    -(1000 - 250)/1000 = -0.75, stalled -0.4, failed -0.2 -> worst -0.75 (run 6 would make it
+    -0.9). Median delivered impulse over the ok runs only: (10 + 30)/2 = 20 N s (the others'
+    5, 7, 8 would make it 8). Mean wall time of the runs that flew: (1+2+3+4+5)/5 = 3 s.
+    pid: runs 0-2 only (3 of 6 missing): incomplete, a PID breach at 400 s that flew on keeps
+    its steady error (0.080): sorted 0.03, 0.04, 0.08 -> p50 0.04, p95 0.04 + 0.9 x 0.04."""
+    campaign = _hand_campaign(tmp_path, runs=6)
+    _write_rows(
+        campaign,
+        [
+            _hand_row(
+                0,
+                "ppc",
+                "ok",
+                steady_max_abs_error_m=0.010,
+                max_bound_ratio=0.4,
+                delivered_impulse_n_s=10.0,
+                wall_time_s=1.0,
+            ),
+            _hand_row(
+                1,
+                "ppc",
+                "breached",
+                breached=1,
+                breach_t_s=250.0,
+                completed_s=250.0,
+                max_bound_ratio=1.0,
+                delivered_impulse_n_s=5.0,
+                wall_time_s=2.0,
+            ),
+            _hand_row(
+                2,
+                "ppc",
+                "stalled",
+                completed_s=600.0,
+                max_bound_ratio=0.7,
+                delivered_impulse_n_s=7.0,
+                wall_time_s=3.0,
+                message="integrator stalled",
+            ),
+            _hand_row(
+                3,
+                "ppc",
+                "ok",
+                steady_max_abs_error_m=0.020,
+                max_bound_ratio=0.5,
+                delivered_impulse_n_s=30.0,
+                wall_time_s=4.0,
+            ),
+            _hand_row(
+                4,
+                "ppc",
+                "failed",
+                completed_s=800.0,
+                max_bound_ratio=0.9,
+                delivered_impulse_n_s=8.0,
+                wall_time_s=5.0,
+                message="simulation failed",
+            ),
+            _hand_row(5, "ppc", "invalid", message="orbit.mass_kg: must be > 0"),
+            _hand_row(
+                6,
+                "ppc",
+                "breached",
+                breached=1,
+                breach_t_s=100.0,
+                completed_s=100.0,
+                max_bound_ratio=1.0,
+                delivered_impulse_n_s=1.0,
+                wall_time_s=9.0,
+            ),
+            _hand_row(0, "pid", "ok", steady_max_abs_error_m=0.030, max_bound_ratio=0.3),
+            _hand_row(
+                1,
+                "pid",
+                "breached",
+                breached=1,
+                breach_t_s=400.0,
+                steady_max_abs_error_m=0.080,
+                max_bound_ratio=1.2,
+            ),
+            _hand_row(2, "pid", "ok", steady_max_abs_error_m=0.040, max_bound_ratio=0.4),
+        ],
+    )
+    summary = summarize(campaign)
+    ppc, pid = summary["controllers"]["ppc"], summary["controllers"]["pid"]
+    assert summary["runs"] == 6
+    counts = ("runs", "complete", "simulated", "ok", "breached", "stalled", "failed", "invalid")
+    assert [ppc[k] for k in counts] == [6, True, 5, 2, 1, 1, 1, 1]
+    assert [pid[k] for k in counts] == [3, False, 3, 2, 1, 0, 0, 0]
+    # Exact ratios of small integers; the intervals against the quadratic's roots, whose z
+    # (1.95996398...) the code rounds to 1.959964: 2e-8 in z moves the bounds by less than that.
+    assert ppc["breach_rate"] == 1 / 5 and ppc["breach_or_stall_rate"] == 3 / 5
+    assert ppc["breach_rate_95ci"] == pytest.approx(_wilson_by_quadratic(1, 5), abs=1e-7)
+    assert ppc["breach_or_stall_rate_95ci"] == pytest.approx(_wilson_by_quadratic(3, 5), abs=1e-7)
+    assert pid["breach_rate"] == pid["breach_or_stall_rate"] == 1 / 3
+    assert pid["breach_or_stall_rate_95ci"] == pytest.approx(_wilson_by_quadratic(1, 3), abs=1e-7)
+    # Sums and products of short decimals: a few ulps.
+    assert ppc["steady_max_abs_error_m"] == pytest.approx(
+        {"p5": 0.0105, "p50": 0.015, "p95": 0.0195, "max": 0.020, "runs": 2}, rel=1e-12
+    )
+    assert pid["steady_max_abs_error_m"] == pytest.approx(
+        {"p5": 0.031, "p50": 0.04, "p95": 0.076, "max": 0.080, "runs": 3}, rel=1e-12
+    )
+    assert ppc["worst_robustness"] == pytest.approx(-0.75, rel=1e-12)
+    assert pid["worst_robustness"] == pytest.approx(-0.6, rel=1e-12)
+    assert ppc["median_delivered_impulse_n_s"] == 20.0
+    assert ppc["mean_wall_time_s"] == pytest.approx(3.0, rel=1e-12)
+    # What a reader sees: the missing PID runs named, the PPC's claim refuted by all three.
+    text = format_summary(summary)
+    assert "INCOMPLETE: runs missing: pid 3 " in text and "ppc 0" not in text
+    assert corridor_verdict(ppc, expected_runs=6) == (
+        "**refuted**: 1 breached, 1 stalled, 1 failed of 5"
+    )
+    assert corridor_verdict(pid, expected_runs=6).startswith("**inconclusive**: 3 of 6 runs")
+
+
+def test_a_row_torn_by_a_kill_is_flown_again_once_and_no_finished_run_is_repeated(
+    tmp_path, monkeypatch
+):
+    """A kill in the middle of writing run 1's pid row leaves '1,pid,1,o' with no line end.
+    Resuming must drop that fragment (rewriting results.csv as its complete rows, byte for
+    byte), take (1, pid) as pending with (2, ppc) and (2, pid), fly every run of their blocks
+    (their company) and write each pending row once, after the three kept rows. The flights are
+    faked (map_runs), so the statuses written are known: the progress line then counts
+    1 breached and 2 stalled or failed of 6, 3 of them pending at the start."""
+    from ppc_drake.studies import campaign as campaign_module
+
+    campaign = _hand_campaign(tmp_path, runs=3)
+    assert campaign.prepare() == []  # a new folder: its campaign.yaml is written
+    kept = [_hand_row(0, "ppc", "ok"), _hand_row(0, "pid", "ok"), _hand_row(1, "ppc", "ok")]
+    _write_rows(campaign, kept)
+    complete_text = campaign.csv_path.read_text()
+    _write_rows(campaign, kept, torn="1,pid,1,o")
+    assert campaign.prepare() == []  # the same campaign: accepted
+    assert campaign.csv_path.read_text() == complete_text
+    pending = [(t.index, t.controller) for t in campaign.tasks()]
+    assert pending == [(1, "pid"), (2, "ppc"), (2, "pid")]
+
+    statuses = {(1, "pid"): "breached", (2, "ppc"): "failed", (2, "pid"): "stalled"}
+    flown = []
+
+    def fake_map_runs(tasks, on_result, executor, *, wanted):
+        flown.append([(t.index, t.controller) for t in tasks])
+        for task in tasks:
+            if wanted(task):
+                on_result(
+                    task,
+                    _hand_row(task.index, task.controller, statuses[task.index, task.controller]),
+                )
+
+    monkeypatch.setattr(campaign_module, "map_runs", fake_map_runs)
+    progress = []
+    campaign_module.execute(campaign, log=lambda *a: progress.append(a))
+    assert flown == [[(i, c) for i in range(3) for c in ("ppc", "pid")]]
+    rows = campaign.read_rows()
+    assert [(int(r["run"]), r["controller"], r["status"]) for r in rows] == [
+        (0, "ppc", "ok"),
+        (0, "pid", "ok"),
+        (1, "ppc", "ok"),
+        (1, "pid", "breached"),
+        (2, "ppc", "failed"),
+        (2, "pid", "stalled"),
+    ]
+    assert campaign.csv_path.read_text().startswith(complete_text)
+    assert [p[:3] for p in progress] == [(4, 1, 0), (5, 1, 1), (6, 1, 2)]
+    assert {p[4] for p in progress} == {3}
+    assert list(campaign.tasks()) == []  # nothing left: a third start flies nothing

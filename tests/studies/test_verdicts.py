@@ -220,3 +220,31 @@ def test_about_verdict_on_a_run_stopped_before_its_window():
 def test_ablations_on_one_scenario(worst, statuses, expected):
     runs = {k: _run(statuses, (v, v)) for k, v in worst.items()}
     assert same_as_full_law_verdict(runs) == expected
+
+
+def test_an_ablation_that_breached_is_not_as_good_as_the_full_law_whatever_its_error():
+    """rbfnn-only flies on past a breach (its law is defined outside the corridor), so a
+    breached run has a steady error: equal to the full law's here, it still failed the claim's
+    test ("every ablation completes inside the corridor"), so the ablation is worse."""
+    runs = {
+        "ppc": _run("ok", (0.004, 0.004)),
+        "ppc-only": _run("ok", (0.004, 0.004)),
+        "rbfnn-only": _run("breached", (0.004, 0.004), t=400.0),
+    }
+    assert same_as_full_law_verdict(runs) == (
+        "**reproduced**: an ablation fails or is worse by more than 5 %"
+    )
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="bug: transient_verdict's docstring says PID's early error 'at least half as large' "
+    "makes learning not the cause, but the code tests pid_early_m > 0.5 * early_m, so exactly "
+    "half reads **reproduced** (fix: >=)",
+)
+def test_a_pid_transient_exactly_half_as_large_is_at_least_half():
+    early, pid_early = 0.04, 0.02
+    assert 0.5 * early == pid_early  # halving is exact in binary: the edge itself
+    assert transient_verdict(
+        _run("ok"), _run("ok"), early_m=early, later_m=0.0041, pid_early_m=pid_early
+    ) == ("transient reproduced; its cause, learning: **not supported** (PID has it too)")
