@@ -190,6 +190,21 @@ def test_with_no_constraint_active_the_first_move_is_the_lqr_move():
     np.testing.assert_allclose(planned.force_n, expected, rtol=1e-12, atol=1e-15)
 
 
+@pytest.mark.parametrize("horizon", [1, 7, 40])
+def test_with_the_riccati_terminal_weight_the_first_move_does_not_depend_on_the_horizon(horizon):
+    """P is the infinite-horizon cost-to-go, so with no constraint active every horizon's QP
+    gives the LQR's first move (Drake's DiscreteTimeLinearQuadraticRegulator), as N = 30 does."""
+    mpc = Mpc(horizon_steps=horizon, velocity_weight=0.5)
+    e, e_dot = np.array([0.01, -0.02, 0.005]), np.array([0.001, 0.0, -0.002])
+    path_ddot = np.tile([1e-4, -2e-4, 0.0], (horizon, 1))
+    move = _program(mpc).move(500.0, e, e_dot, path_ddot)
+    K = _lqr_gain(mpc)
+    assert move.solved and move.qp and not move.slack_used.any()
+    np.testing.assert_allclose(
+        move.force_n, MASS * (path_ddot[0] - (K[0] * e + K[1] * e_dot)), rtol=1e-9, atol=1e-12
+    )
+
+
 @pytest.mark.parametrize(
     "limits, bound, solved_axes",
     [(np.full((3, 2), 0.01), WIDE, [0, 1, 2]), (None, Bound(a=0.0, b=0.004), [1])],
