@@ -3,11 +3,12 @@
 # towing spread (every controller, the tuned PID) and ppc-ff-bias's walk varied. Run from the
 # repository's root after `ppc-drake report`, at the same code; then `ppc-drake report --readme`.
 # `report/studies.sh towing walk` runs those parts only (cbf-mass reads the report's comparison,
-# so it runs after the report; the others need not wait for it).
+# so it runs after the report; shortfall reads a search's worst case, so it runs after
+# report/falsify.sh; the others need not wait for either).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sim() { echo "+ ppc-drake simulate $*" >&2; ppc-drake simulate "$@" >/dev/null; }
-parts=" ${*:-towing cbf-mass walk} "
+parts=" ${*:-towing cbf-mass walk shortfall} "
 part() { [[ $parts == *" $1 "* ]]; }
 
 if part towing; then
@@ -63,4 +64,25 @@ if part walk; then
     sim air-bearing --controller ppc-ff-bias --config "$tuned" --out report/walk/air-bearing-1x
     sim air-bearing --controller ppc-ff-bias --config "$tuned" \
         --set bias_estimate.walk_m_s2_per_sqrt_s=3e-5 --out report/walk/air-bearing-10x
+fi
+
+if part shortfall; then
+    # What breaks ppc-ff-bias in the air-bearing search's worst case: the case as found, then
+    # with one group of its values put back at the preset's (the fans delivering what was
+    # asked; no camera latency; no added forces), then with every fan side at one share of
+    # what was asked; and ppc-ff, the same law without the bias estimate, on the case as found.
+    worst=report/falsify/air-bearing-ppc-ff-bias/worst.yaml
+    out=report/shortfall
+    bias() { sim air-bearing --controller ppc-ff-bias --config "$worst" "$@"; }
+    bias --out "$out/as-found"
+    bias --set "perturbation.side_scale=[1, 1, 1, 1]" --set "perturbation.misalignment_rad=[0]" \
+        --out "$out/fans-as-asked"
+    bias --set camera.latency_s=0 --out "$out/no-latency"
+    bias --set "perturbation.bias_n=[0, 0]" --set "perturbation.sine_amplitude_n=[0, 0]" \
+        --set "perturbation.step_n=[0, 0]" --out "$out/no-added-forces"
+    for share in 0.95 0.9 0.8; do
+        bias --set "perturbation.side_scale=[$share, $share, $share, $share]" \
+            --out "$out/every-side-$share"
+    done
+    sim air-bearing --controller ppc-ff --config "$worst" --out "$out/ppc-ff-as-found"
 fi

@@ -605,6 +605,44 @@ def cbf_mass(files):
     )
 
 
+# What breaks ppc-ff-bias in the air-bearing search's worst case (report/studies.sh shortfall):
+# (folder, controller, what the case changes from the worst case as found).
+SHORTFALL_CASES = (
+    ("as-found", "ppc-ff-bias", "the worst case as found"),
+    ("fans-as-asked", "ppc-ff-bias", "fans deliver what was asked (side_scale 1, no misalignment)"),
+    ("no-latency", "ppc-ff-bias", "no camera latency"),
+    ("no-added-forces", "ppc-ff-bias", "no added bias, sinusoid or step"),
+    ("every-side-0.95", "ppc-ff-bias", "every fan side delivers 0.95 of what was asked"),
+    ("every-side-0.9", "ppc-ff-bias", "every fan side delivers 0.9"),
+    ("every-side-0.8", "ppc-ff-bias", "every fan side delivers 0.8"),
+    ("ppc-ff-as-found", "ppc-ff", "the worst case as found, without the bias estimate"),
+)
+SHORTFALL_FILES = tuple(f"shortfall/{folder}/metrics.json" for folder, _, _ in SHORTFALL_CASES)
+
+
+def shortfall(files):
+    """The air-bearing worst case of ppc-ff-bias's search, flown with one group of its values
+    changed at a time."""
+    rows = []
+    for (_, controller, case), name in zip(SHORTFALL_CASES, SHORTFALL_FILES):
+        m = files[name]["runs"][controller]
+        breach = m["breach"]
+        steady = m["steady_max_abs_error_m"]
+        rows.append(
+            (
+                case,
+                controller,
+                m["status"],
+                "-" if breach is None else f"{breach['t_s']:.1f} s on {breach['axis']}",
+                f"{m['max_bound_ratio']:.3f}",
+                _mm(max(steady) if steady else None),
+            )
+        )
+    return table(
+        ("case", "controller", "status", "breach", "max |e|/e_h", "steady max|e| (mm)"), rows
+    )
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -621,6 +659,7 @@ RENDERERS = {
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
     "falsification-worst": (FALSIFY_FILES, falsification_worst),
     "cbf-mass": (CBF_MASS_FILES, cbf_mass),
+    "shortfall": (SHORTFALL_FILES, shortfall),
 }
 
 
