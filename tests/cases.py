@@ -1,5 +1,7 @@
 """Trusses and paths shared by the tests of several layers (model, Drake system, study)."""
 
+import math
+
 import numpy as np
 
 from ppc_drake.models.paths import TransferPath
@@ -50,3 +52,22 @@ TOWING_PATH = TransferPath(
 # (RK3, accuracy 1e-4) matches a 1e-10 reference to 6e-6 m (its comment), and two solutions at
 # that accuracy agree to twice it.
 STATE_TOL_M = 1.2e-5
+
+
+def single_mode_tip_bound_m(*, tug_kg, rho, length, ei, zeta, force_n):
+    """The exact worst tip deflection of a one-mode bare cantilever on a free tug, from beam
+    theory alone: psi(L) = 2 / sqrt(rho L) and L_1 = sqrt(rho L) 2 sigma / beta (int phi dxi =
+    2 sigma / beta for the unit-mean-square shape), w = beta^2 sqrt(EI / (rho L^4)); with
+    mu = 1 - L_1^2 / M, the bound |psi(L)| L_1 / (M mu) F coth(pi s / (2 w_d)) / w_n^2 of
+    test_deflection_bound_is_the_l1_norm_of_the_single_mode_impulse_response."""
+    beta = 1.875104068711961  # the first root of cos(b) cosh(b) = -1 (test_truss.BETA_L)
+    sigma = (math.cosh(beta) + math.cos(beta)) / (math.sinh(beta) + math.sin(beta))
+    beam_kg = rho * length
+    participation = math.sqrt(beam_kg) * 2.0 * sigma / beta
+    total = tug_kg + beam_kg
+    mu = 1.0 - participation**2 / total
+    w = beta**2 * math.sqrt(ei / (rho * length**4))
+    s, wn2 = zeta * w / mu, w**2 / mu
+    wd = math.sqrt(wn2 - s**2)
+    l1 = 1.0 / math.tanh(math.pi * s / (2.0 * wd)) / wn2
+    return 2.0 / math.sqrt(beam_kg) * participation / (total * mu) * l1 * force_n

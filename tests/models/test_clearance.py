@@ -97,3 +97,23 @@ def test_truss_clearance_is_that_of_the_polyline_between_the_points():
     # And a segment that crosses the cube diagonally from corner region to corner region.
     skew = np.array([[[-2.0, 1.0, 0.0], [1.0, -2.0, 0.0]]])  # passes (-0.5, -0.5, 0): a cube edge
     assert_allclose(truss_clearance(skew, [cube], 0.0)[0], [0.0], atol=1e-6)
+
+
+def test_boxes_grown_per_instant_are_grown_between_the_points_too():
+    """The thin edge beside the truss of the polyline test, x in [0.5, 1.5], y at 10.5, between
+    the points y = 10 and 11: grown by g = 0.2 m it spans x from 0.3 and y in [10.3, 10.7], so
+    the segment passes 0.3 m from it (0.5 - g: the box map's exact corridor term) while the
+    points are sqrt(0.3^2 + 0.3^2) = 0.42 m away. Per instant: g = 0 gives 0.5, g = 0.2 gives
+    0.3, both less the 0.1 m radius. The search resolves 2e-7 of the 1 m segment: 1e-6."""
+    from ppc_drake.models.clearance import box_corridor_clearance_bound
+
+    y = np.linspace(0.0, 30.0, 31)
+    truss = np.stack([np.zeros(31), y, np.zeros(31)], axis=1)[None].repeat(2, axis=0)
+    edge = SiteBox(center_m=[1.0, 10.5, 0.0], size_m=[1.0, 1e-9, 4.0])
+    clearance, nearest = truss_clearance(truss, [edge], 0.1, grow_m=[0.0, 0.2])
+    assert_allclose(clearance, [0.5 - 0.1, 0.3 - 0.1], atol=1e-6)
+    assert nearest.tolist() == [0, 0]
+    bound = box_corridor_clearance_bound(
+        truss[1:], [edge], radius_m=0.1, bound_m=[0.2], deflection_bound_m=0.05
+    )
+    assert_allclose(bound, [0.3 - 0.1 - 0.05], atol=1e-6)

@@ -24,7 +24,7 @@ from ppc_drake.models.truss import (
     truss_from_targets,
 )
 from ppc_drake.scenario.schema import OrbitPlant
-from tests.cases import beam, coupled_truss, mixed_state
+from tests.cases import beam, coupled_truss, mixed_state, single_mode_tip_bound_m
 
 # beta_n L of the clamped-free beam, roots of 1 + cos x cosh x = 0 (Blevins, chapter 8).
 BETA_L = np.array([1.875104068711961, 4.694091132974175, 7.854757438237613])
@@ -430,4 +430,28 @@ def test_draw_trusses_reproducible_and_within_ranges():
             base.axis,
             base.radius_m,
             base.attached,
+        )
+
+
+def test_deflection_bound_stays_a_bound_at_its_default_sampling():
+    """At the default 100 samples per period the rectangle rule on |h| is low by
+    (pi / 100)^2 / 3 = 3.3e-4; the result is raised by (pi / 100)^2 = 9.9e-4 so that it stays a
+    bound. Against the exact one-mode tip value (beam theory only, no model quantity): never
+    below it (the truncation at 1e-7 of the decay is the only other error, 1e-7 relative), and
+    above by at most the raise."""
+    for zeta in (0.005, 0.02):
+        truss = Truss(
+            length_m=30.0,
+            mass_per_length_kg_m=10.0,
+            bending_stiffness_n_m2=1.0347e6,
+            damping_ratio=zeta,
+            modes=1,
+        )
+        bound = deflection_bound_m(towed_truss(truss, 300.0, 0.0), [2.2, 3.2], [30.0])[0]
+        force = math.hypot(2.2, 3.2)
+        exact = single_mode_tip_bound_m(
+            tug_kg=300.0, rho=10.0, length=30.0, ei=1.0347e6, zeta=zeta, force_n=force
+        )
+        assert exact * (1.0 - 1e-7) <= bound <= exact * (1.0 + (math.pi / 100) ** 2), (
+            bound / exact - 1.0
         )

@@ -45,3 +45,53 @@ def test_path_just_within_the_thrust_is_accepted():
     load_scenario("towing", assignments=["path.times_s=[0, 230, 900]"])
     with pytest.raises(ScenarioError, match="^path: "):
         load_scenario("towing", assignments=["path.times_s=[0, 150, 900]"])
+
+
+def one_newton_thrusters(sides):
+    """thrusters.thrusters=... of 1 N thrusters, sides[axis] = (count toward -axis, count +)."""
+    items = []
+    for axis, counts in enumerate(sides):
+        for sign, count in zip((-1.0, 1.0), counts):
+            direction = [0.0, 0.0, 0.0]
+            direction[axis] = sign
+            items += [f"{{direction: {direction}, thrust_n: 1.0}}"] * count
+    return f"thrusters.thrusters=[{', '.join(items)}]"
+
+
+THRUSTER_REFUSALS = [
+    # The path's x peak for the heaviest (1200 kg) is 0.92 N (the preset's comment): 2 N toward
+    # +x, but a single 0.5 N thruster toward -x, which brakes the lining-up: refused on x.
+    (
+        [
+            one_newton_thrusters([(0, 2), (2, 2), (2, 2)])[:-1]
+            + ", {direction: [-1.0, 0.0, 0.0], thrust_n: 0.5}]"
+        ],
+        "path",
+        "N on x for 1200 kg; the thrusters give 0.5 N",
+    ),
+    # Nothing pushes -y (two toward +y).
+    ([one_newton_thrusters([(2, 2), (0, 2), (2, 2)])], "thrusters.thrusters", "-y"),
+    # A PWM period of 0.15 s is not a whole number of the 0.1 s control periods.
+    (["thrusters.pwm_period_s=0.15"], "thrusters.pwm_period_s", "control_period_s"),
+]
+
+
+@pytest.mark.parametrize(
+    "assignments, field, words", THRUSTER_REFUSALS, ids=["weaker side", "no -y", "pwm period"]
+)
+def test_thrusters_the_towing_cannot_use_exit_2_naming_the_field_and_write_nothing(
+    tmp_path, capsys, assignments, field, words
+):
+    """`simulate towing` with the thrusters changed: exit 2 before any work, one line on stderr
+    that starts with the field (after the CLI's prefix, if any) and says why, no output folder."""
+    from ppc_drake.cli import main
+
+    out = tmp_path / "towing"
+    argv = ["simulate", "towing", "--controller", "pid", "--duration", "10", "--out", str(out)]
+    code = main([*argv, *sum((["--set", a] for a in assignments), [])])
+    err = capsys.readouterr().err.strip()
+    assert code == 2, err
+    assert len(err.splitlines()) == 1 and f"{field}: " in err and words in err, err
+    assert not out.exists()
+    with pytest.raises(ScenarioError, match=f"^{field}: "):
+        load_scenario("towing", assignments=assignments)

@@ -149,3 +149,74 @@ def test_describe_names_the_measure_and_the_first_instance():
         "the hold is slow against the loop it closes: max lam T = 1.94 >= 1, first at t=10.0 s"
     )
     assert math.isclose(a["hold"]["measure"], 1.94)
+
+
+def test_a_force_exactly_at_either_limit_is_delivered():
+    """Limits [-1, +2] N on x and [-0.5, +0.5] N on y. A command exactly at a limit is what the
+    actuators deliver (a clipping law logs exactly that: its saturation must read as held); one
+    ulp beyond is not. Rows are the commands held before each t_k (row k+1 pairs with t_k), so
+    the over-limit row 3 is first at t_2 = 0.2 s, and 1 of the 4 paired samples is over."""
+    from ppc_drake.simulation.assumptions import saturation
+
+    limits = np.array([[1.0, 2.0], [0.5, 0.5]])
+    t = np.array([0.0, 0.1, 0.2, 0.3, 0.4])
+    at_limits = np.array([[0.0, 0.0], [-1.0, 0.5], [2.0, -0.5], [2.0, 0.5], [-1.0, -0.5]])
+    entry = saturation(at_limits, limits, t)
+    assert entry["held"] is True and entry["measure"] == 0.0 and entry["first_t_s"] is None
+    beyond = at_limits.copy()
+    beyond[3, 0] = np.nextafter(2.0, np.inf)
+    entry = saturation(beyond, limits, t)
+    assert entry["held"] is False and entry["measure"] == 0.25 and entry["first_t_s"] == 0.2
+    below = at_limits.copy()
+    below[4, 1] = np.nextafter(-0.5, -np.inf)
+    entry = saturation(below, limits, t)
+    assert entry["held"] is False and entry["measure"] == 0.25 and entry["first_t_s"] == 0.3
+
+
+def test_sensing_is_the_largest_position_error_of_the_estimate_over_the_corridor():
+    """Four samples, e_h = 0.5, 0.4, 0.25, 0.2 m; the estimate's position errors (0, 0, 0),
+    (0.02, -0.04, 0.01), (0.05, 0, -0.03), (0.01, 0.01, 0.01) m use up 0, 0.1, 0.2, 0.05 of the
+    corridor: the measure is their largest, 0.2, first non-zero at t = 1 s. The velocity
+    estimate is off by 1 m/s throughout: it is not a position error and must not count (it
+    would read 4). Each share is one subtraction and one division: 1e-15 relative."""
+    from ppc_drake.simulation.assumptions import sensing
+
+    scenario = load_scenario("paper-orbit")
+    position_error = np.array(
+        [[0.0, 0.0, 0.0], [0.02, -0.04, 0.01], [0.05, 0.0, -0.03], [0.01, 0.01, 0.01]]
+    )
+    state = np.tile([1.0, -2.0, 3.0, 0.1, 0.2, 0.3], (4, 1))
+    estimate = state + np.hstack([position_error, np.ones((4, 3))])
+    series = {
+        "t": np.array([0.0, 1.0, 2.0, 3.0]),
+        "state": state,
+        "estimated_state": estimate,
+        "bound": np.array([[0.5], [0.4], [0.25], [0.2]]),
+    }
+    entry = sensing(series, scenario)
+    assert entry["held"] is False and entry["first_t_s"] == 1.0
+    assert entry["measure"] == pytest.approx(0.2, rel=1e-15)
+    del series["estimated_state"]
+    assert sensing(series, scenario) == {
+        "held": True,
+        "measure": 0.0,
+        "limit": 0.0,
+        "first_t_s": None,
+        "unit": "share of e_h",
+    }
+
+
+def test_the_mass_assumption_counts_the_truss_the_tug_tows():
+    """The thrust moves the tug (300 kg), the beam (30 m x 10 kg/m) and a 50 kg subsystem on it:
+    650 kg. Against phi_low_2 = 1/640 that is 650/640 = 1.015625 > 1, broken from t = 0 (the
+    tug alone, 300/640, or the bare truss, 600/640, would hold); against the preset's 8.333e-4
+    it is 0.5416 and holds. One product: 1e-15 relative."""
+    from ppc_drake.simulation.assumptions import mass
+
+    towing = ["truss_spread=null", "truss.attached=[{at_fraction: 0.5, mass_kg: 50.0}]"]
+    heavy = mass(load_scenario("towing", assignments=[*towing, f"ppc.phi_low_2={1 / 640!r}"]))
+    assert heavy["held"] is False and heavy["first_t_s"] == 0.0
+    assert heavy["measure"] == pytest.approx(650.0 / 640.0, rel=1e-15)
+    light = mass(load_scenario("towing", assignments=towing))
+    assert light["held"] is True and light["first_t_s"] is None
+    assert light["measure"] == pytest.approx(650.0 * 8.333e-4, rel=1e-15)

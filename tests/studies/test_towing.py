@@ -23,6 +23,7 @@ from ppc_drake.models.truss import (
 from ppc_drake.scenario import load_scenario
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.towing import clearance_series, deflection_bound
+from tests.cases import single_mode_tip_bound_m
 
 
 @pytest.fixture(scope="module")
@@ -240,3 +241,120 @@ def test_cli_bad_truss_value_exits_2_and_writes_nothing(tmp_path, capsys):
     assert code == 2
     assert not out.exists()
     assert "truss.modes" in capsys.readouterr().err
+
+
+def thruster_set(sides):
+    """thrusters.thrusters=... of 1 N thrusters, sides[axis] = (count toward -axis, count +)."""
+    items = []
+    for axis, counts in enumerate(sides):
+        for sign, count in zip((-1.0, 1.0), counts):
+            direction = [0.0, 0.0, 0.0]
+            direction[axis] = sign
+            items += [f"{{direction: {direction}, thrust_n: 1.0}}"] * count
+    return f"thrusters.thrusters=[{', '.join(items)}]"
+
+
+def tip_bound_m(scenario, force_n):
+    """The exact one-mode tip bound by beam theory (tests/cases.py)."""
+    truss = scenario.truss
+    return single_mode_tip_bound_m(
+        tug_kg=scenario.orbit.mass_kg,
+        rho=truss.mass_per_length_kg_m,
+        length=truss.length_m,
+        ei=truss.bending_stiffness_n_m2,
+        zeta=truss.damping_ratio,
+        force_n=force_n,
+    )
+
+
+def test_the_a_priori_deflection_bound_takes_the_stronger_side_plus_four_sigma():
+    """Truss along +Y: it bends along x and z. Thrust per side [-, +]: x 1 and 2 N, z 3 and
+    1 N; disturbance sigma 0.05 N. A force history may push with the stronger side, so the
+    force per bending direction is 2 + 4 x 0.05 = 2.2 N on x and 3 + 0.2 = 3.2 N on z, the
+    bound the one-mode beam's for hypot(2.2, 3.2) N at its tip. That exact value is approached
+    from above within the rectangle rule's raise, (pi / 100)^2 (test_truss.py)."""
+    scenario = load_scenario(
+        "towing",
+        assignments=[
+            "truss_spread=null",
+            "truss.modes=1",
+            "orbit.disturbance_std_n=0.05",
+            thruster_set([(1, 2), (1, 1), (3, 1)]),
+        ],
+    )
+    assert_allclose(scenario.force_limits_n(), [[1.0, 2.0], [1.0, 1.0], [3.0, 1.0]], atol=0)
+    exact = tip_bound_m(scenario, math.hypot(2.2, 3.2))
+    assert exact <= deflection_bound(scenario) <= exact * (1.0 + (math.pi / 100) ** 2)
+
+
+def summary_row(controller, status, completed_s, clearance, propellant, map_holds, steady):
+    return {
+        "controller": controller,
+        "status": status,
+        "completed_s": completed_s,
+        "duration_s": 1200.0,
+        "min_clearance_m": clearance,
+        "propellant_kg": propellant,
+        "map_holds": map_holds,
+        "steady_max_abs_error_m": steady,
+    }
+
+
+def test_study_summary_counts_statuses_and_takes_each_figure_over_its_own_runs():
+    """pid: one ok run (1.1 m, 0.2 kg, map held), one that breached and flew on to the end
+    (0.4 m, 0.6 kg, map not held: outside its corridor the map promises nothing) and one that
+    stalled at 400 s (0.05 m, 0.01 kg). Worst clearance and median propellant are over the two
+    whole transfers (0.4 m; median of 0.2 and 0.6 = 0.4 kg), the map verdict over the ok run
+    (held), the steady error over the runs that have one (median of 0.02 and 0.05). ppc-ff: a
+    whole transfer without a propellant figure (ideal force) has no median propellant."""
+    from ppc_drake.studies.towing import summarize_study
+
+    rows = [
+        summary_row("pid", "ok", 1200.0, 1.1, 0.2, True, 0.02),
+        summary_row("pid", "breached", 1200.0, 0.4, 0.6, False, 0.05),
+        summary_row("pid", "stalled", 400.0, 0.05, 0.01, False, None),
+        summary_row("ppc-ff", "ok", 1200.0, 0.9, None, True, 0.01),
+    ]
+    summary = summarize_study(rows)
+    assert list(summary) == ["pid", "ppc-ff"]
+    pid = summary["pid"]
+    counts = {k: pid[k] for k in ("trusses", "ok", "breached", "stalled", "failed")}
+    assert counts == {"trusses": 3, "ok": 1, "breached": 1, "stalled": 1, "failed": 0}
+    assert pid["flew_whole_transfer"] == 2 and pid["min_clearance_m"] == 0.4
+    assert pid["median_propellant_kg"] == pytest.approx(0.4, rel=1e-15)
+    assert pid["median_steady_max_abs_error_m"] == pytest.approx(0.035, rel=1e-15)
+    assert pid["map_holds"] is True
+    assert summary["ppc-ff"]["median_propellant_kg"] is None
+    assert summary["ppc-ff"]["min_clearance_m"] == 0.9 and summary["ppc-ff"]["map_holds"] is True
+
+
+def test_a_study_row_reports_the_map_less_the_a_priori_bound(tmp_path):
+    """One truss (one mode), a wall beside it, PID for 2 s. The truss runs along +Y at
+    x = -12 m; the wall's face is at x = -14 m and spans the truss in y and z, so the undeformed
+    truss on the plan is 2 - 0.5 = 1.5 m from it, and against the wall grown by
+    e_h(0) = 0.5 + 0.3 m, 2 - 0.8 - 0.5 = 0.7 m; the plan then moves away (+x) and e_h shrinks,
+    so the map's minimum over the plan is at t = 0: 0.7 m less the a-priori bound, the exact
+    one-mode value for the preset's 2 N per side + 4 x 0.01 N on x and z, within its raise."""
+    from ppc_drake.scenario import dump_scenario
+    from ppc_drake.studies.towing import TowingTask, run_towing_task
+
+    scenario = load_scenario(
+        "towing",
+        assignments=[
+            "truss_spread=null",
+            "truss.modes=1",
+            "duration_s=2",
+            "site.boxes=[{name: wall, center_m: [-15.0, -30.0, 4.0], size_m: [2.0, 40.0, 8.0]}]",
+        ],
+    )
+    task = TowingTask(dump_scenario(scenario), 0, "pid", str(tmp_path / "truss0-pid.npz"))
+    row = run_towing_task(task)
+    exact = tip_bound_m(scenario, math.hypot(2.04, 2.04))
+    raised = exact * (1.0 + (math.pi / 100) ** 2)
+    assert row["status"] == "ok" and row["completed_s"] == 2.0 and row["nearest_box"] == "wall"
+    assert exact <= row["deflection_bound_m"] <= raised
+    assert 0.7 - raised - 1e-12 <= row["min_clearance_map_m"] <= 0.7 - exact + 1e-12
+    assert row["min_nominal_clearance_m"] == pytest.approx(1.5, abs=1e-12)
+    # The flown truss keeps the map; at t = 0 it is at the plan's start, undeformed: 1.5 m.
+    assert row["map_holds"] is True
+    assert row["min_clearance_map_m"] <= row["min_clearance_m"] <= 1.5 + 1e-12
