@@ -11,16 +11,20 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 # Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 40 s here (the
-# MPC's several minutes), a paper-orbit run about 2 s. On orbit-pwm, 16 is two CMA-ES
-# generations of 8: about 25 minutes per controller on 2 cores, the MPC's over an hour.
-declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=16)
+# MPC's minutes), a paper-orbit run about 2 s. On orbit-pwm the budget is smaller: 16 (two
+# CMA-ES generations of 8) for the paper's law, 12 for the others, and 4 for the PID (every
+# run of its Monte Carlo already breaches) and the MPC (the slowest), so that the scenario's
+# searches take about an hour and a half on 2 cores.
+declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=12
+    [orbit-pwm/ppc]=16 [orbit-pwm/pid]=4 [orbit-pwm/mpc]=4)
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(paper-orbit air-bearing orbit-pwm)
 for scenario in "${scenarios[@]}"; do
     # The paper's law and the best of the comparison first, the slowest (mpc) last.
     for controller in ppc ppc-ff-bias ppc-ff ppc-ff-cbf pid-cbf pid mpc; do
-        echo "+ ppc-drake falsify $scenario --controller $controller" >&2
-        ppc-drake falsify "$scenario" --controller "$controller" --budget "${budget[$scenario]}" \
+        n=${budget[$scenario/$controller]:-${budget[$scenario]}}
+        echo "+ ppc-drake falsify $scenario --controller $controller --budget $n" >&2
+        ppc-drake falsify "$scenario" --controller "$controller" --budget "$n" \
             --out "report/falsify/$scenario-$controller" >/dev/null
     done
 done
