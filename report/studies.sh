@@ -3,12 +3,12 @@
 # towing spread (every controller, the tuned PID) and ppc-ff-bias's walk varied. Run from the
 # repository's root after `ppc-drake report`, at the same code; then `ppc-drake report --readme`.
 # `report/studies.sh towing walk` runs those parts only (cbf-mass reads the report's comparison,
-# so it runs after the report; shortfall reads a search's worst case, so it runs after
-# report/falsify.sh; the others need not wait for either).
+# so it runs after the report; shortfall and stall read a search's worst case, so they run
+# after report/falsify.sh; the others need not wait for either).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sim() { echo "+ ppc-drake simulate $*" >&2; ppc-drake simulate "$@" >/dev/null; }
-parts=" ${*:-towing cbf-mass walk shortfall} "
+parts=" ${*:-towing cbf-mass walk shortfall stall} "
 part() { [[ $parts == *" $1 "* ]]; }
 
 if part towing; then
@@ -85,4 +85,12 @@ if part shortfall; then
             --out "$out/every-side-$share"
     done
     sim air-bearing --controller ppc-ff --config "$worst" --out "$out/ppc-ff-as-found"
+fi
+
+if part stall; then
+    # The paper's law stalls the preset's RK3 in the orbit-pwm search's worst case: flown again
+    # on radau3 (L-stable), whether the run recovers, breaches or fails where RK3 stalled.
+    sim orbit-pwm --controller ppc --config report/falsify/orbit-pwm-ppc/worst.yaml \
+        --set simulator_config.integration_scheme=radau3 --out report/stall/orbit-pwm-ppc-radau3 \
+        || [ $? -eq 3 ]  # a run that fails is this study's result (exit 3), not the script's error
 fi

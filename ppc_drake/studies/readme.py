@@ -643,6 +643,28 @@ def shortfall(files):
     )
 
 
+# The orbit-pwm search's worst case for the paper's law, flown again on radau3 (report/studies.sh
+# stall) beside the search's own run on the preset's RK3.
+STALL_FILES = ("falsify/orbit-pwm-ppc/summary.json", "stall/orbit-pwm-ppc-radau3/metrics.json")
+
+
+def stall(files):
+    """One line per integrator: how the worst case of the orbit-pwm search for ppc ended."""
+    worst = files[STALL_FILES[0]]["worst"]
+    radau = files[STALL_FILES[1]]["runs"]["ppc"]
+    duration = radau["duration_s"]
+    rk3_t = duration * (1.0 + worst["robustness"])  # the robustness of a stop at t: -(T - t)/T
+    return "\n".join(
+        [
+            f"- RK3 (the preset's, in the search): {worst['status']} at t = {rk3_t:.1f} s.",
+            f"- radau3: {radau['status']} at t = {radau['completed_s']:.1f} s, |e|/e_h "
+            f"{radau['max_bound_ratio']:.3f}; the largest force commanded "
+            f"{radau['max_force_n']:.1e} N, while the thrusters delivered "
+            f"{radau['delivered_impulse_n_s']:.1f} N s over the whole run.",
+        ]
+    )
+
+
 RENDERERS = {
     "headline": ("report.json", headline),
     "claims": ("report.json", claims),
@@ -660,6 +682,7 @@ RENDERERS = {
     "falsification-worst": (FALSIFY_FILES, falsification_worst),
     "cbf-mass": (CBF_MASS_FILES, cbf_mass),
     "shortfall": (SHORTFALL_FILES, shortfall),
+    "stall": (STALL_FILES, stall),
 }
 
 
