@@ -650,6 +650,8 @@ STALL_FILES = ("falsify/orbit-pwm-ppc/summary.json", "stall/orbit-pwm-ppc-radau3
 
 def stall(files):
     """One line per integrator: how the worst case of the orbit-pwm search for ppc ended."""
+    if files[STALL_FILES[0]] is None:  # the search is OPTIONAL: not run (yet) at this code
+        return "- Not run: `report/falsify.sh orbit-pwm`, then `report/studies.sh stall`."
     worst = files[STALL_FILES[0]]["worst"]
     radau = files[STALL_FILES[1]]["runs"]["ppc"]
     duration = radau["duration_s"]

@@ -225,3 +225,9 @@ def test_the_worst_case_block_names_every_search_that_found_a_violation_and_only
     assert "| paper-orbit | ppc | kept, largest \\|e\\|/e_h at t = 12.5 s | 0.500 | none |" in text
     files["falsify/orbit-pwm-pid/summary.json"] = None
     assert "None found a violation." in falsification_worst(files)
+
+
+def test_the_stall_block_without_its_search_says_what_to_run():
+    from ppc_drake.studies.readme import STALL_FILES, stall
+
+    assert "report/falsify.sh orbit-pwm" in stall(dict.fromkeys(STALL_FILES))
