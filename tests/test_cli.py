@@ -154,3 +154,30 @@ def test_dataclass_defaults_are_the_paper_orbit_preset():
     defaults = Scenario()
     defaults.name = "paper-orbit"  # the one field load_scenario fills in: the preset's name
     assert dump_scenario(defaults) == dump_scenario(load_scenario("paper-orbit"))
+
+
+def test_one_stalled_run_of_two_makes_the_exit_code_3_with_both_written(
+    tmp_path, capsys, monkeypatch
+):
+    """README, exit codes of simulate: 3 when a run stalled or failed, even if another
+    completed. pid is flown with max_steps_per_period 1 (a forced stall, as --set does); ppc
+    as given: one ok, one stalled, exit 3, and both runs' files are written and marked."""
+    import dataclasses as dc
+
+    import ppc_drake.cli as cli
+
+    real = cli.simulate
+
+    def pid_stalls(scenario, spec, **kwargs):
+        if spec == "pid":
+            scenario = dc.replace(scenario, max_steps_per_period=1)
+        return real(scenario, spec, **kwargs)
+
+    monkeypatch.setattr(cli, "simulate", pid_stalls)
+    out = tmp_path / "out"
+    assert main(["simulate", "--duration", "5", "--out", str(out)]) == 3
+    runs = json.loads((out / "metrics.json").read_text())["runs"]
+    assert (runs["ppc"]["status"], runs["pid"]["status"]) == ("ok", "stalled")
+    assert (out / "ppc.npz").exists() and (out / "pid.npz").exists()
+    err = capsys.readouterr().err
+    assert "ppc-drake: pid did not complete (exit code 3)" in err

@@ -158,3 +158,47 @@ def test_controller_gains_are_fields_of_the_scenario():
         field_value(s, "controller_gains.nope")
     with pytest.raises(ScenarioError, match=r"controller_gains\.k: must be finite"):
         load_scenario("paper-orbit", assignments=["controller_gains.k=nan"])
+
+
+def test_config_files_are_laid_in_order_and_set_comes_last(tmp_path):
+    """--config a --config b: b's values win where both give a field, a's survive where b is
+    silent, the preset's where neither speaks; --set then wins over both. The other order
+    turns K11 around. Values by hand from the two files and presets/paper-orbit.yaml."""
+    a, b = tmp_path / "a.yaml", tmp_path / "b.yaml"
+    a.write_text("ppc: {K11: 3.0, K21: 2.5}\npid: {kp: 0.25}\n")
+    b.write_text("ppc: {K11: 4.0}\nduration_s: 300.0\n")
+    s = load_scenario("paper-orbit", [a, b], ["ppc.K21=7.5"])
+    assert (s.ppc.K11, s.ppc.K21, s.pid.kp, s.duration_s) == (4.0, 7.5, 0.25, 300.0)
+    assert (s.ppc.K12, s.orbit.mass_kg) == (1.0e-4, 300.0)  # the preset's, untouched
+    s = load_scenario("paper-orbit", [b, a])
+    assert (s.ppc.K11, s.ppc.K21, s.pid.kp, s.duration_s) == (3.0, 2.5, 0.25, 300.0)
+    # --set over a file's value of the same field.
+    assert load_scenario("paper-orbit", [a, b], ["ppc.K11=6.0"]).ppc.K11 == 6.0
+
+
+def test_set_values_parse_as_yaml_lists_nulls_and_numbers():
+    """What a user types after KEY= on air-bearing (camera and fans in its preset): a flow
+    list, null for a group and for a number, an integer for a float field, an exponent,
+    spaces around the '=', a later --set over an earlier one, and an empty value (refused,
+    naming the field)."""
+    s = load_scenario(
+        "air-bearing",
+        assignments=[
+            "steady_from_s=12.5",
+            "table.initial_position_m=[0.25, -1e-3]",
+            "camera=null",
+            "servo_fans=null",
+            "ppc.K11=6",
+            " ppc.K21 = 2.5e1 ",
+            "ppc.l1=27",
+            "steady_from_s=null",
+        ],
+    )
+    assert s.table.initial_position_m == [0.25, -0.001]
+    assert s.camera is None and s.servo_fans is None
+    # null: the rule, half of the preset's 2000 s (steady_fraction 0.5), not the 12.5 s before.
+    assert s.steady_from_s is None and s.steady_from() == 1000.0
+    assert (s.ppc.K11, s.ppc.K21, s.ppc.l1) == (6.0, 25.0, 27)
+    assert isinstance(s.ppc.K11, float) and isinstance(s.ppc.l1, int)
+    with pytest.raises(ScenarioError, match="steady_from_s"):
+        load_scenario("air-bearing", assignments=["steady_from_s="])

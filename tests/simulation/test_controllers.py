@@ -240,3 +240,17 @@ def test_a_plugin_in_a_campaign_has_its_rows_and_a_failed_row_where_its_factory_
     assert len(again) == 14 and len({(r["run"], r["controller"]) for r in again}) == 14
     assert "envelopes.png kept" not in capsys.readouterr().err
     assert (out / "envelopes.png").stat().st_mtime_ns != figure
+
+
+def test_a_plugin_that_raises_mid_run_is_a_failed_run_written_with_exit_code_3(tmp_path, capsys):
+    """README: a plug-in that raises during a run ends that run failed (not bad input); for
+    simulate a failed run is exit code 3, with its results written and marked."""
+    out = tmp_path / "out"
+    argv = ["simulate", "--duration", "6", "--controller", f"{BAD}:raises_after_5_s"]
+    assert main([*argv, "--out", str(out)]) == 3
+    run = json.loads((out / "metrics.json").read_text())["runs"]["bad"]
+    assert run["status"] == "failed"
+    assert "ZeroDivisionError: gain schedule ran out" in run["message"]
+    assert run["steady_max_abs_error_m"] is None  # the window t >= 3 s was not flown to its end
+    assert (out / "bad.npz").exists() and (out / "scenario.yaml").exists()
+    assert "bad did not complete (exit code 3)" in capsys.readouterr().err

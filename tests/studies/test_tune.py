@@ -3,6 +3,7 @@ bad ranges are refused."""
 
 import csv
 import json
+import math
 from pathlib import Path
 
 import pytest
@@ -128,3 +129,208 @@ def test_a_gain_whose_value_is_a_rule_is_candidate_0_by_its_rule():
     assert index == 0 and own["cbf.rate_1_s"] is None and own["pid.kp"] == 0.3399
     low, high = config.ranges["cbf.rate_1_s"].low, config.ranges["cbf.rate_1_s"].high
     assert all(low <= values["cbf.rate_1_s"] <= high for _, values in drawn)
+
+
+# The search's bookkeeping, on constructed runs: map_runs is replaced by a table of outcomes
+# looked up by the gains and the seed each task assigns, so no simulation runs and the right
+# answers are worked out by hand from the table.
+
+
+def _assigned(task):
+    """{key: text} of a task's KEY=VALUE assignments."""
+    return dict(a.split("=", 1) for a in task.assignments)
+
+
+def _fake_runs(monkeypatch, outcome, seen=None):
+    """map_runs in the tune module: each task's row is outcome(kp, seed) -> (status, error)."""
+    import ppc_drake.studies.tune as tune
+
+    def fake(tasks, on_result, executor=None, **_):
+        for task in tasks:
+            assigned = _assigned(task)
+            status, error = outcome(float(assigned["pid.kp"]), int(assigned["random_seed"]))
+            if seen is not None:
+                seen.append(task)
+            row = {"run": task.index, "controller": "pid", "status": status}
+            on_result(task, {**row, "steady_max_abs_error_m": "" if error is None else error})
+
+    monkeypatch.setattr(tune, "map_runs", fake)
+
+
+def _fixed_candidates(monkeypatch, kps):
+    import ppc_drake.studies.tune as tune
+
+    monkeypatch.setattr(
+        tune, "candidates", lambda config, budget: list(enumerate({"pid.kp": kp} for kp in kps))
+    )
+
+
+def test_the_best_is_the_lowest_worst_seed_among_candidates_ok_on_every_seed(
+    tmp_path, capsys, monkeypatch
+):
+    """Five candidates x seeds 3 and 8, outcomes by hand. Worst over the seeds (max): 0.050,
+    -, 0.030, 0.028, -. Candidate 1 (best seed 0.010) breached on seed 8 and candidate 4 (0.001)
+    stalled on seed 3: both are out, however small their other error. The best is candidate 3
+    at 0.028 m; a best-seed objective would pick 2 (0.020), counting any ok seed 1 (0.012),
+    the max 0 (0.050). Stalls and breaches of a study are counted results: exit 0."""
+    table = {
+        (0.3, 3): ("ok", 0.040),
+        (0.3, 8): ("ok", 0.050),
+        (0.5, 3): ("ok", 0.010),
+        (0.5, 8): ("breached", 0.012),  # a PID breach flies on: it has steady numbers
+        (0.7, 3): ("ok", 0.030),
+        (0.7, 8): ("ok", 0.020),
+        (0.9, 3): ("ok", 0.025),
+        (0.9, 8): ("ok", 0.028),
+        (1.1, 3): ("stalled", None),
+        (1.1, 8): ("ok", 0.001),
+    }
+    _fixed_candidates(monkeypatch, [0.3, 0.5, 0.7, 0.9, 1.1])
+    # A seed the tune file does not name is a KeyError here: the runs use seeds 3 and 8.
+    _fake_runs(monkeypatch, lambda kp, seed: table[(kp, seed)])
+    tune_file = tmp_path / "tune.yaml"
+    tune_file.write_text("seeds: [3, 8]\nranges:\n  pid.kp: {low: 0.1, high: 2.0}\n")
+    out = tmp_path / "t"
+    argv = ["tune", "--controller", "pid", "--budget", "4", "--config", str(tune_file)]
+    assert main([*argv, "--out", str(out)]) == 0
+    with open(out / "history.csv") as f:
+        history = list(csv.DictReader(f))
+    assert [h["feasible"] for h in history] == ["1", "0", "1", "1", "0"]
+    assert [float(h["objective_m"]) for h in history] == [0.050, math.inf, 0.030, 0.028, math.inf]
+    assert [h["statuses"] for h in history][1::3] == ["ok breached", "stalled ok"]
+    best = (out / "best.yaml").read_text()
+    header = "# ppc-drake tune: candidate 3, worst steady max|e| over the seeds 0.028 m\n"
+    assert best.startswith(header)
+    assert load_scenario("paper-orbit", [out / "best.yaml"]).pid.kp == 0.9
+    assert "best (candidate 3): 0.028 m, pid.kp=0.9" in capsys.readouterr().out
+
+
+def test_a_tie_keeps_the_earliest_candidate_so_the_own_gains_stay_unless_beaten(
+    tmp_path, monkeypatch
+):
+    """Candidates 0 and 2 both 0.020 m (candidate 1 0.030): the own gains are kept; a draw
+    must be strictly better to replace them (and the answer does not depend on run order)."""
+    from ppc_drake.studies.tune import GainRange, TuneConfig, run_search
+
+    errors = {0.3: 0.020, 0.5: 0.030, 0.7: 0.020}
+    _fixed_candidates(monkeypatch, list(errors))
+    _fake_runs(monkeypatch, lambda kp, seed: ("ok", errors[kp]))
+    config = TuneConfig(
+        scenario=load_scenario("paper-orbit"), seeds=[0], ranges={"pid.kp": GainRange(0.1, 2.0)}
+    )
+    _, best = run_search(
+        scenario_name="paper-orbit",
+        controller="pid",
+        config=config,
+        budget=2,
+        out_dir=tmp_path / "t",
+        log=lambda line: None,
+    )
+    assert (best["candidate"], best["pid.kp"], best["objective_m"]) == (0, 0.3, 0.020)
+
+
+def test_every_candidate_flies_the_tune_files_seeds_with_the_same_dispersions(
+    tmp_path, monkeypatch
+):
+    """Seeds 3 and 8: each candidate's runs assign random_seed 3 and 8 (not the seeds' places 0,
+    1), and draw the dispersions from Drake's generator seeded with the seed itself, the same
+    draw for every candidate (common random numbers: candidates differ only by their gains)."""
+    from pydrake.common import RandomGenerator
+    from pydrake.common.schema import Uniform
+
+    from ppc_drake.studies.tune import GainRange, TuneConfig, run_search
+
+    seen = []
+    _fake_runs(monkeypatch, lambda kp, seed: ("ok", 0.01 * kp), seen)
+    mass = Uniform(290.0, 310.0)
+    config = TuneConfig(
+        scenario=load_scenario("paper-orbit"),
+        seeds=[3, 8],
+        dispersions={"orbit.mass_kg": mass},
+        ranges={"pid.kp": GainRange(0.1, 2.0)},
+    )
+    history, _ = run_search(
+        scenario_name="paper-orbit",
+        controller="pid",
+        config=config,
+        budget=3,
+        out_dir=tmp_path / "t",
+        log=lambda line: None,
+    )
+    # The truth: the documented rule, a generator seeded with the run's seed (Drake's own).
+    expected = {(str(s), repr(mass.Sample(RandomGenerator(s)))) for s in (3, 8)}
+    assert len(expected) == 2 and len(seen) == 4 * 2
+    for h in history:
+        runs = [_assigned(t) for t in seen if _assigned(t)["pid.kp"] == repr(h["pid.kp"])]
+        assert {(a["random_seed"], a["orbit.mass_kg"]) for a in runs} == expected, h
+
+
+def test_tune_set_overrides_the_tune_files_scenario_for_every_run(tmp_path, monkeypatch):
+    """--set comes last, as in simulate: over the tune file's pid {kp: 0.5, kd: 2.0} it makes
+    candidate 0 (the own gains) kp 0.7 and every run's scenario kd 3.0; the tune file's
+    duration, which --set leaves alone, stays 40 s."""
+    import yaml
+
+    seen = []
+    _fake_runs(monkeypatch, lambda kp, seed: ("ok", 0.01), seen)
+    tune_file = tmp_path / "tune.yaml"
+    tune_file.write_text(
+        "scenario: {duration_s: 40.0, pid: {kp: 0.5, kd: 2.0}}\nseeds: [0]\n"
+        "ranges:\n  pid.kp: {low: 0.1, high: 1.0}\n"
+    )
+    argv = ["tune", "--controller", "pid", "--budget", "2", "--config", str(tune_file)]
+    argv += ["--set", "pid.kp=0.7", "--set", "pid.kd=3.0", "--out", str(tmp_path / "t")]
+    assert main(argv) == 0
+    with open(tmp_path / "t" / "history.csv") as f:
+        assert float(next(csv.DictReader(f))["pid.kp"]) == 0.7
+    assert len(seen) == 3 and _assigned(seen[0])["pid.kp"] == "0.7"
+    for task in seen:
+        scenario = yaml.safe_load(task.scenario_yaml)
+        assert (scenario["duration_s"], scenario["pid"]["kd"]) == (40.0, 3.0)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="bug: run_search makes <out>/series before candidates() refuses a range that names "
+    "no scenario field, so the exit-2 refusal leaves a half-made output folder",
+)
+def test_a_range_of_no_field_is_refused_before_anything_is_written(tmp_path, capsys):
+    tune_file = tmp_path / "tune.yaml"
+    tune_file.write_text("seeds: [0]\nranges:\n  ppc.K99: {low: 0.1, high: 1.0}\n")
+    out = tmp_path / "o"
+    assert main(["tune", "--budget", "1", "--config", str(tune_file), "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "'ppc.K99' is not a scenario field" in err[0]
+    assert not out.exists()
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="bug: load_tune_config never checks the dispersions' keys (a campaign does, "
+    "Campaign.check_dispersion_keys): a misspelt one makes every run invalid, exit 1, files "
+    "written, and the message does not name the field",
+)
+def test_a_dispersion_of_no_field_is_refused_naming_it(tmp_path, capsys, monkeypatch):
+    import ppc_drake.studies.tune as tune
+    from ppc_drake.studies.campaign import run_tasks
+
+    # In-process runs (a refused draw is an invalid row, never simulated): no worker start-up.
+    monkeypatch.setattr(
+        tune,
+        "map_runs",
+        lambda tasks, on_result, executor=None: [
+            on_result(t, r) for t, r in zip(tasks, run_tasks(list(tasks)))
+        ],
+    )
+    tune_file = tmp_path / "tune.yaml"
+    tune_file.write_text(
+        "scenario: {duration_s: 2.0}\nseeds: [0]\n"
+        "dispersions:\n  orbit.mass_kgg: !Uniform {min: 290.0, max: 310.0}\n"
+        "ranges:\n  pid.kp: {low: 0.1, high: 1.0}\n"
+    )
+    out = tmp_path / "o"
+    argv = ["tune", "--controller", "pid", "--budget", "1", "--config", str(tune_file)]
+    assert main([*argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "orbit.mass_kgg" in err[0]
+    assert not out.exists()
