@@ -71,3 +71,14 @@ def single_mode_tip_bound_m(*, tug_kg, rho, length, ei, zeta, force_n):
     wd = math.sqrt(wn2 - s**2)
     l1 = 1.0 / math.tanh(math.pi * s / (2.0 * wd)) / wn2
     return 2.0 / math.sqrt(beam_kg) * participation / (total * mu) * l1 * force_n
+
+
+def one_newton_thrusters(sides):
+    """thrusters.thrusters=... of 1 N thrusters, sides[axis] = (count toward -axis, count +)."""
+    items = []
+    for axis, counts in enumerate(sides):
+        for sign, count in zip((-1.0, 1.0), counts):
+            direction = [0.0, 0.0, 0.0]
+            direction[axis] = sign
+            items += [f"{{direction: {direction}, thrust_n: 1.0}}"] * count
+    return f"thrusters.thrusters=[{', '.join(items)}]"

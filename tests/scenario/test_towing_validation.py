@@ -3,6 +3,7 @@
 import pytest
 
 from ppc_drake.scenario import ScenarioError, load_scenario
+from tests.cases import one_newton_thrusters
 
 VALIDATION = [
     ("towing", ["truss.modes=0"], "truss.modes"),
@@ -45,17 +46,6 @@ def test_path_just_within_the_thrust_is_accepted():
     load_scenario("towing", assignments=["path.times_s=[0, 230, 900]"])
     with pytest.raises(ScenarioError, match="^path: "):
         load_scenario("towing", assignments=["path.times_s=[0, 150, 900]"])
-
-
-def one_newton_thrusters(sides):
-    """thrusters.thrusters=... of 1 N thrusters, sides[axis] = (count toward -axis, count +)."""
-    items = []
-    for axis, counts in enumerate(sides):
-        for sign, count in zip((-1.0, 1.0), counts):
-            direction = [0.0, 0.0, 0.0]
-            direction[axis] = sign
-            items += [f"{{direction: {direction}, thrust_n: 1.0}}"] * count
-    return f"thrusters.thrusters=[{', '.join(items)}]"
 
 
 THRUSTER_REFUSALS = [

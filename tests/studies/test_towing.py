@@ -23,7 +23,7 @@ from ppc_drake.models.truss import (
 from ppc_drake.scenario import load_scenario
 from ppc_drake.simulation.simulator import simulate
 from ppc_drake.studies.towing import clearance_series, deflection_bound
-from tests.cases import single_mode_tip_bound_m
+from tests.cases import one_newton_thrusters, single_mode_tip_bound_m
 
 
 @pytest.fixture(scope="module")
@@ -243,17 +243,6 @@ def test_cli_bad_truss_value_exits_2_and_writes_nothing(tmp_path, capsys):
     assert "truss.modes" in capsys.readouterr().err
 
 
-def thruster_set(sides):
-    """thrusters.thrusters=... of 1 N thrusters, sides[axis] = (count toward -axis, count +)."""
-    items = []
-    for axis, counts in enumerate(sides):
-        for sign, count in zip((-1.0, 1.0), counts):
-            direction = [0.0, 0.0, 0.0]
-            direction[axis] = sign
-            items += [f"{{direction: {direction}, thrust_n: 1.0}}"] * count
-    return f"thrusters.thrusters=[{', '.join(items)}]"
-
-
 def tip_bound_m(scenario, force_n):
     """The exact one-mode tip bound by beam theory (tests/cases.py)."""
     truss = scenario.truss
@@ -279,7 +268,7 @@ def test_the_a_priori_deflection_bound_takes_the_stronger_side_plus_four_sigma()
             "truss_spread=null",
             "truss.modes=1",
             "orbit.disturbance_std_n=0.05",
-            thruster_set([(1, 2), (1, 1), (3, 1)]),
+            one_newton_thrusters([(1, 2), (1, 1), (3, 1)]),
         ],
     )
     assert_allclose(scenario.force_limits_n(), [[1.0, 2.0], [1.0, 1.0], [3.0, 1.0]], atol=0)

@@ -205,12 +205,26 @@ def test_the_best_is_the_lowest_worst_seed_among_candidates_ok_on_every_seed(
     assert "best (candidate 3): 0.028 m, pid.kp=0.9" in capsys.readouterr().out
 
 
+def _pid_search(config, budget, tmp_path):
+    """run_search of the PID on paper-orbit into tmp_path/t, silent: (history, best)."""
+    from ppc_drake.studies.tune import run_search
+
+    return run_search(
+        scenario_name="paper-orbit",
+        controller="pid",
+        config=config,
+        budget=budget,
+        out_dir=tmp_path / "t",
+        log=lambda line: None,
+    )
+
+
 def test_a_tie_keeps_the_earliest_candidate_so_the_own_gains_stay_unless_beaten(
     tmp_path, monkeypatch
 ):
     """Candidates 0 and 2 both 0.020 m (candidate 1 0.030): the own gains are kept; a draw
     must be strictly better to replace them (and the answer does not depend on run order)."""
-    from ppc_drake.studies.tune import GainRange, TuneConfig, run_search
+    from ppc_drake.studies.tune import GainRange, TuneConfig
 
     errors = {0.3: 0.020, 0.5: 0.030, 0.7: 0.020}
     _fixed_candidates(monkeypatch, list(errors))
@@ -218,14 +232,7 @@ def test_a_tie_keeps_the_earliest_candidate_so_the_own_gains_stay_unless_beaten(
     config = TuneConfig(
         scenario=load_scenario("paper-orbit"), seeds=[0], ranges={"pid.kp": GainRange(0.1, 2.0)}
     )
-    _, best = run_search(
-        scenario_name="paper-orbit",
-        controller="pid",
-        config=config,
-        budget=2,
-        out_dir=tmp_path / "t",
-        log=lambda line: None,
-    )
+    _, best = _pid_search(config, 2, tmp_path)
     assert (best["candidate"], best["pid.kp"], best["objective_m"]) == (0, 0.3, 0.020)
 
 
@@ -238,7 +245,7 @@ def test_every_candidate_flies_the_tune_files_seeds_with_the_same_dispersions(
     from pydrake.common import RandomGenerator
     from pydrake.common.schema import Uniform
 
-    from ppc_drake.studies.tune import GainRange, TuneConfig, run_search
+    from ppc_drake.studies.tune import GainRange, TuneConfig
 
     seen = []
     _fake_runs(monkeypatch, lambda kp, seed: ("ok", 0.01 * kp), seen)
@@ -249,14 +256,7 @@ def test_every_candidate_flies_the_tune_files_seeds_with_the_same_dispersions(
         dispersions={"orbit.mass_kg": mass},
         ranges={"pid.kp": GainRange(0.1, 2.0)},
     )
-    history, _ = run_search(
-        scenario_name="paper-orbit",
-        controller="pid",
-        config=config,
-        budget=3,
-        out_dir=tmp_path / "t",
-        log=lambda line: None,
-    )
+    history, _ = _pid_search(config, 3, tmp_path)
     # The truth: the documented rule, a generator seeded with the run's seed (Drake's own).
     expected = {(str(s), repr(mass.Sample(RandomGenerator(s)))) for s in (3, 8)}
     assert len(expected) == 2 and len(seen) == 4 * 2
