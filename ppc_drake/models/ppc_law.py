@@ -101,7 +101,8 @@ class PpcRbfnnLaw:
         """The law at one sample, arrays over axes: x1, y_r, e_h in m; x2, y_r', e_h' in m/s;
         y_r'' and the bias estimate in m/s^2 (used by the feed-forward variants only; no
         estimate: none cancelled, for callers that read only the drives or derivatives);
-        theta_hat dimensionless estimates of |W|^2. Returns a PpcSample (force in N)."""
+        theta_hat the estimates of |W|^2 (their unit follows from the gains'). Returns a
+        PpcSample (force in N)."""
         c = self.config
         if self.variant == "rbfnn-only":
             z1, lam, psi = x1 - y_r, np.ones_like(x1), np.zeros_like(x1)

@@ -70,6 +70,20 @@ def saturation(force, limits, t):
     )
 
 
+def nominal_saturation(record, t):
+    """saturation() for a filtered controller: the fraction of samples whose nominal force was
+    beyond the actuators (the record's last n columns, systems/safety_filter_state.py)."""
+    n = record.shape[1] // 3
+    over, t = record[1:, 2 * n :].any(axis=1), t[:-1]
+    return _entry(
+        not over.any(),
+        over.mean() if over.size else 0.0,
+        0.0,
+        _first(t, over),
+        "fraction of samples",
+    )
+
+
 def _measured(series):
     return series["estimated_state"] if "estimated_state" in series else series["state"]
 
@@ -185,7 +199,10 @@ def assess(series, scenario, controller, *, force_limits, ppc=None):
         ppc = scenario.resolved_ppc()
     if controller in PPC_FAMILY:
         out["mass"] = mass(scenario)
-    limited = saturation(series["force"], force_limits, series["t"])
+    if "safety_filter" in series:  # the filter clips the nominal law's force: check what it asked
+        limited = nominal_saturation(series["safety_filter"], series["t"])
+    else:
+        limited = saturation(series["force"], force_limits, series["t"])
     if limited is not None:
         out["saturation"] = limited
     if controller in PPC_FAMILY and controller != "ppc-only":

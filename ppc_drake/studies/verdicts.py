@@ -112,7 +112,7 @@ def transient_verdict(ppc, pid, *, early_m, later_m, pid_early_m):
         return "**inconclusive**: a window has no samples"
     if early_m <= 3 * later_m:
         return "**refuted** (no large early error)"
-    if pid_early_m > 0.5 * early_m:
+    if pid_early_m >= 0.5 * early_m:
         return "transient reproduced; its cause, learning: **not supported** (PID has it too)"
     return "**reproduced**"
 

@@ -45,6 +45,11 @@ class CorridorMpc:
         planned path's acceleration path_ddot (N, n: m/s^2 at t_0..t_{N-1})."""
         n, N, T = self._n, self._N, self._T
         start = time.perf_counter()
+        if not all(np.isfinite(v).all() for v in (e, e_dot, path_ddot)):
+            # A failed solve: NaN passes the shortcut's comparisons, and Clarabel takes NaN bounds.
+            return MpcMove(
+                np.full(n, np.nan), False, np.zeros(n, bool), time.perf_counter() - start
+            )
         half = prescribed_bound(t + T * np.arange(1, N + 1), self._bound) - self._margin
         force, slack = np.empty(n), np.zeros(n, bool)
         solve = np.ones(n, bool)
@@ -65,7 +70,7 @@ class CorridorMpc:
                 return MpcMove(np.full(n, np.nan), False, np.zeros(n, bool), elapsed)
             force[j] = self._mass * (result.GetSolution(axis.a[0]) + path_ddot[0, j])
             slack[j] = result.GetSolution(axis.s).max() > 1e-9
-        if self._limits is not None:  # the solver's tolerance can overshoot a bound by ~1e-9
+        if self._limits is not None:  # the solver's tolerance can overshoot a bound (~1e-6 N)
             force = np.clip(force, -self._limits[:, 0], self._limits[:, 1])
         return MpcMove(force, True, slack, time.perf_counter() - start, qp=bool(solve.any()))
 

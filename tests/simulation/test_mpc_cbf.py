@@ -159,3 +159,23 @@ def test_the_closed_loops_barrier_rests_on_the_scenarios_corridor_path_disturban
     nominal = known.pid.nominal_mass_kg
     assert barrier(known).account()["mass_range_kg"] == [nominal, nominal]
     assert barrier(known).margin_m_s2 == pytest.approx(known.orbit.disturbance_std_n / nominal)
+
+
+def test_a_filtered_runs_saturation_is_the_nominal_laws_not_the_clipped_forces():
+    """The filter clips the PID's force to the thrusters, so the force held never exceeds them;
+    the saturation assumption reads what the PID asked: the share of samples where its law,
+    written out from the logged estimate, is beyond the 10 mN."""
+    scenario = pd.load_scenario("orbit-pwm", assignments=["duration_s=60"])
+    result, n, g = pd.simulate(scenario, "pid-cbf"), 3, scenario.pid
+    x, ref = _seen(result, n)
+    e, e_dot = x[:-1, :n] - ref[:-1, :n], x[:-1, n:] - ref[:-1, n : 2 * n]
+    law = -g.nominal_mass_kg * (
+        g.kp * e + g.ki * scenario.control_period_s * np.cumsum(e, axis=0) + g.kd * e_dot
+    )
+    limits = scenario.force_limits_n()
+    over = ((law < -limits[:, 0]) | (law > limits[:, 1])).any(axis=1)
+    held = result.series["force"][1:]
+    assert np.all(held >= -limits[:, 0]) and np.all(held <= limits[:, 1])
+    checked = run_metrics(result, scenario)["assumptions"]["saturation"]
+    assert over.any() and not checked["held"]
+    assert checked["measure"] == pytest.approx(over.mean(), abs=1e-12)

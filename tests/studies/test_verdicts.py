@@ -236,12 +236,6 @@ def test_an_ablation_that_breached_is_not_as_good_as_the_full_law_whatever_its_e
     )
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: transient_verdict's docstring says PID's early error 'at least half as large' "
-    "makes learning not the cause, but the code tests pid_early_m > 0.5 * early_m, so exactly "
-    "half reads **reproduced** (fix: >=)",
-)
 def test_a_pid_transient_exactly_half_as_large_is_at_least_half():
     early, pid_early = 0.04, 0.02
     assert 0.5 * early == pid_early  # halving is exact in binary: the edge itself

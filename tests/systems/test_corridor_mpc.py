@@ -251,7 +251,6 @@ def test_a_failed_solve_is_a_status_not_an_exception():
     assert not move.solved
 
 
-@pytest.mark.xfail(strict=True, reason="NaN passes the shortcut as solved: corridor_mpc.py")
 @pytest.mark.parametrize("limits", [None, np.array([[0.01, 0.01]])], ids=["ideal", "limited"])
 @pytest.mark.parametrize("nan_in", ["e", "e_dot"])
 def test_with_the_shortcut_a_nan_error_gets_the_qps_failed_status(nan_in, limits):
@@ -269,9 +268,6 @@ def test_with_the_shortcut_a_nan_error_gets_the_qps_failed_status(nan_in, limits
     np.testing.assert_array_equal(np.isnan(move.force_n), np.isnan(reference.force_n))
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a NaN path acceleration is reported solved: corridor_mpc.py"
-)
 @pytest.mark.parametrize("limits", [None, np.array([[0.01, 0.01]])], ids=["ideal", "limited"])
 @pytest.mark.parametrize("shortcut", [False, True], ids=["qp", "shortcut"])
 def test_a_nan_path_acceleration_is_not_a_solved_move(shortcut, limits):

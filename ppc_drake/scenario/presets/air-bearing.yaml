@@ -38,7 +38,7 @@ bound:  # e_h = 0.5 exp(-t/300) + 0.05 m
 ppc:
   # The paper says "consistent with the simulation settings", but its gains breach (see
   # paper-orbit-literal) and the orbit tuning drives 0.01 m errors with metres-per-second
-  # demands. Scaled to the table: K11 sets the steady error (y_r' / (2^-0.75 K11))^2 = 2 mm;
+  # demands. Scaled to the table: K11 sets the steady error (y_r' / (2^-0.75 K11))^2 = 1.4 mm;
   # K21 keeps the force command near the fans' 0.5 N; eps far below z a~ at millimetres.
   K11: 0.5
   K12: 1.0e-4
