@@ -282,6 +282,26 @@ def wilson_interval(successes, trials, z=1.959964):
     return (max(0.0, centre - half), min(1.0, centre + half))
 
 
+def check_dispersion_keys(scenario, dispersions, where="--config dispersions"):
+    """Refuse a dispersion of a field that is not a number of the scenario (a draw that is
+    out of range is a run's result, recorded as invalid); `where` names the file's section."""
+    for key in sorted(dispersions):
+        try:
+            value = field_value(scenario, key)
+        except ScenarioError as err:
+            raise ScenarioError(f"{where}: {err}") from None
+        distribution = dispersions[key]
+        if isinstance(distribution, VECTOR_DISTRIBUTIONS):
+            drawn = distribution.Sample(RandomGenerator(0))
+            if not isinstance(value, list) or len(value) != len(drawn):
+                raise ScenarioError(
+                    f"{where}: {key!r} needs a list of {len(drawn)} numbers "
+                    f"for its {type(distribution).__name__} (got {value!r})"
+                )
+        elif isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ScenarioError(f"{where}: {key!r} is not a number (got {type(value).__name__})")
+
+
 class Campaign:
     """One campaign's output folder: results.csv (streamed), runs/<i>.yaml, series/, summary."""
 
@@ -300,25 +320,8 @@ class Campaign:
         self.batch = BATCH_SIZE  # run_campaign sets the executor's
 
     def check_dispersion_keys(self):
-        """Refuse a dispersion of a field that is not a number of the scenario (a draw that is
-        out of range is a run's result, recorded as invalid)."""
-        for key in sorted(self.config.dispersions):
-            try:
-                value = field_value(self.base, key)
-            except ScenarioError as err:
-                raise ScenarioError(f"--config dispersions: {err}") from None
-            distribution = self.config.dispersions[key]
-            if isinstance(distribution, VECTOR_DISTRIBUTIONS):
-                drawn = distribution.Sample(RandomGenerator(0))
-                if not isinstance(value, list) or len(value) != len(drawn):
-                    raise ScenarioError(
-                        f"--config dispersions: {key!r} needs a list of {len(drawn)} numbers "
-                        f"for its {type(distribution).__name__} (got {value!r})"
-                    )
-            elif isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ScenarioError(
-                    f"--config dispersions: {key!r} is not a number (got {type(value).__name__})"
-                )
+        """Refuse a dispersion of a field that is not a number of the scenario."""
+        check_dispersion_keys(self.base, self.config.dispersions)
 
     def tasks(self, pending_only=True):
         """Every (run, controller) not yet in results.csv (or, pending_only False, every one),

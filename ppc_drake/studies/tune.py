@@ -24,7 +24,13 @@ from ppc_drake.scenario import (
     validate,
 )
 from ppc_drake.simulation.run_status import OK
-from ppc_drake.studies.campaign import Distribution, RunTask, draw_dispersions, map_runs
+from ppc_drake.studies.campaign import (
+    Distribution,
+    RunTask,
+    check_dispersion_keys,
+    draw_dispersions,
+    map_runs,
+)
 from ppc_drake.studies.executors import Executor
 
 
@@ -96,6 +102,7 @@ def load_tune_config(path, scenario, controller):
             raise ScenarioError(f"ranges.{key}: need 0 < low <= high, got [{r.low}, {r.high}]")
     if not config.seeds:
         raise ScenarioError("seeds: at least one is needed")
+    check_dispersion_keys(config.scenario, config.dispersions, "dispersions")
     return config
 
 
@@ -135,10 +142,10 @@ def run_search(
     *, scenario_name, controller, config, budget, out_dir, executor=Executor(), log=print
 ):
     """Evaluate every candidate on every seed; write history.csv, best.yaml and tune.png."""
+    gains = candidates(config, budget)  # refuses a range of no field before anything is made
     out = Path(out_dir)
     (out / "series").mkdir(parents=True, exist_ok=True)
     scenario_yaml = dump_scenario(config.scenario)
-    gains = candidates(config, budget)
     tasks = []
     for index, values in gains:
         for j, seed in enumerate(config.seeds):

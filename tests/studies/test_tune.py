@@ -289,11 +289,6 @@ def test_tune_set_overrides_the_tune_files_scenario_for_every_run(tmp_path, monk
         assert (scenario["duration_s"], scenario["pid"]["kd"]) == (40.0, 3.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: run_search makes <out>/series before candidates() refuses a range that names "
-    "no scenario field, so the exit-2 refusal leaves a half-made output folder",
-)
 def test_a_range_of_no_field_is_refused_before_anything_is_written(tmp_path, capsys):
     tune_file = tmp_path / "tune.yaml"
     tune_file.write_text("seeds: [0]\nranges:\n  ppc.K99: {low: 0.1, high: 1.0}\n")
@@ -304,12 +299,6 @@ def test_a_range_of_no_field_is_refused_before_anything_is_written(tmp_path, cap
     assert not out.exists()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bug: load_tune_config never checks the dispersions' keys (a campaign does, "
-    "Campaign.check_dispersion_keys): a misspelt one makes every run invalid, exit 1, files "
-    "written, and the message does not name the field",
-)
 def test_a_dispersion_of_no_field_is_refused_naming_it(tmp_path, capsys, monkeypatch):
     import ppc_drake.studies.tune as tune
     from ppc_drake.studies.campaign import run_tasks
