@@ -112,8 +112,10 @@ class RunGuard:
         steps = self._integrator.get_num_steps_taken()
         if index != self._period_index:
             self._period_index, self._steps_at_start = index, steps
-            # Once per control period, not per step: this runs in Python at every step.
-            if not np.all(np.isfinite(root_context.get_continuous_state_vector().CopyToVector())):
+            # Once per control period, not per step: this runs in Python at every step (and
+            # the array's own .all(): np.all's dispatch costs more than the check).
+            state = root_context.get_continuous_state_vector().CopyToVector()
+            if not np.isfinite(state).all():
                 return self._end(
                     run_status.FAILED,
                     f"non-finite continuous state in "

@@ -4,6 +4,7 @@ import numpy as np
 from pydrake.systems.framework import EventStatus, LeafSystem
 
 from ppc_drake.models.ppc_law import PpcRbfnnLaw
+from ppc_drake.models.ppc_law_compiled import CompiledPpcLaw
 from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
 from ppc_drake.systems.safety_filter_state import SafetyFilterState
 
@@ -43,7 +44,8 @@ class PpcRbfnnSampler(LeafSystem):
         safety_filter=None,
     ):
         super().__init__()
-        self._law = PpcRbfnnLaw(ppc_config, variant)
+        # The compiled copy of the numpy law: the same arithmetic, a twentieth of its cost.
+        self._law = CompiledPpcLaw(PpcRbfnnLaw(ppc_config, variant))
         self._bound = bound_config
         self._n, self._runs = n_axes, runs
         self._state_port = self.DeclareVectorInputPort("state", 2 * n_axes)
@@ -79,34 +81,30 @@ class PpcRbfnnSampler(LeafSystem):
 
     def _sample(self, context, discrete_state):
         n, t, bound = self._n, context.get_time(), self._bound
-        x = self._state_port.Eval(context)
-        ref = self._reference_port.Eval(context)
-        theta = self._theta_port.Eval(context)
-        sample = self._law.evaluate(
-            x1=x[:n],
-            x2=x[n:],
-            y_r=ref[:n],
-            y_r_dot=ref[n : 2 * n],
-            e_h=prescribed_bound(t, bound),
-            e_h_dot=prescribed_bound_rate(t, bound),
-            theta1_hat=theta[:n],
-            theta2_hat=theta[n:],
-            y_r_ddot=ref[2 * n :],
-            bias_acceleration=None if self._bias_port is None else self._bias_port.Eval(context),
+        x, ref = self._state_port.Eval(context), self._reference_port.Eval(context)
+        force, drive = np.empty(n), np.empty(2 * n)
+        finite = self._law.sample(
+            x,
+            ref,
+            self._theta_port.Eval(context),
+            None if self._bias_port is None else self._bias_port.Eval(context),
+            prescribed_bound(t, bound),
+            prescribed_bound_rate(t, bound),
+            force,
+            drive,
         )
-        force, drive = sample.force_n, np.concatenate([sample.theta1_drive, sample.theta2_drive])
-        if self._runs == 1:  # one run: a few numpy calls per sample are a tenth of its cost
-            if not np.isfinite(force.sum() + drive.sum()):
+        if self._runs == 1:
+            if not finite:
                 return self._undefined(t)
             if self._filter is not None:  # the law's drives are those of its own force
                 force = self._filter.apply(discrete_state, t, force, x, ref)
         else:
             undefined = self.undefined_times(context)
             # [theta1 drives, theta2 drives] of n axes each: (2, runs, axes per run).
-            finite = np.isfinite(force).reshape(self._runs, -1).all(axis=1) & np.isfinite(
+            run_finite = np.isfinite(force).reshape(self._runs, -1).all(axis=1) & np.isfinite(
                 drive
             ).reshape(2, self._runs, -1).all(axis=(0, 2))
-            undefined[(undefined < 0) & ~finite] = t
+            undefined[(undefined < 0) & ~run_finite] = t
             if (undefined >= 0).all():
                 return self._undefined(t)
             ended = np.repeat(undefined >= 0, n // self._runs)
