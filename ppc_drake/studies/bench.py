@@ -19,6 +19,7 @@ from pydrake.systems.primitives import LinearSystem, LogVectorOutput, MatrixGain
 from ppc_drake.models.clohessy_wiltshire import clohessy_wiltshire_matrices
 from ppc_drake.models.paths import sinusoid_at
 from ppc_drake.models.ppc_law import PpcRbfnnLaw, adaptive_law_leakage
+from ppc_drake.models.ppc_law_compiled import CompiledPpcLaw
 from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
 from ppc_drake.output.files import write_json
 from ppc_drake.output.provenance import machine
@@ -185,6 +186,37 @@ def _mean_time_us(call, repeats=2000):
     return (time.perf_counter() - start) / repeats * 1e6
 
 
+def _law_costs(scenario, sampler, context):
+    """Microseconds of the law's arithmetic alone at the sampler's inputs in `context`: the
+    numpy reference and the compiled copy the sampler calls (the gain numba is there for)."""
+    n = len(scenario.axis_names())
+    x = sampler.GetInputPort("state").Eval(context)
+    ref = sampler.GetInputPort("reference").Eval(context)
+    theta = sampler.GetInputPort("theta_hat").Eval(context)
+    t = context.get_time()
+    e_h, e_h_dot = prescribed_bound(t, scenario.bound), prescribed_bound_rate(t, scenario.bound)
+    law = PpcRbfnnLaw(scenario.resolved_ppc())
+    compiled = CompiledPpcLaw(law)
+    force, drive = np.empty(n), np.empty(2 * n)
+    return {
+        "ppc_law_numpy_us": _mean_time_us(
+            lambda: law.evaluate(
+                x1=x[:n],
+                x2=x[n:],
+                y_r=ref[:n],
+                y_r_dot=ref[n : 2 * n],
+                e_h=e_h,
+                e_h_dot=e_h_dot,
+                theta1_hat=theta[:n],
+                theta2_hat=theta[n:],
+            )
+        ),
+        "ppc_law_compiled_us": _mean_time_us(
+            lambda: compiled.sample(x, ref, theta, None, e_h, e_h_dot, force, drive)
+        ),
+    }
+
+
 def unit_costs(scenario):
     """Microseconds of one controller update (all axes, through Drake's event path, with the
     inputs it reads recomputed) and of one plant derivative evaluation."""
@@ -208,6 +240,8 @@ def unit_costs(scenario):
             system.EvalUniquePeriodicDiscreteUpdate(sub_context)
 
         costs[f"{controller}_update_us"] = _mean_time_us(update)
+        if controller == "ppc":
+            costs.update(_law_costs(scenario, system, sub_context))
     plant = loop.systems["plant"]
     plant_context = plant.GetMyContextFromRoot(context)
     derivatives = plant.AllocateTimeDerivatives()
@@ -451,7 +485,8 @@ def format_report(report):
     u = report["unit_costs_us"]
     lines.append(
         f"one update: ppc {u['ppc_update_us']:.1f} us, pid {u['pid_update_us']:.1f} us; "
-        f"one plant derivative {u['plant_derivative_us']:.2f} us"
+        f"one plant derivative {u['plant_derivative_us']:.2f} us; the law's arithmetic "
+        f"{u['ppc_law_numpy_us']:.1f} us in numpy, {u['ppc_law_compiled_us']:.1f} us compiled"
     )
     m = report["memory"]
     lines.append(

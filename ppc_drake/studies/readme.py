@@ -150,6 +150,18 @@ def assumptions(report):
     return _records(report["assumptions"], "run")
 
 
+def _law_cost_line(u):
+    """The law's arithmetic in numpy against its compiled copy, where the bench timed both (a
+    bench.json older than the compiled law has neither)."""
+    if "ppc_law_compiled_us" not in u:
+        return ""
+    return (
+        f" The PPC law's arithmetic alone, at the same state: {u['ppc_law_numpy_us']:.0f} µs "
+        f"in numpy (the reference), {u['ppc_law_compiled_us']:.1f} µs compiled with numba "
+        f"({u['ppc_law_numpy_us'] / u['ppc_law_compiled_us']:.0f}x)."
+    )
+
+
 def bench(data):
     """The bench table, from bench.json."""
     rows = [
@@ -194,7 +206,8 @@ def bench(data):
         f"\n\nRatios in the same run: paper-orbit PPC / floor {r['ppc_over_floor']:.1f}, "
         f"peer / paper-orbit PPC {r['peer_over_ppc']:.2f}. One update through Drake's event path: "
         f"PPC {u['ppc_update_us']:.0f} µs, PID {u['pid_update_us']:.0f} µs; one plant derivative "
-        f"{u['plant_derivative_us']:.1f} µs. Peak RSS: {mem['one_run']['after_first_mib']:.0f} MiB "
+        f"{u['plant_derivative_us']:.1f} µs.{_law_cost_line(u)} "
+        f"Peak RSS: {mem['one_run']['after_first_mib']:.0f} MiB "
         f"after one {mem['one_run']['duration_s']:g} s run; "
         f"{mem['campaign']['after_first_mib']:.0f} → "
         f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
