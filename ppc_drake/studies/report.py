@@ -494,7 +494,7 @@ BIAS_HEADER = (
     "controller (gains)",
     "kept the corridor",
     "steady max |e|, worst axis: median / max (mm)",
-    "median impulse of the ok runs (N s)",
+    "median impulse of the ok runs (N s), or propellant where the cell says so",
     "target",
     "result",
 )
