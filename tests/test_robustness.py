@@ -1,6 +1,7 @@
 """Bad input is refused cleanly, numerical faults end runs with a message, results rerun."""
 
 import json
+from importlib import metadata
 
 import numpy as np
 import pytest
@@ -38,8 +39,9 @@ def test_results_record_the_versions(tmp_path):
     out = tmp_path / "v"
     assert main(["simulate", "--duration", "2", "--controller", "pid", "--out", str(out)]) == 0
     versions = json.loads((out / "metrics.json").read_text())["versions"]
-    assert set(versions) == {"python", "drake", "numpy", "ppc_drake", "ppc_drake_source"}
+    assert set(versions) == {"python", "drake", "numpy", "numba", "ppc_drake", "ppc_drake_source"}
     assert versions["numpy"] == np.__version__
+    assert versions["numba"] == metadata.version("numba")
 
 
 # Fields and the values a user might type: valid ones, and signs, zeros, NaN, inf, absurd sizes.

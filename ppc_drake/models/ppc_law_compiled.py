@@ -6,9 +6,9 @@ This one exists for speed alone (README, "Speed and memory"): on 3 axes the nump
 60 array calls of about a microsecond each, most of a paper-orbit run's wall time, where the same
 arithmetic as one compiled loop over the axes costs about a tenth; for a batch's hundreds of
 axes it is still faster than numpy's vectorised calls. No fastmath: it would reorder the sums and
-break the agreement with the reference. cache=True keeps the machine code beside the module
-(or in the user's cache where that is read-only), so a new process loads it instead of
-compiling.
+break the agreement with the reference. The machine code is cached beside the module (or in
+the user's cache, or NUMBA_CACHE_DIR, where that is read-only), so a new process loads it
+instead of compiling it.
 """
 
 import math
@@ -21,7 +21,16 @@ from ppc_drake.models.ppc_law import FEEDFORWARD, feedforward_mass_kg
 _TWO_POW_M34 = 2.0**-0.75
 
 
-@numba.njit(cache=True)
+def _compiled(function):
+    """numba.njit with numpy's floating-point semantics (a division by zero gives inf or NaN, as
+    in the reference, not ZeroDivisionError), cached on disk where a cache can be written."""
+    try:
+        return numba.njit(cache=True, error_model="numpy")(function)
+    except RuntimeError:  # no writable cache location: compile in each process instead
+        return numba.njit(error_model="numpy")(function)
+
+
+@_compiled
 def _energy(inputs, low, inv_scale, centres_t, centre_norms):
     """S'S of one input vector: GaussianRbf.energy's expansion of the distances, term by term."""
     dim, nodes = centres_t.shape
@@ -39,12 +48,12 @@ def _energy(inputs, low, inv_scale, centres_t, centre_norms):
     return total
 
 
-@numba.njit(cache=True)
+@_compiled
 def _sig_half(z):
     return math.copysign(math.sqrt(abs(z)), z)
 
 
-@numba.njit(cache=True)
+@_compiled
 def _law(
     gains,
     flags,
@@ -140,9 +149,10 @@ class CompiledPpcLaw:
 
     def sample(self, x, ref, theta, bias, e_h, e_h_dot, force, drive):
         """Writes the force (n, N) and the drives (2n, 1/s) of state x [x1 (m), x2 (m/s)],
-        reference [y_r, y_r', y_r''] (m, m/s, m/s^2), estimates [theta1_hat, theta2_hat], the
-        bias estimate (n, m/s^2; None: none cancelled) and the corridor e_h (m), e_h' (m/s);
-        returns whether all are finite (False: a sample outside the corridor)."""
+        reference [y_r, y_r', y_r''] (m, m/s, m/s^2), estimates [theta1_hat (n), theta2_hat
+        (n)] (their unit follows from the gains'), the bias estimate (n, m/s^2; None: none
+        cancelled) and the corridor e_h (m), e_h' (m/s); returns whether every entry written is
+        finite (False: some axis outside the corridor, or a non-finite input)."""
         return _law(
             self._gains,
             self._flags,

@@ -26,19 +26,21 @@ def source_hash():
 
 
 def versions():
-    """The versions that produced a result: Python, drake, numpy, ppc-drake and its source hash."""
+    """The versions that produced a result: Python, drake, numpy, numba (it compiles the law, so
+    its code generation can move the last digits), ppc-drake and its source hash."""
     return {
         "python": platform.python_version(),
         "drake": metadata.version("drake"),
         "numpy": np.__version__,
+        "numba": metadata.version("numba"),
         "ppc_drake": metadata.version("ppc-drake"),
         "ppc_drake_source": source_hash(),
     }
 
 
 def machine():
-    """What a timing was measured on: the CPU, Python, drake, numpy, the platform, and the
-    package's source hash (the code timed)."""
+    """What a timing was measured on: the CPU, Python, drake, numpy, numba, the platform, and
+    the package's source hash (the code timed)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -54,6 +56,7 @@ def machine():
         "python": v["python"],
         "drake": v["drake"],
         "numpy": v["numpy"],
+        "numba": v["numba"],
         "platform": platform.platform(),
         "ppc_drake_source": v["ppc_drake_source"],
     }

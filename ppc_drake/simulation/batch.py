@@ -2,7 +2,7 @@
 
 K runs that differ only in what a paper-orbit campaign disperses (the seed, the spacecraft's
 mass, the disturbance level) fly side by side: their states stacked run after run, one sampler
-evaluating the law for all of them in one numpy call, one integrator over the whole batch. Each
+evaluating the law for all of them in one compiled call, one integrator over the whole batch. Each
 run ends where its single run would (its breach, its law's first undefined sample); its force
 and adaptive-law drives are then held at 0 while the others go on (it drifts unforced, and its
 series end where it ended); a batch that stalls or fails is split in halves and each

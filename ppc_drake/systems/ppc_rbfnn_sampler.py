@@ -44,7 +44,7 @@ class PpcRbfnnSampler(LeafSystem):
         safety_filter=None,
     ):
         super().__init__()
-        # The compiled copy of the numpy law: the same arithmetic, a twentieth of its cost.
+        # The compiled copy of the numpy law: the same arithmetic, about a tenth of its cost.
         self._law = CompiledPpcLaw(PpcRbfnnLaw(ppc_config, variant))
         self._bound = bound_config
         self._n, self._runs = n_axes, runs

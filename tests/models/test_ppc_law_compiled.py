@@ -5,10 +5,13 @@ Two configurations: the distinct gains of test_ppc_law (no two equal, so a gain 
 wrong slot moves the result by far more than the tolerance) and paper-orbit's resolved law
 (256 nodes in six dimensions, the networks the runs fly). The two implementations perform the
 same operations but sum the distance terms in another order and call another exp, so they agree
-to round-off. The exponent of a basis is |X^|^2 - 2 X^.v^ + |v^|^2 in units of the width; with
-inputs beyond their box its terms reach some hundreds, so its round-off (a few hundred x 2.2e-16
-absolute) is the relative error of exp and of the energies: rtol 1e-12 (the largest gap seen,
-1.1e-13, is on a drive of 1e-126, an exponent near 290).
+to round-off, not to the bit: the dot products (a BLAS product in numpy, a loop here) and the
+sums over the nodes run in other orders. The exponent of a basis is |X^|^2 - 2 X^.v^ + |v^|^2
+in units of the width; with inputs beyond their box its terms reach some hundreds, so its
+round-off (a few hundred x 2.2e-16 absolute) is the relative error of exp and of the energies,
+and the law's subtractions (z2 = x2 - alpha1, the feed-forward sums) can amplify it. rtol 1e-12
+is a margin over the largest gap seen on this machine (1.1e-13, on a drive of 1e-126, an
+exponent near 290), not a bound.
 """
 
 import dataclasses as dc
@@ -19,7 +22,9 @@ from numpy.testing import assert_allclose
 
 from ppc_drake.models.ppc_law import FEEDFORWARD, PPC_FAMILY, PpcRbfnnLaw
 from ppc_drake.models.ppc_law_compiled import CompiledPpcLaw
+from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
 from ppc_drake.scenario import load_scenario
+from ppc_drake.systems.ppc_rbfnn_sampler import PpcRbfnnSampler
 from tests.models.test_ppc_law import CONFIG
 
 RTOL = 1e-12
@@ -111,7 +116,7 @@ def test_without_a_bias_estimate_nothing_is_cancelled():
     assert_allclose(force, _compiled(PpcRbfnnLaw(law.config, "ppc-ff"), inputs)[1], rtol=RTOL)
 
 
-@pytest.mark.parametrize("variant", ["ppc", "ppc-ff"])
+@pytest.mark.parametrize("variant", [v for v in PPC_FAMILY if v != "rbfnn-only"])
 def test_a_sample_outside_the_corridor_is_not_finite_on_that_axis_only(variant):
     law = PpcRbfnnLaw(CONFIGS["paper-orbit"], variant)
     inputs = _inputs(law.config, 3, np.random.default_rng(11))
@@ -125,6 +130,58 @@ def test_a_sample_outside_the_corridor_is_not_finite_on_that_axis_only(variant):
     assert_allclose(
         drive[[0, 2, 3, 5]],
         np.concatenate([reference.theta1_drive[keep], reference.theta2_drive[keep]]),
+        rtol=RTOL,
+        atol=0.0,
+    )
+
+
+def test_rbfnn_only_knows_no_corridor_so_outside_it_stays_finite():
+    law = PpcRbfnnLaw(CONFIGS["paper-orbit"], "rbfnn-only")
+    inputs = _inputs(law.config, 3, np.random.default_rng(11))
+    inputs["x1"][1] = inputs["y_r"][1] + 1.01 * inputs["e_h"]
+    finite, force, drive = _compiled(law, inputs)
+    reference = law.evaluate(**inputs)
+    assert finite
+    assert_allclose(force, reference.force_n, rtol=RTOL, atol=0.0)
+    assert_allclose(drive[3:], reference.theta2_drive, rtol=RTOL, atol=0.0)
+
+
+@pytest.mark.parametrize("variant", ["ppc", "ppc-ff-bias"])
+def test_the_sampler_feeds_its_ports_to_the_law_in_their_places(variant):
+    """The sampler's update against the numpy law on the same port values: a port read into
+    another's place (state and theta_hat are both 2n long) moves the held force and drives."""
+    scenario = load_scenario("paper-orbit")
+    config, n, t = scenario.resolved_ppc(), 3, 12.5
+    sampler = PpcRbfnnSampler(
+        ppc_config=config,
+        bound_config=scenario.bound,
+        n_axes=n,
+        period_s=scenario.control_period_s,
+        variant=variant,
+    )
+    inputs = _inputs(config, n, np.random.default_rng(5))
+    inputs["e_h"] = prescribed_bound(t, scenario.bound)
+    inputs["e_h_dot"] = prescribed_bound_rate(t, scenario.bound)
+    inputs["x1"] = inputs["y_r"] + 0.5 * inputs["e_h"] * np.array([0.9, -0.4, 0.2])
+    context = sampler.CreateDefaultContext()
+    context.SetTime(t)
+    ports = {
+        "state": np.concatenate([inputs["x1"], inputs["x2"]]),
+        "reference": np.concatenate([inputs["y_r"], inputs["y_r_dot"], inputs["y_r_ddot"]]),
+        "theta_hat": np.concatenate([inputs["theta1_hat"], inputs["theta2_hat"]]),
+    }
+    if variant == "ppc-ff-bias":
+        ports["bias_acceleration"] = inputs["bias_acceleration"]
+    else:
+        inputs["bias_acceleration"] = None
+    for name, value in ports.items():
+        sampler.GetInputPort(name).FixValue(context, value)
+    held = sampler.EvalUniquePeriodicDiscreteUpdate(context)
+    reference = PpcRbfnnLaw(config, variant).evaluate(**inputs)
+    assert_allclose(held.get_value(0), reference.force_n, rtol=RTOL, atol=0.0)
+    assert_allclose(
+        held.get_value(1),
+        np.concatenate([reference.theta1_drive, reference.theta2_drive]),
         rtol=RTOL,
         atol=0.0,
     )
