@@ -4,7 +4,7 @@ preset: orbit-pwm
 controllers: [ppc-ff, ppc-ff-bias, pid, mpc, pid-cbf, ppc-ff-cbf]
 seeds: random_seed + run index, random_seed = 0
 batch: 25 runs per block of run indices
-code: {ppc_drake: 0.1.0, source: 20952c2a19a890ec, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 3e162ebbae8847af, drake: 1.51.1}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 5.0e-05
