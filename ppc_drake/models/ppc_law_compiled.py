@@ -5,32 +5,22 @@ reference: tests/models/test_ppc_law_compiled.py holds this version to it for ev
 This one exists for speed alone (README, "Speed and memory"): on 3 axes the numpy law is some
 60 array calls of about a microsecond each, most of a paper-orbit run's wall time, where the same
 arithmetic as one compiled loop over the axes costs about a tenth; for a batch's hundreds of
-axes it is still faster than numpy's vectorised calls. No fastmath: it would reorder the sums and
-break the agreement with the reference. The machine code is cached beside the module (or in
-the user's cache, or NUMBA_CACHE_DIR, where that is read-only), so a new process loads it
-instead of compiling it.
+axes it is still faster than numpy's vectorised calls. Compiled as models/compiled.py says (no
+fastmath); the machine code is cached beside the module (or in the user's cache, or
+NUMBA_CACHE_DIR, where that is read-only), so a new process loads it instead of compiling it.
 """
 
 import math
 
-import numba
 import numpy as np
 
+from ppc_drake.models.compiled import compiled
 from ppc_drake.models.ppc_law import FEEDFORWARD, feedforward_mass_kg
 
 _TWO_POW_M34 = 2.0**-0.75
 
 
-def _compiled(function):
-    """numba.njit with numpy's floating-point semantics (a division by zero gives inf or NaN, as
-    in the reference, not ZeroDivisionError), cached on disk where a cache can be written."""
-    try:
-        return numba.njit(cache=True, error_model="numpy")(function)
-    except RuntimeError:  # no writable cache location: compile in each process instead
-        return numba.njit(error_model="numpy")(function)
-
-
-@_compiled
+@compiled
 def _energy(inputs, low, inv_scale, centres_t, centre_norms):
     """S'S of one input vector: GaussianRbf.energy's expansion of the distances, term by term."""
     dim, nodes = centres_t.shape
@@ -48,12 +38,12 @@ def _energy(inputs, low, inv_scale, centres_t, centre_norms):
     return total
 
 
-@_compiled
+@compiled
 def _sig_half(z):
     return math.copysign(math.sqrt(abs(z)), z)
 
 
-@_compiled
+@compiled
 def _law(
     gains,
     flags,
@@ -122,7 +112,8 @@ def _law(
 
 def _network(net):
     """A GaussianRbf's precomputed terms, as _energy reads them (one float array per term)."""
-    return (net.low, net._inv_scale, np.ascontiguousarray(net._centres_t), net._centre_norms)
+    low, inv_scale, centres_t, centre_norms = net.expansion_terms()
+    return (low, inv_scale, np.ascontiguousarray(centres_t), centre_norms)
 
 
 class CompiledPpcLaw:

@@ -53,6 +53,11 @@ class GaussianRbf:
         d2 = (Xs * Xs).sum(axis=1)[:, None] - Xs @ self._centres_t + self._centre_norms
         return np.exp(-d2).sum(axis=1)
 
+    def expansion_terms(self):
+        """(low, 1 / (span eta), 2 v' / eta, |v|^2 / eta^2): the terms energy() expands the
+        distances into, for a compiled twin of it (models/ppc_law_compiled.py)."""
+        return self.low, self._inv_scale, self._centres_t, self._centre_norms
+
 
 def transformation_gain(reach):
     """lam = dz1/de at |e| = reach e_h: (1 + reach^2) / (1 - reach^2)^2 (dimensionless)."""

@@ -54,34 +54,31 @@ def mass(scenario):
     return _entry(ratio <= 1.0 + 1e-12, ratio, 1.0, 0.0, "m phi_low_2")
 
 
+def _saturation_entry(over, t):
+    """The entry of saturated samples `over` (bool per sample at times t)."""
+    return _entry(
+        not over.any(),
+        over.mean() if over.size else 0.0,
+        0.0,
+        _first(t, over),
+        "fraction of samples",
+    )
+
+
 def saturation(force, limits, t):
     """The fraction of commands the actuators could not deliver, or None for an ideal force.
     The force logged at t_k was commanded at t_{k-1}: paired with that time."""
     if limits is None:
         return None
     force, t = force[1:], t[:-1]
-    over = ((force < -limits[:, 0]) | (force > limits[:, 1])).any(axis=1)
-    return _entry(
-        not over.any(),
-        over.mean() if over.size else 0.0,
-        0.0,
-        _first(t, over),
-        "fraction of samples",
-    )
+    return _saturation_entry(((force < -limits[:, 0]) | (force > limits[:, 1])).any(axis=1), t)
 
 
 def nominal_saturation(record, t):
     """saturation() for a filtered controller: the fraction of samples whose nominal force was
     beyond the actuators (the record's last n columns, systems/safety_filter_state.py)."""
     n = record.shape[1] // 3
-    over, t = record[1:, 2 * n :].any(axis=1), t[:-1]
-    return _entry(
-        not over.any(),
-        over.mean() if over.size else 0.0,
-        0.0,
-        _first(t, over),
-        "fraction of samples",
-    )
+    return _saturation_entry(record[1:, 2 * n :].any(axis=1), t[:-1])
 
 
 def _measured(series):
