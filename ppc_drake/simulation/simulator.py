@@ -166,12 +166,14 @@ def advance_exactly(simulator, pwm_systems, boundary_time):
             # just after the period start to read it.
             predicted = pwm.predicted_next_off_time_s(c)
             stops.append(predicted if np.isfinite(predicted) else pwm.next_period_start_s(c))
-        stop = min(stops)
-        status = simulator.AdvanceTo(max(stop, root.get_time()))
-        for pwm, c in zip(pwm_systems, contexts):
-            pwm.switch_off_due(c)
+        stop, t_before = min(stops), root.get_time()
+        status = simulator.AdvanceTo(max(stop, t_before))
+        closed = [pwm.switch_off_due(c) for pwm, c in zip(pwm_systems, contexts)]
         if not status.succeeded() or stop >= boundary_time:
             return status
+        if root.get_time() == t_before and not any(closed):
+            # The same stop again would repeat forever: an off instant that is not due there.
+            raise RuntimeError(f"thruster PWM: no pulse due at its off instant t={stop!r} s")
 
 
 def advance(simulator, scenario, pwm, progress, *, errors=RuntimeError):

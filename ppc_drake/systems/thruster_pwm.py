@@ -3,9 +3,9 @@
 import numpy as np
 from pydrake.systems.framework import LeafSystem, UnrestrictedUpdateEvent, WitnessFunctionDirection
 
+from ppc_drake.models import pwm_compiled
 from ppc_drake.models.actuators import (
     STANDARD_GRAVITY_M_S2,
-    pwm_on_times,
     side_minimum_on_time_s,
     side_thrust_n,
     thrust_matrix,
@@ -16,23 +16,6 @@ from ppc_drake.models.actuators import (
 # witness: isolating a zero that coincides with a timed event would only add steps.
 _FULL_PULSE = 1.0 - 1e-9
 _STOP_MARGIN_ULPS = 64
-
-
-def _due(pulse_start_s, pulse_length_s, t):
-    """Which open pulses have reached their off instant at time t."""
-    return (pulse_length_s > 0.0) & (pulse_start_s + pulse_length_s <= t)
-
-
-def _close(pulse_start_s, pulse_length_s, which, t, on_time_s, carry_n_s, thrust):
-    """Close the pulses `which` at t: add their actual on-time, carry what overshot the plan.
-
-    A witness-triggered close runs at most one isolation window after the planned off instant,
-    and the force stays on until it runs; that extra impulse is taken from the carry, so the
-    accounting stays what the plant received.
-    """
-    actual = np.where(which, t - pulse_start_s, 0.0)
-    extra = np.where(which, actual - pulse_length_s, 0.0)
-    return (on_time_s + actual, np.where(which, 0.0, pulse_length_s), carry_n_s - thrust @ extra)
 
 
 class ThrusterPwm(LeafSystem):
@@ -74,11 +57,14 @@ class ThrusterPwm(LeafSystem):
         the witness redundant, and the witness is evaluated in Python at every step."""
         super().__init__()
         self._switch_by_witness = switch_by_witness
-        self._thrust = thrust_matrix(thruster_set)
+        self._thrust = np.ascontiguousarray(thrust_matrix(thruster_set))
         self._axes, signs = thruster_axes(thruster_set)
-        self._thruster_side = (signs > 0).astype(int)
-        self._side_thrust = side_thrust_n(thruster_set)
-        self._side_min_on_time = side_minimum_on_time_s(thruster_set)
+        self._thruster_side = (signs > 0).astype(np.int64)
+        self._params = (
+            side_thrust_n(thruster_set),
+            side_minimum_on_time_s(thruster_set),
+            float(thruster_set.pwm_period_s),
+        )
         self._thrust_n = np.array([t.thrust_n for t in thruster_set.thrusters])
         self._exhaust_velocity = thruster_set.specific_impulse_s * STANDARD_GRAVITY_M_S2
         self._period = thruster_set.pwm_period_s
@@ -123,34 +109,26 @@ class ThrusterPwm(LeafSystem):
         xd.set_value(self._carry_index, carry)
 
     def _fire(self, context, state):
-        t = context.get_time()
         start, length = self._pulses(context)
-        on_time, length, carry = _close(
+        t = context.get_time()
+        on_time, length, carry = pwm_compiled.fire(
+            t,
             start,
             length,
-            length > 0.0,
-            t,
             context.get_discrete_state(self._on_time_index).get_value(),
             context.get_discrete_state(self._carry_index).get_value(),
-            self._thrust,
-        )
-        axis_on_time, axis_side, carry = pwm_on_times(
             self._command_port.Eval(context),
-            carry,
-            side_thrust=self._side_thrust,
-            side_min_on_time=self._side_min_on_time,
-            period_s=self._period,
-        )
-        length = np.where(
-            axis_side[self._axes] == self._thruster_side, axis_on_time[self._axes], 0.0
+            self._thrust,
+            self._axes,
+            self._thruster_side,
+            self._params,
         )
         self._write(state, on_time, t, length, carry)
 
     def next_off_time_s(self, context):
         """The earliest off instant a witness isolates (s), or inf: full-period pulses excluded."""
         start, length = self._pulses(context)
-        pending = (length > 0.0) & (length < _FULL_PULSE * self._period)
-        return np.min(start + length[pending]) if np.any(pending) else np.inf
+        return start + pwm_compiled.shortest(length, _FULL_PULSE * self._period)
 
     def predicted_next_off_time_s(self, context):
         """The earliest off instant of the NEXT period (s), or inf if it fires no short pulse.
@@ -159,18 +137,13 @@ class ThrusterPwm(LeafSystem):
         values) and the carry left once the open pulses close exactly (as advance_exactly
         closes them), so its on-times are known before it starts.
         """
-        start, length = self._pulses(context)
-        t_next = start + self._period
-        carry = context.get_discrete_state(self._carry_index).get_value()
-        axis_on_time, _, _ = pwm_on_times(
+        t_next = self._pulses(context)[0] + self._period
+        return t_next + pwm_compiled.predicted_shortest(
             self._command_port.Eval(context),
-            carry,
-            side_thrust=self._side_thrust,
-            side_min_on_time=self._side_min_on_time,
-            period_s=self._period,
+            context.get_discrete_state(self._carry_index).get_value(),
+            self._params,
+            _FULL_PULSE * self._period,
         )
-        pending = (axis_on_time > 0.0) & (axis_on_time < _FULL_PULSE * self._period)
-        return t_next + np.min(axis_on_time[pending]) if np.any(pending) else np.inf
 
     def next_period_start_s(self, context):
         """Just after the next period start (s), so that AdvanceTo there handles its event."""
@@ -190,18 +163,16 @@ class ThrusterPwm(LeafSystem):
         then nothing is written, as writing the same state would still invalidate every cache
         downstream."""
         start, length = self._pulses(context)
-        due = _due(start, length, t)
-        if not np.any(due):
-            return None
-        return _close(
+        closed, on_time, length, carry = pwm_compiled.close(
             start,
             length,
-            due,
-            t,
             context.get_discrete_state(self._on_time_index).get_value(),
             context.get_discrete_state(self._carry_index).get_value(),
             self._thrust,
+            t,
+            True,
         )
+        return (on_time, length, carry) if closed else None
 
     def _switch_off(self, context, event, state):
         closed = self._closed(context, context.get_time())
@@ -209,17 +180,19 @@ class ThrusterPwm(LeafSystem):
             self._write(state, closed[0], self._pulses(context)[0], closed[1], closed[2])
 
     def switch_off_due(self, context):
-        """Close, in this System's context, the pulses whose off instant is at or before now."""
+        """Close, in this System's context, the pulses whose off instant is at or before now;
+        whether any was."""
         closed = self._closed(context, context.get_time())
         if closed is None:
-            return
+            return False
         on_time, length, carry = closed
         context.SetDiscreteState(self._on_time_index, on_time)
         context.SetDiscreteState(self._pulse_length_index, length)
         context.SetDiscreteState(self._carry_index, carry)
+        return True
 
     def _open(self, context):
-        return self._pulses(context)[1] > 0.0
+        return context.get_discrete_state(self._pulse_length_index).get_value() > 0.0
 
     def _on_time(self, context):
         start, length = self._pulses(context)
