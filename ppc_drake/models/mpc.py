@@ -61,8 +61,8 @@ def corridor_margin_m(mpc, scenario, mass_kg):
 @dc.dataclass(frozen=True)
 class MpcMove:
     """One sample's solution: the force to hold (n, N), whether it was solved, whether that took
-    the QP (else the LQR's plan was feasible, so optimal), per axis whether the corridor's slack
-    was used, and the solve's wall time (s)."""
+    the QP solver (else the LQR's plan, or the plan under the thrust limits alone, was feasible,
+    so optimal), per axis whether the corridor's slack was used, and the solve's wall time (s)."""
 
     force_n: np.ndarray
     solved: bool
@@ -112,3 +112,67 @@ def lqr_plan(K, period_s, x0, horizon_steps):
         x = closed @ x
         positions.append(x[0])
     return np.array(positions), np.array(accelerations)
+
+
+@dc.dataclass(frozen=True)
+class CondensedHorizon:
+    """The horizon with the states eliminated: [e[k], e'[k]] (k = 1..N, stacked) = free x0 +
+    response a (a = a[0..N-1], m/s^2), and the cost a' hessian a / 2 + (gradient x0)' a + const
+    of the program without its corridor rows (models/mpc.py's objective, fuel term excluded)."""
+
+    free: np.ndarray  # (2N, 2)
+    response: np.ndarray  # (2N, N)
+    hessian: np.ndarray  # (N, N)
+    gradient: np.ndarray  # (N, 2)
+
+
+def condensed_horizon(mpc, period_s):
+    """The CondensedHorizon of the sampled double integrator with the MPC's weights."""
+    N = mpc.horizon_steps
+    A, B = sampled_double_integrator(period_s)
+    P, _ = terminal_weight(mpc, period_s)
+    powers = [np.linalg.matrix_power(A, k) for k in range(N + 1)]
+    free = np.vstack(powers[1:])
+    response = np.zeros((2 * N, N))
+    for k in range(1, N + 1):
+        for j in range(k):
+            response[2 * k - 2 : 2 * k, j] = (powers[k - 1 - j] @ B)[:, 0]
+    W = np.kron(np.eye(N), np.diag([mpc.position_weight, mpc.velocity_weight]))
+    W[-2:, -2:] = P
+    hessian = 2.0 * (response.T @ W @ response + mpc.effort_weight * np.eye(N))
+    return CondensedHorizon(free, response, hessian, 2.0 * response.T @ W @ free)
+
+
+def box_qp(hessian, linear, low, high, upper, lower, *, max_iterations=8):
+    """argmin a' hessian a / 2 + linear' a over low <= a <= high, by primal-dual active sets
+    (Hintermueller, Ito and Kunisch 2002), from the guess `upper`, `lower` (bool, which bounds
+    hold with equality); (a, upper, lower), or None if no active set passed the KKT check within
+    max_iterations.
+
+    What it returns is the exact optimum, whatever the iteration's path: it is accepted only
+    when the KKT conditions of the convex program hold (a within its bounds, the multipliers of
+    the bounds that hold of the right sign), to a relative 1e-10.
+    """
+    span = float(np.max(high - low))
+    for _ in range(max_iterations):
+        free = ~(upper | lower)
+        a = np.where(upper, high, low)
+        if free.any():
+            rhs = -(linear[free] + hessian[np.ix_(free, ~free)] @ a[~free])
+            a[free] = np.linalg.solve(hessian[np.ix_(free, free)], rhs)
+        multiplier = -(hessian @ a + linear)  # of a <= high where > 0, of a >= low where < 0
+        multiplier[free] = 0.0
+        scale = float(np.max(np.abs(linear))) + float(np.max(np.abs(hessian))) * span
+        tol_a, tol_m = 1e-10 * span, 1e-10 * scale
+        if (
+            np.all(a[free] <= high[free] + tol_a)
+            and np.all(a[free] >= low[free] - tol_a)
+            and np.all(multiplier[upper] >= -tol_m)
+            and np.all(multiplier[lower] <= tol_m)
+        ):
+            return np.clip(a, low, high), upper, lower
+        # The next guess (scale 1 between the two: any positive one is the method's).
+        to_upper = multiplier + (a - high) * scale / span > 0.0
+        to_lower = multiplier + (a - low) * scale / span < 0.0
+        upper, lower = to_upper, to_lower & ~to_upper
+    return None

@@ -253,8 +253,9 @@ def unit_costs(scenario):
 
 def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm")):
     """Per preset, the MPC's compute per sample (ms) over one run's samples, solved again from
-    what the controller saw: the QP every time (median, p95, worst) and with the LQR plan's
-    shortcut; how many samples needed the QP; the barrier filter's cost (us)."""
+    what the controller saw: the QP every time (median, p95, worst) and with the LQR plan and
+    the plan under the thrust limits tried first (the controller's default); how many samples
+    needed the QP; the barrier filter's cost (us)."""
     costs = {}
     for name in presets:
         scenario = load_scenario(name, assignments=[f"duration_s={duration_s}"])
@@ -478,7 +479,7 @@ def format_report(report):
         lines.append(
             f"mpc on {name}: QP per sample {q['qp']['median_ms']:.2f} ms median, "
             f"{q['qp']['p95_ms']:.2f} p95, {q['qp']['worst_ms']:.2f} worst; with the LQR "
-            f"plan's shortcut {q['with_shortcut']['median_ms']:.3f} ms median "
+            f"and limited plans first {q['with_shortcut']['median_ms']:.3f} ms median "
             f"({q['qp_samples']} of {q['samples']} samples needed the QP); barrier filter "
             f"{q['barrier_filter_us']:.0f} us"
         )

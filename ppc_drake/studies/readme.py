@@ -393,7 +393,8 @@ def alternatives(files):
     note = [
         "The MPC's compute column is the QP solved at every sample of a bench run "
         "(`report/bench.json`). The controller itself solves it only where the unconstrained "
-        "(LQR) plan would break a constraint, its default:"
+        "(LQR) plan would break a constraint and, with thrust limits, so would the plan under "
+        "the limits alone (docs/mpc-cbf.md), its default:"
     ] + [
         f"- {scenario}: the QP was needed on {c['qp_samples']} of {c['samples']} samples; "
         f"with that shortcut a sample takes {c['with_shortcut']['median_ms']:.2f} ms median, "

@@ -6,7 +6,14 @@ import time
 import numpy as np
 from pydrake.solvers import ClarabelSolver, MathematicalProgram
 
-from ppc_drake.models.mpc import MpcMove, lqr_plan, sampled_double_integrator, terminal_weight
+from ppc_drake.models.mpc import (
+    MpcMove,
+    box_qp,
+    condensed_horizon,
+    lqr_plan,
+    sampled_double_integrator,
+    terminal_weight,
+)
 from ppc_drake.models.prescribed_performance import prescribed_bound
 
 
@@ -16,7 +23,9 @@ class CorridorMpc:
     Nothing couples the axes (each is its own double integrator, corridor and thrust limits),
     so the program is n programs of one axis: an axis whose LQR plan keeps its constraints
     takes that plan (models/mpc.lqr_plan: it is the program's solution) without calling the
-    solver, and only the others are solved. `shortcut=False`, or a fuel term, always solves.
+    solver; with thrust limits, one whose optimum under the limits alone keeps the corridor
+    takes that (models/mpc.box_qp: the program's solution too, docs/mpc-cbf.md); only the
+    others are solved. `shortcut=False`, or a fuel term, always solves.
     The states stay variables (a sparse program: Clarabel solved it in 2.5 ms a sample for
     three axes, the condensed one with the states eliminated in 7.7 ms), and each kind of row
     is one binding (Drake translates every binding at every solve).
@@ -35,6 +44,10 @@ class CorridorMpc:
         self._axes = [
             _AxisProgram(mpc, period_s, mass_kg, self._limits is not None) for _ in range(n_axes)
         ]
+        self._horizon = condensed_horizon(mpc, period_s)
+        # Each axis's active thrust bounds at its last limited plan: the next sample's guess.
+        no_bounds = np.zeros(mpc.horizon_steps, bool)
+        self._active = [(no_bounds, no_bounds)] * n_axes
         # Clarabel (interior point) solves it to 1e-8. OSQP (ADMM), the other QP solver of
         # Drake's wheel, returned at its default tolerances a first move 65 % short of the
         # thrust limit it should sit at; at 1e-8 it agreed, in 6x Clarabel's time.
@@ -60,6 +73,11 @@ class CorridorMpc:
             if self._limits is not None:
                 solve |= np.any((forces < -self._limits[:, 0]) | (forces > self._limits[:, 1]), 0)
             force[~solve] = forces[0, ~solve]
+            if self._limits is not None:
+                for j in np.flatnonzero(solve):
+                    move = self._limited_plan(j, e[j], e_dot[j], path_ddot[:, j], half)
+                    if move is not None:
+                        force[j], solve[j] = move, False
         for j in np.flatnonzero(solve):
             limits = None if self._limits is None else self._limits[j]
             axis = self._axes[j]
@@ -73,6 +91,27 @@ class CorridorMpc:
         if self._limits is not None:  # the solver's tolerance can overshoot a bound (~1e-6 N)
             force = np.clip(force, -self._limits[:, 0], self._limits[:, 1])
         return MpcMove(force, True, slack, time.perf_counter() - start, qp=bool(solve.any()))
+
+    def _limited_plan(self, j, e, e_dot, path_ddot, half):
+        """Axis j's force (N) if the optimum under its thrust limits alone keeps the corridor,
+        else None. Like the LQR plan: the optimum of the program without the corridor rows is,
+        when it keeps them, the program's (with no slack used)."""
+        h, m = self._horizon, self._mass
+        low = -self._limits[j, 0] / m - path_ddot
+        high = self._limits[j, 1] / m - path_ddot
+        x0 = np.array([e, e_dot])
+        upper, lower = self._active[j]
+        # The guess: the last plan's active bounds, one sample on (the horizon recedes).
+        upper, lower = np.append(upper[1:], upper[-1]), np.append(lower[1:], lower[-1])
+        plan = box_qp(h.hessian, h.gradient @ x0, low, high, upper, lower)
+        if plan is None:
+            return None
+        a, upper, lower = plan
+        self._active[j] = (upper, lower)
+        positions = (h.free @ x0 + h.response @ a)[0::2]
+        if np.any(np.abs(positions) > half):
+            return None
+        return m * (a[0] + path_ddot[0])
 
 
 class _AxisProgram:

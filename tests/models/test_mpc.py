@@ -1,11 +1,22 @@
-"""The MPC's numpy model: its Riccati solution against Drake's, and the tightening rule; the MPC
+"""The MPC's numpy model: its Riccati solution against Drake's, the tightening rule, the
+condensed horizon against the model stepped by hand and the box QP against enumeration; the MPC
 the closed loop builds: its mass and its margin against the docs' rules, computed anew."""
+
+import itertools
 
 import numpy as np
 import pytest
 from pydrake.math import DiscreteAlgebraicRiccatiEquation
 
-from ppc_drake.models.mpc import Mpc, corridor_margin_m, riccati, sampled_double_integrator
+from ppc_drake.models.mpc import (
+    Mpc,
+    box_qp,
+    condensed_horizon,
+    corridor_margin_m,
+    riccati,
+    sampled_double_integrator,
+    terminal_weight,
+)
 from ppc_drake.models.sensing import steady_state_predicted_covariance
 from ppc_drake.scenario import load_scenario
 from ppc_drake.simulation.closed_loop import build_closed_loop, mpc_program
@@ -116,12 +127,14 @@ def test_the_closed_loops_mpc_assumes_the_pids_nominal_mass(orbit_pwm_loop):
 
 
 def test_the_closed_loops_mpc_tightens_the_corridor_by_the_documented_rule(orbit_pwm_loop):
-    """0.2 m off at t = 0 the LQR plan asks for more than 10 mN: every axis is solved, and its
-    corridor rows are e_h - margin with the rule's margin (the camera's 1 cm noise makes it
-    2.7 mm; the disturbance's share is 2e-9 m)."""
+    """1 mm inside e_h(0) = 1.1 m at t = 0, so inside the tightened corridor neither the LQR
+    plan (it asks for more than 10 mN) nor the plan under the thrust limits (the error leaves
+    the tightened corridor in a sample): every axis is solved, and its corridor rows are e_h -
+    margin with the rule's margin (the camera's 1 cm noise makes it 2.7 mm; the disturbance's
+    share is 2e-9 m)."""
     scenario, loop = orbit_pwm_loop
     program = loop.systems["controller"]._program
-    margin = _tightening(program, scenario, 0.0, np.full(3, 0.2), np.zeros(3))
+    margin = _tightening(program, scenario, 0.0, np.full(3, 1.099), np.zeros(3))
     expected = _expected_margin(scenario, 250.0)
     assert 2e-3 < expected < 3e-3
     np.testing.assert_allclose(margin, expected, rtol=1e-9)
@@ -147,3 +160,77 @@ def test_without_a_camera_the_closed_loops_margin_is_the_disturbance_over_the_mp
     expected = 3.0 * 0.5 * scenario.orbit.disturbance_std_n / 250.0 * scenario.control_period_s**2
     np.testing.assert_allclose(_expected_margin(scenario, 250.0), expected, rtol=1e-15)
     np.testing.assert_allclose(margin, expected, rtol=1e-9)
+
+
+def _enumerated_box_qp(M, q, low, high):
+    """The box QP's optimum by enumeration: every assignment of each variable to its lower
+    bound, its upper bound or free, the free ones solved from their stationarity, kept if
+    within the bounds; the least objective among those. The optimum lies on one such face."""
+    best, best_cost = None, np.inf
+    for choice in itertools.product((0, 1, 2), repeat=len(q)):
+        choice = np.array(choice)
+        a = np.where(choice == 1, low, high)
+        free = choice == 0
+        if free.any():
+            rhs = -(q[free] + M[np.ix_(free, ~free)] @ a[~free])
+            a[free] = np.linalg.solve(M[np.ix_(free, free)], rhs)
+        if np.all(a >= low - 1e-12) and np.all(a <= high + 1e-12):
+            cost = 0.5 * a @ M @ a + q @ a
+            if cost < best_cost:
+                best, best_cost = a, cost
+    return best
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_the_box_qp_is_the_enumerated_optimum(seed):
+    """Random convex programs of 5 variables, some bounds binding, some not, from a wrong guess:
+    box_qp's answer is the enumerated optimum (to the linear solves' round-off)."""
+    rng = np.random.default_rng(seed)
+    L = rng.normal(size=(5, 5))
+    M = L @ L.T + 0.1 * np.eye(5)
+    q = rng.normal(scale=3.0, size=5)
+    low = -rng.uniform(0.1, 1.0, 5)
+    high = rng.uniform(0.1, 1.0, 5)
+    guess = rng.random(5) < 0.5
+    plan = box_qp(M, q, low, high, guess, np.zeros(5, bool), max_iterations=50)
+    assert plan is not None
+    a, upper, lower = plan
+    expected = _enumerated_box_qp(M, q, low, high)
+    np.testing.assert_allclose(a, expected, atol=1e-9)
+    np.testing.assert_array_equal(upper, np.isclose(expected, high, rtol=0, atol=1e-12))
+    np.testing.assert_array_equal(lower, np.isclose(expected, low, rtol=0, atol=1e-12))
+
+
+def test_the_box_qp_returns_nothing_it_has_not_verified():
+    """With one iteration from the empty guess, a program whose optimum holds a bound gets None
+    (the unconstrained minimiser fails the check), never that minimiser."""
+    M, q = np.eye(2), np.array([-5.0, 0.0])  # unconstrained optimum (5, 0), bound a0 <= 1
+    low, high = np.full(2, -1.0), np.full(2, 1.0)
+    none = np.zeros(2, bool)
+    assert box_qp(M, q, low, high, none, none, max_iterations=1) is None
+    a, upper, lower = box_qp(M, q, low, high, none, none)
+    np.testing.assert_allclose(a, [1.0, 0.0], atol=1e-15)
+    assert upper.tolist() == [True, False] and not lower.any()
+
+
+def test_the_condensed_horizon_is_the_programs_model_and_cost():
+    """The condensed horizon's states are the double integrator stepped by hand, and its
+    objective is the program's x'Wx + R a'a (terminal weight P on x[N]) up to its constant."""
+    mpc = Mpc(horizon_steps=6, velocity_weight=0.3, effort_weight=2.0)
+    h = condensed_horizon(mpc, 0.1)
+    A, B = sampled_double_integrator(0.1)
+    P, _ = terminal_weight(mpc, 0.1)
+    rng = np.random.default_rng(0)
+    x0, a = rng.normal(size=2), rng.normal(size=6)
+    x, states, cost = x0, [], mpc.effort_weight * a @ a
+    Q = np.diag([mpc.position_weight, mpc.velocity_weight])
+    for k in range(6):
+        x = A @ x + B[:, 0] * a[k]
+        states.append(x)
+        cost += x @ (P if k == 5 else Q) @ x
+    np.testing.assert_allclose(h.free @ x0 + h.response @ a, np.concatenate(states), rtol=1e-13)
+    W = np.kron(np.eye(6), Q)
+    W[-2:, -2:] = P
+    constant = (h.free @ x0) @ W @ (h.free @ x0)
+    condensed = 0.5 * a @ h.hessian @ a + (h.gradient @ x0) @ a + constant
+    np.testing.assert_allclose(condensed, cost, rtol=1e-12)

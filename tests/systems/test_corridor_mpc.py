@@ -205,23 +205,17 @@ def test_with_the_riccati_terminal_weight_the_first_move_does_not_depend_on_the_
     )
 
 
-@pytest.mark.parametrize(
-    "limits, bound, solved_axes",
-    [(np.full((3, 2), 0.01), WIDE, [0, 1, 2]), (None, Bound(a=0.0, b=0.004), [1])],
-    ids=["thrust limit", "corridor"],
-)
-def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_a_constraint(
-    limits, bound, solved_axes
-):
-    """y leaves at 1 cm/s: the LQR brakes it too late for a 4 mm corridor; every axis's LQR
-    asks for more than 10 mN. Only the axes whose plan breaks a constraint are solved; the
-    others take the LQR plan, their exact optimum, which the solver's answer matches to the
-    bound its tolerance gives (_first_move_tolerance: the optimum's cost is the LQR's value
-    x0'(P - Q) x0, Drake's P, as the program leaves out the fixed x[0]'Q x[0])."""
+def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_the_corridor():
+    """y leaves at 1 cm/s: the LQR brakes it too late for a 4 mm corridor. Only the axis whose
+    plan breaks it is solved; the others take the LQR plan, their exact optimum, which the
+    solver's answer matches to the bound its tolerance gives (_first_move_tolerance: the
+    optimum's cost is the LQR's value x0'(P - Q) x0, Drake's P, as the program leaves out the
+    fixed x[0]'Q x[0])."""
+    bound, solved_axes = Bound(a=0.0, b=0.004), [1]
     e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
     args = (0.0, e, e_dot, np.zeros((30, 3)))
-    planned = _program(limits=limits, bound=bound, shortcut=True).move(*args)
-    solved = _program(limits=limits, bound=bound).move(*args)
+    planned = _program(bound=bound, shortcut=True).move(*args)
+    solved = _program(bound=bound).move(*args)
     assert planned.qp and solved.qp
     np.testing.assert_allclose(planned.force_n[solved_axes], solved.force_n[solved_axes], rtol=1e-9)
     K = _lqr_gain(Mpc())
@@ -234,6 +228,57 @@ def test_the_shortcut_solves_the_qp_when_the_lqr_plan_breaks_a_constraint(
         tolerance = _first_move_tolerance(Mpc(), MASS, [x0 @ (P - Q) @ x0])
         assert abs(planned.force_n[j] - solved.force_n[j]) <= tolerance
     assert np.all(np.abs(planned.force_n[solved_axes] - lqr[solved_axes]) > 1e-3 * 0.01)
+
+
+def _solved_cost(limits, bound, x0, path_ddot):
+    """The optimal objective of one axis's program, solved anew (_independent_program)."""
+    mpc = Mpc()
+    half = _corridor_half_widths(0.0, bound, mpc.horizon_steps)
+    return _independent_program(mpc, MASS, x0, path_ddot, half, limits)[1]
+
+
+@pytest.mark.parametrize("path_ddot", [0.0, 2e-5], ids=["still path", "accelerating path"])
+def test_under_a_thrust_limit_the_limited_plan_is_the_optimum_without_a_solve(path_ddot):
+    """Every axis's LQR asks for more than its 10 mN, the corridor is wide: the optimum under the
+    thrust limits alone (models/mpc.box_qp) keeps the corridor, so it is the program's and the
+    QP is not called. The solver's answer matches it to the bound its tolerance gives
+    (_first_move_tolerance, at the independently built program's optimal cost), and the first
+    force sits at the limit the LQR's exceeds."""
+    limits = np.array([[0.01, 0.01], [0.01, 0.01], [0.004, 0.02]])
+    e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
+    args = (0.0, e, e_dot, np.full((30, 3), path_ddot))
+    planned = _program(limits=limits, shortcut=True).move(*args)
+    solved = _program(limits=limits).move(*args)
+    assert planned.solved and not planned.qp and solved.qp
+    assert not planned.slack_used.any()
+    for j in range(3):
+        x0 = np.array([e[j], e_dot[j]])
+        cost = _solved_cost(limits[j], WIDE, x0, np.full(30, path_ddot))
+        tolerance = _first_move_tolerance(Mpc(), MASS, [cost])
+        assert abs(planned.force_n[j] - solved.force_n[j]) <= tolerance
+    K = _lqr_gain(Mpc())
+    lqr = MASS * path_ddot - MASS * (K[0] * e + K[1] * e_dot)
+    assert np.all(np.abs(lqr) > limits.max(axis=1))
+    np.testing.assert_allclose(
+        planned.force_n, np.where(lqr > 0, limits[:, 1], -limits[:, 0]), rtol=1e-12
+    )
+
+
+def test_when_the_limited_plan_breaks_the_corridor_the_qp_is_solved():
+    """y leaves at 1 cm/s inside 4 mm: under 10 mN it cannot brake in time, so the limited plan
+    breaks the corridor and the QP (with its slack) decides y; x and z keep theirs without it."""
+    limits = np.full((3, 2), 0.01)
+    bound = Bound(a=0.0, b=0.004)
+    e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
+    args = (0.0, e, e_dot, np.zeros((30, 3)))
+    planned = _program(limits=limits, bound=bound, shortcut=True).move(*args)
+    solved = _program(limits=limits, bound=bound).move(*args)
+    assert planned.qp and planned.slack_used[1] and solved.slack_used[1]
+    np.testing.assert_allclose(planned.force_n[1], solved.force_n[1], rtol=1e-12)
+    for j in (0, 2):
+        cost = _solved_cost(limits[j], bound, np.array([e[j], e_dot[j]]), np.zeros(30))
+        tolerance = _first_move_tolerance(Mpc(), MASS, [cost])
+        assert abs(planned.force_n[j] - solved.force_n[j]) <= tolerance
 
 
 def test_the_margin_tightens_the_corridor():
@@ -290,13 +335,16 @@ def test_the_corridor_rows_are_the_corridor_at_the_predicted_samples():
 
 
 def test_the_shortcut_checks_each_sides_limit():
-    """The LQR asks for about -0.027 N: past F- = 5 mN, inside F+ = 50 mN."""
+    """The LQR asks for about -0.027 N: past F- = 5 mN, inside F+ = 50 mN. Its plan is refused
+    and the limited plan holds F- (the solver's answer to its tolerance)."""
     limits = np.array([[0.005, 0.05]])
     args = (0.0, np.array([3e-4]), np.zeros(1), np.zeros((30, 1)))
     planned = _program(limits=limits, n=1, shortcut=True).move(*args)
     solved = _program(limits=limits, n=1).move(*args)
-    assert planned.qp
-    np.testing.assert_allclose(planned.force_n, solved.force_n, rtol=1e-9)
+    assert not planned.qp and solved.qp
+    np.testing.assert_allclose(planned.force_n, [-0.005], rtol=1e-12)
+    cost = _solved_cost(limits[0], WIDE, np.array([3e-4, 0.0]), np.zeros(30))
+    assert abs(planned.force_n[0] - solved.force_n[0]) <= _first_move_tolerance(Mpc(), MASS, [cost])
 
 
 def test_the_limits_bound_the_force_with_the_paths_acceleration_in_it():
