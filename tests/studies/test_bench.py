@@ -9,10 +9,11 @@ from ppc_drake.studies.readme import _law_cost_line
 def test_the_qp_costs_replay_the_runs_samples_and_count_those_that_needed_the_qp():
     costs = qp_costs(5.0, presets=("orbit-pwm", "paper-orbit"))
     pwm, orbit = costs["orbit-pwm"], costs["paper-orbit"]
-    # 10 mN thrusters: the LQR's plan asks for more at every sample, so each needs the QP;
-    # paper-orbit's ideal force never does in its first seconds.
-    assert pwm["qp_samples"] == pwm["samples"] == 50
-    assert orbit["qp_samples"] == 0
+    # 10 mN thrusters: the LQR's plan asks for more at every sample, but in the first seconds
+    # the plan under the limits alone keeps the 1.1 m corridor, so no sample needs the QP;
+    # paper-orbit's ideal force never does then either.
+    assert pwm["samples"] == orbit["samples"] == 50
+    assert pwm["qp_samples"] == orbit["qp_samples"] == 0
     for c in costs.values():
         q = c["qp"]
         assert 0 < q["median_ms"] <= q["p95_ms"] <= q["worst_ms"]

@@ -446,12 +446,13 @@ def test_a_list_field_takes_a_vector_dispersion_and_each_run_reruns(tmp_path):
 
 
 def test_the_filtered_and_mpc_runs_count_their_samples_in_rows_and_summary(tmp_path):
-    """orbit-pwm's 10 mN thrusters: the rows carry each run's filter and QP counts, a run alone
-    gives the same counts, and the summary's totals are the rows' sums. (In these 20 s the
-    barrier does not act yet: tests/simulation/test_mpc_cbf.py flies it long enough.)"""
+    """orbit-pwm's 10 mN thrusters, its corridor shrunk in 10 s instead of 300 s so that within
+    these 20 s it closes on the 0.3 m initial error faster than 10 mN can follow: the MPC needs
+    its QP (the plans tried first break the corridor). The rows carry each run's filter and QP
+    counts, a run alone gives the same counts, and the summary's totals are the rows' sums."""
     config = tmp_path / "pwm.yaml"
     config.write_text(
-        "scenario:\n  duration_s: 20.0\n"
+        "scenario:\n  duration_s: 20.0\n  bound: {a: 1.0, T: 10.0, b: 0.1}\n"
         "dispersions:\n  orbit.mass_kg: !Uniform {min: 250.0, max: 350.0}\n"
     )
     out = tmp_path / "c"
@@ -483,7 +484,7 @@ def test_the_filtered_and_mpc_runs_count_their_samples_in_rows_and_summary(tmp_p
         alone = json.loads((tmp_path / controller / "metrics.json").read_text())["runs"]
         for key in keys:
             assert int(mine[1][key]) == alone[controller][key]
-    assert summary["mpc"]["controller_events"]["qp_samples"] > 0  # the thrust limit binds
+    assert summary["mpc"]["controller_events"]["qp_samples"] > 0
 
 
 # The summary and the resume, on results.csv files written by hand (no simulation): each number
