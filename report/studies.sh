@@ -15,9 +15,7 @@ if part towing; then
     sim towing --out report/towing
     sim towing --controller pid --config ppc_drake/scenario/tuned/towing-pid.yaml \
         --out report/towing-pid-tuned
-    # mpc is not in the list yet: its QP at every sample on every axis makes its towing spread
-    # take hours here.
-    for controller in pid-cbf ppc-ff-cbf; do
+    for controller in pid-cbf ppc-ff-cbf mpc; do
         sim towing --controller "$controller" --out "report/towing-$controller"
     done
 fi

@@ -232,9 +232,8 @@ def bench(data):
 
 # The towing study flies every controller with the preset's gains; the tuned PID is the same
 # spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml), and the
-# barrier-filtered controllers each fly it on their own (report/studies.sh; not yet mpc, whose
-# spread takes hours here).
-TOWING_ALTERNATIVES = ("pid-cbf", "ppc-ff-cbf")
+# barrier-filtered controllers and the MPC each fly it on their own (report/studies.sh).
+TOWING_ALTERNATIVES = ("pid-cbf", "ppc-ff-cbf", "mpc")
 TOWING_PRESET, TOWING_TUNED_PID = "towing/summary.json", "towing-pid-tuned/summary.json"
 ALTERNATIVE_FILES = {c: f"towing-{c}/summary.json" for c in TOWING_ALTERNATIVES}
 TOWING_FILES = (TOWING_PRESET, TOWING_TUNED_PID, *ALTERNATIVE_FILES.values())
