@@ -10,13 +10,13 @@
 # searches are missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-# Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 40 s here (the
-# MPC's minutes), a paper-orbit run about 2 s. On orbit-pwm the budget is smaller: 16 (two
+# Evaluations per method: an orbit-pwm run of 4000 s with its PWM takes about 30 s here (the
+# MPC's about 50 s), a paper-orbit run about 2 s. On orbit-pwm the budget is smaller: 16 (two
 # CMA-ES generations of 8) for the paper's law, 12 for the others, and 4 for the PID (every
-# run of its Monte Carlo already breaches) and the MPC (the slowest), so that the scenario's
-# searches take about an hour and a half on 2 cores.
+# run of its Monte Carlo already breaches), so that the scenario's searches take about an hour
+# on 2 cores.
 declare -A budget=([paper-orbit]=40 [air-bearing]=24 [orbit-pwm]=12
-    [orbit-pwm/ppc]=16 [orbit-pwm/pid]=4 [orbit-pwm/mpc]=4)
+    [orbit-pwm/ppc]=16 [orbit-pwm/pid]=4)
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(paper-orbit air-bearing orbit-pwm)
 for scenario in "${scenarios[@]}"; do
