@@ -62,13 +62,16 @@ def corridor_margin_m(mpc, scenario, mass_kg):
 class MpcMove:
     """One sample's solution: the force to hold (n, N), whether it was solved, whether that took
     the QP solver (else the LQR's plan, or the plan under the thrust limits alone, was feasible,
-    so optimal), per axis whether the corridor's slack was used, and the solve's wall time (s)."""
+    so optimal), per axis whether the corridor's slack was used, the solve's wall time (s), and
+    which axes the solver decided and the limited plans' active bounds."""
 
     force_n: np.ndarray
     solved: bool
     slack_used: np.ndarray
     solve_time_s: float
     qp: bool = True
+    qp_axes: np.ndarray | None = None  # (n,) bool: the axes the QP solver decided
+    active: np.ndarray | None = None  # (n, 2, N) bool: CorridorMpc.move's, for the next sample
 
 
 def sampled_double_integrator(period_s):
@@ -149,11 +152,20 @@ def box_qp(hessian, linear, low, high, upper, lower, *, max_iterations=8):
     hold with equality); (a, upper, lower), or None if no active set passed the KKT check within
     max_iterations.
 
-    What it returns is the exact optimum, whatever the iteration's path: it is accepted only
-    when the KKT conditions of the convex program hold (a within its bounds, the multipliers of
-    the bounds that hold of the right sign), to a relative 1e-10.
+    What it returns is the optimum whatever the iteration's path: it is accepted only when the
+    KKT conditions of the convex program hold (a within its bounds, the multipliers of the
+    bounds that hold of the right sign), to 1e-10 of each variable's range and of the
+    gradient's scale. Bounds that are not finite, or a range that is empty, get None.
     """
-    span = float(np.max(high - low))
+    width = high - low
+    if not (np.all(np.isfinite(width)) and np.all(width >= 0.0)):
+        return None
+    span = float(np.max(width))
+    scale = float(np.max(np.abs(linear))) + float(np.max(np.abs(hessian))) * span
+    tol_a, tol_m = 1e-10 * width, 1e-10 * scale
+    # The active-set update's weight between the multipliers and the bounds' violations (any
+    # positive one is the method's): the multipliers' scale per unit of a.
+    weight = scale / span if span > 0.0 else 1.0
     for _ in range(max_iterations):
         free = ~(upper | lower)
         a = np.where(upper, high, low)
@@ -162,17 +174,14 @@ def box_qp(hessian, linear, low, high, upper, lower, *, max_iterations=8):
             a[free] = np.linalg.solve(hessian[np.ix_(free, free)], rhs)
         multiplier = -(hessian @ a + linear)  # of a <= high where > 0, of a >= low where < 0
         multiplier[free] = 0.0
-        scale = float(np.max(np.abs(linear))) + float(np.max(np.abs(hessian))) * span
-        tol_a, tol_m = 1e-10 * span, 1e-10 * scale
         if (
-            np.all(a[free] <= high[free] + tol_a)
-            and np.all(a[free] >= low[free] - tol_a)
+            np.all(a[free] <= high[free] + tol_a[free])
+            and np.all(a[free] >= low[free] - tol_a[free])
             and np.all(multiplier[upper] >= -tol_m)
             and np.all(multiplier[lower] <= tol_m)
         ):
             return np.clip(a, low, high), upper, lower
-        # The next guess (scale 1 between the two: any positive one is the method's).
-        to_upper = multiplier + (a - high) * scale / span > 0.0
-        to_lower = multiplier + (a - low) * scale / span < 0.0
+        to_upper = multiplier + (a - high) * weight > 0.0
+        to_lower = multiplier + (a - low) * weight < 0.0
         upper, lower = to_upper, to_lower & ~to_upper
     return None

@@ -55,7 +55,8 @@ class GaussianRbf:
 
     def expansion_terms(self):
         """(low, 1 / (span eta), 2 v' / eta, |v|^2 / eta^2): the terms energy() expands the
-        distances into, for a compiled twin of it (models/ppc_law_compiled.py)."""
+        distances into, for a compiled twin of it (models/ppc_law_compiled.py); the network's
+        own arrays, to be read only."""
         return self.low, self._inv_scale, self._centres_t, self._centre_norms
 
 

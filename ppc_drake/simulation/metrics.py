@@ -130,9 +130,8 @@ def controller_events(series):
         counts["filter_saturated_samples"] = int(record[:, 2 * n :].any(axis=1).sum())
     if "mpc_status" in series:
         record = series["mpc_status"][1:]
-        counts["qp_samples"] = int(
-            (record[:, 1] == 1.0).sum()
-        )  # the others: the LQR or the limited plan
+        # The other samples took the LQR plan or the plan under the thrust limits alone.
+        counts["qp_samples"] = int((record[:, 1] == 1.0).sum())
         counts["qp_failed_samples"] = int((record[:, 0] == 0.0).sum())
         counts["slack_samples"] = int(record[:, 2:].any(axis=1).sum())
     if counts:

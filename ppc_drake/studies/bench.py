@@ -279,10 +279,10 @@ def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm")):
         timed = {}
         for label, shortcut in (("qp", False), ("with_shortcut", True)):
             program = mpc_program(scenario, n, shortcut=shortcut)
-            times = []
+            times, active = [], None
             for args in inputs:
                 start = time.perf_counter()
-                program.move(*args)
+                active = program.move(*args, active).active  # as MpcController keeps them
                 times.append(time.perf_counter() - start)
             times = 1e3 * np.array(times)
             timed[label] = {

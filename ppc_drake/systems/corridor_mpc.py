@@ -1,5 +1,6 @@
 """The corridor MPC's quadratic program (models/mpc.py, docs/mpc-cbf.md), built once with
-Drake's MathematicalProgram and solved by Clarabel at every sample."""
+Drake's MathematicalProgram and solved by Clarabel at the samples the cheaper plans do not
+settle."""
 
 import time
 
@@ -45,23 +46,31 @@ class CorridorMpc:
             _AxisProgram(mpc, period_s, mass_kg, self._limits is not None) for _ in range(n_axes)
         ]
         self._horizon = condensed_horizon(mpc, period_s)
-        # Each axis's active thrust bounds at its last limited plan: the next sample's guess.
-        no_bounds = np.zeros(mpc.horizon_steps, bool)
-        self._active = [(no_bounds, no_bounds)] * n_axes
         # Clarabel (interior point) solves it to 1e-8. OSQP (ADMM), the other QP solver of
         # Drake's wheel, returned at its default tolerances a first move 65 % short of the
         # thrust limit it should sit at; at 1e-8 it agreed, in 6x Clarabel's time.
         self._solver = ClarabelSolver()
 
-    def move(self, t, e, e_dot, path_ddot):
+    def move(self, t, e, e_dot, path_ddot, active=None):
         """The force (n, N) to hold from t (s) for error e (m), its rate e_dot (m/s) and the
-        planned path's acceleration path_ddot (N, n: m/s^2 at t_0..t_{N-1})."""
+        planned path's acceleration path_ddot (N, n: m/s^2 at t_0..t_{N-1}).
+
+        active (n, 2, N) bool: per axis the thrust bounds [upper, lower] active at its last
+        limited plan, where that plan starts its search (None: none). The move carries the new
+        ones: the caller keeps them (MpcController in its Context), so that a move depends on
+        its arguments alone.
+        """
         n, N, T = self._n, self._N, self._T
         start = time.perf_counter()
+        active = np.zeros((n, 2, N), bool) if active is None else np.array(active, bool)
         if not all(np.isfinite(v).all() for v in (e, e_dot, path_ddot)):
             # A failed solve: NaN passes the shortcut's comparisons, and Clarabel takes NaN bounds.
             return MpcMove(
-                np.full(n, np.nan), False, np.zeros(n, bool), time.perf_counter() - start
+                np.full(n, np.nan),
+                False,
+                np.zeros(n, bool),
+                time.perf_counter() - start,
+                active=active,
             )
         half = prescribed_bound(t + T * np.arange(1, N + 1), self._bound) - self._margin
         force, slack = np.empty(n), np.zeros(n, bool)
@@ -75,7 +84,7 @@ class CorridorMpc:
             force[~solve] = forces[0, ~solve]
             if self._limits is not None:
                 for j in np.flatnonzero(solve):
-                    move = self._limited_plan(j, e[j], e_dot[j], path_ddot[:, j], half)
+                    move = self._limited_plan(j, e[j], e_dot[j], path_ddot[:, j], half, active)
                     if move is not None:
                         force[j], solve[j] = move, False
         for j in np.flatnonzero(solve):
@@ -85,29 +94,36 @@ class CorridorMpc:
             result = self._solver.Solve(axis.prog)
             if not result.is_success():
                 elapsed = time.perf_counter() - start
-                return MpcMove(np.full(n, np.nan), False, np.zeros(n, bool), elapsed)
+                return MpcMove(np.full(n, np.nan), False, np.zeros(n, bool), elapsed, active=active)
             force[j] = self._mass * (result.GetSolution(axis.a[0]) + path_ddot[0, j])
             slack[j] = result.GetSolution(axis.s).max() > 1e-9
         if self._limits is not None:  # the solver's tolerance can overshoot a bound (~1e-6 N)
             force = np.clip(force, -self._limits[:, 0], self._limits[:, 1])
-        return MpcMove(force, True, slack, time.perf_counter() - start, qp=bool(solve.any()))
+        return MpcMove(
+            force,
+            True,
+            slack,
+            time.perf_counter() - start,
+            qp=bool(solve.any()),
+            qp_axes=solve,
+            active=active,
+        )
 
-    def _limited_plan(self, j, e, e_dot, path_ddot, half):
+    def _limited_plan(self, j, e, e_dot, path_ddot, half, active):
         """Axis j's force (N) if the optimum under its thrust limits alone keeps the corridor,
-        else None. Like the LQR plan: the optimum of the program without the corridor rows is,
-        when it keeps them, the program's (with no slack used)."""
+        else None; active[j] (the search's start) becomes that optimum's active bounds. Like the
+        LQR plan: the optimum of the program without the corridor rows is, when it keeps them,
+        the program's (with no slack used)."""
         h, m = self._horizon, self._mass
         low = -self._limits[j, 0] / m - path_ddot
         high = self._limits[j, 1] / m - path_ddot
         x0 = np.array([e, e_dot])
-        upper, lower = self._active[j]
         # The guess: the last plan's active bounds, one sample on (the horizon recedes).
-        upper, lower = np.append(upper[1:], upper[-1]), np.append(lower[1:], lower[-1])
+        upper, lower = (np.append(b[1:], b[-1]) for b in active[j])
         plan = box_qp(h.hessian, h.gradient @ x0, low, high, upper, lower)
         if plan is None:
             return None
-        a, upper, lower = plan
-        self._active[j] = (upper, lower)
+        a, active[j, 0], active[j, 1] = plan
         positions = (h.free @ x0 + h.response @ a)[0::2]
         if np.any(np.abs(positions) > half):
             return None

@@ -12,7 +12,9 @@ class MpcController(LeafSystem):
             `reference` [y_r (n, m), y_r' (n, m/s), y_r'' (n, m/s^2)]
         out `force` (n, N), held over each period; `mpc_status` [solved, by the QP, slack
             used (n)] of the latest sample, each 1 or 0
-    State (discrete): the force and the status.
+    State (discrete): the force, the status, and per axis the thrust bounds active at its last
+        limited plan (models/mpc.py: where the next one starts), in the Context so that a run
+        depends on its initial Context alone.
     Assumptions and limitations: the model is a double integrator per axis of the assumed mass
         (models/mpc.py); when the solver fails, the previous force is held and the sample says
         so (never an exception).
@@ -29,6 +31,8 @@ class MpcController(LeafSystem):
         self._reference_port = self.DeclareVectorInputPort("reference", 3 * n_axes)
         self._force_index = self.DeclareDiscreteState(n_axes)
         self._status_index = self.DeclareDiscreteState(2 + n_axes)
+        self._active_shape = (n_axes, 2, horizon_steps)
+        self._active_index = self.DeclareDiscreteState(2 * n_axes * horizon_steps)
         # The same grid and initialisation as the other controllers (systems/pid_controller.py).
         self.DeclarePeriodicDiscreteUpdateEvent(period_s, 0.0, self._sample)
         self.DeclareInitializationDiscreteUpdateEvent(self._sample)
@@ -39,11 +43,18 @@ class MpcController(LeafSystem):
         n, t = self._n, context.get_time()
         x = self._state_port.Eval(context)
         ref = self._reference_port.Eval(context)
+        active = context.get_discrete_state(self._active_index).get_value()
         move = self._program.move(
-            t, x[:n] - ref[:n], x[n:] - ref[n : 2 * n], self._path_ddot(t + self._horizon)
+            t,
+            x[:n] - ref[:n],
+            x[n:] - ref[n : 2 * n],
+            self._path_ddot(t + self._horizon),
+            active.reshape(self._active_shape) > 0.5,
         )
         if move.solved:
             discrete_state.set_value(self._force_index, move.force_n)
+        if move.active is not None:
+            discrete_state.set_value(self._active_index, move.active.ravel() * 1.0)
         discrete_state.set_value(
             self._status_index,
             np.concatenate([[float(move.solved), float(move.qp)], move.slack_used * 1.0]),

@@ -234,3 +234,15 @@ def test_the_condensed_horizon_is_the_programs_model_and_cost():
     constant = (h.free @ x0) @ W @ (h.free @ x0)
     condensed = 0.5 * a @ h.hessian @ a + (h.gradient @ x0) @ a + constant
     np.testing.assert_allclose(condensed, cost, rtol=1e-12)
+
+
+def test_the_box_qp_refuses_bounds_it_cannot_check():
+    """An infinite bound would make the check's tolerances infinite, an empty range has no
+    optimum: both get None. Equal bounds fix the variable, without a division by zero."""
+    M, q = np.array([[2.0, 1.0], [1.0, 2.0]]), np.array([-6.0, 0.0])
+    none = np.zeros(2, bool)
+    assert box_qp(M, q, np.array([-1.0, -np.inf]), np.array([1.0, np.inf]), none, none) is None
+    assert box_qp(M, q, np.array([-1.0, 0.5]), np.array([1.0, 0.4]), none, none) is None
+    with np.errstate(all="raise"):
+        a, upper, lower = box_qp(M, q, np.full(2, 0.3), np.full(2, 0.3), none, none)
+    np.testing.assert_array_equal(a, [0.3, 0.3])

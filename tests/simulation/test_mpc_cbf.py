@@ -41,7 +41,7 @@ class _FailsOnce:
     def __init__(self):
         self.calls = 0
 
-    def move(self, t, e, e_dot, path_ddot):
+    def move(self, t, e, e_dot, path_ddot, active=None):
         self.calls += 1
         if self.calls == 3:  # the initialisation and the t = 0 sample, then the t = 0.1 one
             return MpcMove(np.full(1, np.nan), False, np.zeros(1, bool), 0.0)
@@ -61,6 +61,39 @@ def test_a_failed_solve_holds_the_previous_force_and_is_recorded():
     state = simulator.get_context()
     assert system.GetOutputPort("force").Eval(state)[0] == 2.0  # the t = 0 sample's force
     np.testing.assert_array_equal(system.GetOutputPort("mpc_status").Eval(state), [0.0, 1.0, 0.0])
+
+
+class _Records:
+    """A program that records the guess it is given and returns its negation as the next."""
+
+    def __init__(self):
+        self.given = []
+
+    def move(self, t, e, e_dot, path_ddot, active=None):
+        self.given.append(np.array(active, float))
+        return MpcMove(np.zeros(1), True, np.zeros(1, bool), 0.0, active=~active)
+
+
+def test_the_controller_keeps_the_limited_plans_guess_in_its_context():
+    """Each sample is given the guess the sample before returned (none at the first), read from
+    the Context: a second Context starts again from none, where state kept in the program or
+    the System would carry the first Context's last guess over."""
+    program = _Records()
+    system = MpcController(
+        program, n_axes=1, period_s=0.1, horizon_steps=2, path_ddot=lambda t: np.zeros((2, 1))
+    )
+    for _ in range(2):
+        context = system.CreateDefaultContext()
+        system.GetInputPort("state").FixValue(context, np.zeros(2))
+        system.GetInputPort("reference").FixValue(context, np.zeros(3))
+        simulator = Simulator(system, context)
+        simulator.Initialize()
+        simulator.AdvanceTo(0.15)  # the initialisation, then the samples at 0 and 0.1
+    assert [g.shape for g in program.given] == [(1, 2, 2)] * 6
+    # Per Context: none, then what the first call returned (all), then the second's (none).
+    for offset in (0, 3):
+        assert [g.all() for g in program.given[offset : offset + 3]] == [False, True, False]
+        assert not program.given[offset].any() and not program.given[offset + 2].any()
 
 
 @pytest.fixture(scope="module")

@@ -20,6 +20,7 @@ from pydrake.systems.controllers import DiscreteTimeLinearQuadraticRegulator
 from ppc_drake.models.mpc import Mpc
 from ppc_drake.models.prescribed_performance import prescribed_bound
 from ppc_drake.scenario.schema import Bound
+from ppc_drake.systems import corridor_mpc
 from ppc_drake.systems.corridor_mpc import CorridorMpc
 
 T, MASS = 0.1, 300.0
@@ -273,7 +274,8 @@ def test_when_the_limited_plan_breaks_the_corridor_the_qp_is_solved():
     args = (0.0, e, e_dot, np.zeros((30, 3)))
     planned = _program(limits=limits, bound=bound, shortcut=True).move(*args)
     solved = _program(limits=limits, bound=bound).move(*args)
-    assert planned.qp and planned.slack_used[1] and solved.slack_used[1]
+    assert planned.qp_axes.tolist() == [False, True, False]
+    assert planned.slack_used[1] and solved.slack_used[1]
     np.testing.assert_allclose(planned.force_n[1], solved.force_n[1], rtol=1e-12)
     for j in (0, 2):
         cost = _solved_cost(limits[j], bound, np.array([e[j], e_dot[j]]), np.zeros(30))
@@ -446,3 +448,36 @@ def test_with_a_fuel_term_the_shortcut_solves_the_qp():
         assert abs(move.force_n[j] - f[0]) <= tolerance
         lqr = FUEL_MASS * (FUEL_PATH[0, j] - K @ x0)
         assert abs(lqr - f[0]) > 10.0 * tolerance
+
+
+def test_when_the_limited_plan_finds_no_verified_optimum_the_qp_decides(monkeypatch):
+    """box_qp returning None (no active set passed its check) sends every axis to the solver:
+    the move is then the QP's own."""
+    monkeypatch.setattr(corridor_mpc, "box_qp", lambda *args, **kwargs: None)
+    limits = np.full((3, 2), 0.01)
+    e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
+    args = (0.0, e, e_dot, np.zeros((30, 3)))
+    planned = _program(limits=limits, shortcut=True).move(*args)
+    solved = _program(limits=limits).move(*args)
+    assert planned.qp_axes.all()
+    np.testing.assert_array_equal(planned.force_n, solved.force_n)
+
+
+def test_a_move_depends_on_its_arguments_alone():
+    """The limited plan's starting guess comes in and goes out with the move (MpcController
+    keeps it in its Context): the same arguments give the same move after other moves, and the
+    guess passed in is not written to."""
+    program = _program(limits=np.full((3, 2), 0.01), shortcut=True)
+    e, e_dot = np.array([0.003, -0.002, 0.001]), np.array([0.0, -0.01, 0.0])
+    first = program.move(0.0, e, e_dot, np.zeros((30, 3)))
+    assert first.active.shape == (3, 2, 30) and first.active.any()
+    guess = np.zeros((3, 2, 30), bool)
+    guess[:, 0] = True  # every upper bound: wrong for the axes that brake at F-
+    given = guess.copy()
+    again = program.move(0.1, e, e_dot, np.zeros((30, 3)), guess)
+    assert not np.array_equal(again.active, given)
+    program.move(0.2, -e, 2 * e_dot, np.full((30, 3), 1e-5), again.active)
+    repeat = program.move(0.1, e, e_dot, np.zeros((30, 3)), guess)
+    np.testing.assert_array_equal(guess, given)
+    np.testing.assert_array_equal(repeat.force_n, again.force_n)
+    np.testing.assert_array_equal(repeat.active, again.active)

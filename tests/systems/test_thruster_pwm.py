@@ -11,7 +11,7 @@ import pytest
 from numpy.testing import assert_allclose
 from pydrake.common.yaml import yaml_load_typed
 from pydrake.systems.analysis import Simulator
-from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import (
     Adder,
     ConstantVectorSource,
@@ -305,3 +305,24 @@ def test_servo_fans_lag_and_saturate():
             actuator.GetMyContextFromRoot(simulator.get_context())
         )
         assert_allclose(thrust, saturated * (1 - np.exp(-t / fans.time_constant_s)), atol=1e-8)
+
+
+class _NeverDue(LeafSystem):
+    """A PWM whose off instant (0.05 s) never closes anything: a broken bookkeeping."""
+
+    def next_off_time_s(self, context):
+        return 0.05
+
+    def switch_off_due(self, context):
+        return False
+
+
+def test_an_off_instant_that_closes_nothing_is_an_error_not_an_endless_loop():
+    """advance_exactly stops at 0.05 s; there nothing closes and the next stop is 0.05 s again:
+    it raises, naming the instant, instead of asking for the same stop forever."""
+    pwm = _NeverDue()
+    simulator = Simulator(pwm)
+    simulator.Initialize()
+    with pytest.raises(RuntimeError, match="no pulse due at its off instant t=0.05"):
+        advance_exactly(simulator, [pwm], 1.0)
+    assert simulator.get_context().get_time() == 0.05
