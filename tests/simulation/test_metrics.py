@@ -250,3 +250,103 @@ def test_the_steady_bound_ratio_is_the_margin_kept_inside_the_window_only(scenar
     assert m["max_bound_ratio"] == pytest.approx(0.6 / 0.7, rel=RTOL)
     assert m["max_bound_ratio_t_s"] == 0.2
     assert m["steady_max_bound_ratio"] == pytest.approx(0.6, rel=RTOL)
+
+
+def test_the_steady_window_is_flown_to_a_rounding_short_of_the_end_and_no_more(scenario):
+    """duration 0.5 s, so the tolerance is 1e-9 * max(1, 0.5) = 1e-9 s: a run ending 1e-12 s short
+    of 0.5 (the integrator's rounding) flew its window; one ending 1e-4 s short (a stall in the
+    last step) did not, and neither did one 1e-3 s short. A run a rounding past the end has
+    flown the window to its end, 0.5, not beyond it."""
+    from ppc_drake.simulation.metrics import steady_window
+
+    rounded = steady_window(scenario, 0.5 - 1e-12)
+    assert rounded["complete"] is True and rounded["flown_to_s"] == 0.5 - 1e-12
+    assert steady_window(scenario, 0.4999)["complete"] is False
+    assert steady_window(scenario, 0.499)["complete"] is False
+    past = steady_window(scenario, 0.5 + 1e-12)
+    assert past == {"from_s": 0.3, "to_s": 0.5, "flown_to_s": 0.5, "complete": True}
+    # The run metrics read it: the same logs ended a rounding short still have steady numbers.
+    result = make_result(T_FULL)
+    result.sim_time_s = 0.5 - 1e-12
+    assert run_metrics(result, scenario)["steady_max_abs_error_m"] == pytest.approx(
+        [0.5, 0.6, 0.1], rel=RTOL
+    )
+
+
+def test_a_complete_run_whose_logs_hold_no_steady_sample_has_no_steady_numbers(scenario):
+    """The run flew to 0.5 but its logs stop at t = 0.2, before steady_from = 0.3: there is no
+    steady sample to take a max or an RMS of, so the steady values are None (not a max over no
+    samples, which numpy refuses)."""
+    result = make_result([0.0, 0.1, 0.2])
+    result.sim_time_s = 0.5
+    m = run_metrics(result, scenario)
+    assert m["steady_window"]["complete"] is True
+    assert m["steady_max_abs_error_m"] is None and m["steady_rms_error_m"] is None
+    assert m["steady_max_bound_ratio"] is None
+
+
+def test_each_event_count_reads_its_own_columns_and_counts_a_sample_once():
+    """Two axes, the filter's columns [active x, y | infeasible x, y | saturated x, y]. Row 0
+    repeats the first sample (all set, so counting it would show). Samples (rows 1-4):
+    active on both axes, active + infeasible on one, saturated on both, saturated on one ->
+    active 2 (not the 3 axis-flags), infeasible 1, saturated 2 (the infeasible columns hold 1).
+    The MPC's [solved, by the QP, slack x, y, z], three axes: QP with slack on x and y, QP
+    without, a failed solve -> QP 2, failed 1, slack 1 (one sample, not its 2 axis-flags)."""
+    record = np.array(
+        [
+            [1, 1, 1, 1, 1, 1],
+            [1, 1, 0, 0, 0, 0],
+            [0, 1, 1, 0, 0, 0],
+            [0, 0, 0, 0, 1, 1],
+            [0, 0, 0, 0, 0, 1],
+        ],
+        dtype=float,
+    )
+    assert controller_events({"t": np.arange(5.0), "safety_filter": record}) == {
+        "filter_active_samples": 2,
+        "filter_infeasible_samples": 1,
+        "filter_saturated_samples": 2,
+        "controller_samples": 4,
+    }
+    status = np.array(
+        [[0, 0, 1, 1, 1], [1, 1, 1, 1, 0], [1, 1, 0, 0, 0], [0, 0, 0, 0, 0]], dtype=float
+    )
+    assert controller_events({"t": np.arange(4.0), "mpc_status": status}) == {
+        "qp_samples": 2,
+        "qp_failed_samples": 1,
+        "slack_samples": 1,
+        "controller_samples": 3,
+    }
+
+
+def test_the_thrusters_exact_impulse_is_the_delivered_one(scenario):
+    """With thrusters the PWM counts the impulse it fired exactly (extras): 1.25 N s is the
+    delivered impulse, not the commanded 2.05 N s of the logged force (see the full run above),
+    and the other totals (propellant) are passed through."""
+    result = make_result(T_FULL)
+    result.extras = {"delivered_impulse_n_s": 1.25, "propellant_kg": 0.01}
+    m = run_metrics(result, scenario)
+    assert m["delivered_impulse_n_s"] == 1.25
+    assert m["commanded_impulse_n_s"] == pytest.approx(2.05, rel=RTOL)
+    assert m["propellant_kg"] == 0.01
+
+
+def test_a_rows_steady_error_is_the_worst_axis_and_only_an_early_end_keeps_its_message(scenario):
+    """run_row keeps max over axes of the steady max|e|: (0.5, 0.6, 0.1) -> 0.6 (y, not the
+    first axis). The simulator's message explains a stalled or failed run only; an ok or
+    breached run's row has none (its status says it all)."""
+    from ppc_drake.simulation.metrics import run_row
+
+    ok = run_row(run_metrics(make_result(T_FULL), scenario))
+    assert ok["steady_max_abs_error_m"] == pytest.approx(0.6, rel=RTOL)
+    assert ok["message"] == "" and ok["breached"] == 0 and ok["breach_t_s"] is None
+    t = [0.0, 0.1, 0.2, 0.3, 0.4, 0.47]
+    stalled = make_result(t, stopped_early=True)
+    stalled.status_message = "RunGuard: the steps collapsed at t=0.47"
+    row = run_row(run_metrics(stalled, scenario))
+    assert row["message"] == "RunGuard: the steps collapsed at t=0.47"
+    assert row["steady_max_abs_error_m"] is None
+    breach = {"t_s": 0.47, "axis": "y", "error_m": 0.93, "bound_m": 0.9}
+    row = run_row(run_metrics(make_result(T_FULL, breach=breach, stopped_early=True), scenario))
+    assert row["message"] == "" and (row["breached"], row["breach_axis"]) == (1, "y")
+    assert row["breach_t_s"] == 0.47

@@ -1,7 +1,12 @@
 """The comparison table and the recommendation are made from the campaigns' numbers: the most
 precise controller among those that kept the corridor in every run, and never a partial one."""
 
-from ppc_drake.studies.alternatives import COMPARED, comparison_rows, recommendation
+from ppc_drake.studies.alternatives import (
+    COMPARED,
+    comparison_rows,
+    kept_everywhere,
+    recommendation,
+)
 
 
 def _entry(worst_mm, impulse, breached=0, complete=True, events=None):
@@ -83,3 +88,70 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
     assert rows["mpc"][2] == "100 of 100" and rows["mpc"][4] == "1.00 / 2.00"
     partial = comparison_rows({"x": _summary(pid=_entry(1.0, 1.0, complete=False))}, {})
     assert {r[1]: r for r in partial}["pid"][2] == "100 of 100 (partial)"
+
+
+def _not_kept(worst_mm, impulse, **counts):
+    """_entry with some runs stalled or failed instead of breached (each one of 100 runs)."""
+    lost = sum(counts.values())
+    return {
+        **_entry(worst_mm, impulse),
+        **counts,
+        "ok": 100 - lost,
+        "breach_or_stall_rate": lost / 100,
+    }
+
+
+def test_a_stall_or_a_failure_loses_the_corridor_like_a_breach_and_two_kept_are_compared():
+    """Only ppc-ff (worst 10 mm, 100 N s) and ppc-ff-bias (11 mm, 101 N s) flew every run inside
+    the corridor: pid stalled once, mpc failed once (each would be the most precise and the most
+    frugal), pid-cbf breached, ppc-ff-cbf both stalled and failed. With two kept, the line names
+    the runner-up's margin: 10.00 against 11.00 mm."""
+    summary = _summary(
+        pid=_not_kept(1.0, 10.0, stalled=1),
+        mpc=_not_kept(1.5, 20.0, failed=1),
+        **{
+            "pid-cbf": _entry(2.0, 30.0, breached=1),
+            "ppc-ff-cbf": _not_kept(2.5, 40.0, stalled=1, failed=1),
+        },
+    )
+    (line,) = recommendation({"air-bearing": summary})
+    assert line == (
+        "- **air-bearing** (100 runs per controller): for precision, ppc-ff (worst steady "
+        "max|e| 10.00 mm, against ppc-ff-bias's 11.00 mm); for propellant, ppc-ff (median "
+        "impulse 100 N s). Not kept in every run: pid, mpc, pid-cbf, ppc-ff-cbf."
+    )
+    assert not kept_everywhere(summary["controllers"]["pid"])
+    assert not kept_everywhere(summary["controllers"]["mpc"])
+    assert kept_everywhere(summary["controllers"]["ppc-ff"])
+    # A complete campaign whose draws were all invalid flew nothing: it kept nothing either.
+    never = {**_entry(1.0, 1.0), "simulated": 0, "ok": 0}
+    assert not kept_everywhere(never)
+
+
+def test_precision_is_the_worst_run_not_the_median_one():
+    """pid: median 1.5 mm, worst 2 mm; mpc: median 0.5 mm but worst 5 mm. The recommendation's
+    precision is the worst steady max|e| (what a mission must allow for): pid first, then mpc,
+    although mpc's median is the lower."""
+    pid = {**_entry(2.0, 100.0), "steady_max_abs_error_m": {"p50": 0.0015, "max": 0.002}}
+    mpc = {**_entry(5.0, 100.0), "steady_max_abs_error_m": {"p50": 0.0005, "max": 0.005}}
+    (line,) = recommendation({"paper-orbit": _summary(pid=pid, mpc=mpc)})
+    assert "for precision, pid (worst steady max|e| 2.00 mm, against mpc's 5.00 mm)" in line
+
+
+def test_the_fewest_failures_are_those_of_the_controller_named():
+    """Nothing kept the corridor: 10 + i of 100 runs breached for the i-th controller, except pid
+    (3 of 100): pid has the fewest, 3 %, not the first controller's 10 %."""
+    controllers = {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)}
+    controllers["pid"] = _entry(1.0, 1.0, breached=3)
+    (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
+    assert line.endswith("the fewest failures: pid (3 % of runs).")
+
+
+def test_the_kept_count_leaves_out_stalls_and_failures_and_a_zero_impulse_is_a_number():
+    """pid: 2 stalled and 1 failed of 100 -> 97 of 100 kept the corridor. mpc's median impulse
+    0 N s is a measured value ("0"), not a missing one ("-")."""
+    summary = _summary(pid=_not_kept(1.0, 10.0, stalled=2, failed=1), mpc=_entry(2.0, 0.0))
+    rows = {r[1]: r for r in comparison_rows({"paper-orbit": summary}, {})}
+    assert rows["pid"][2] == "97 of 100"
+    assert rows["mpc"][5] == "0" and rows["ppc-ff"][5] == "100"
+    assert rows["mpc"][8] == "not benched" and rows["ppc-ff-cbf"][8] == "closed form"

@@ -242,3 +242,132 @@ def test_a_pid_transient_exactly_half_as_large_is_at_least_half():
     assert transient_verdict(
         _run("ok"), _run("ok"), early_m=early, later_m=0.0041, pid_early_m=pid_early
     ) == ("transient reproduced; its cause, learning: **not supported** (PID has it too)")
+
+
+def test_outcome_words_without_an_axis_and_with_more_digits():
+    """A breach read back from a campaign row may have no axis (""): no dangling " on ". The
+    digits asked for apply to a stall's time as to a breach's: 267.345 -> 267.35 (not 267.3)."""
+    no_axis = {"status": "breached", "breach": {"t_s": 12.34, "axis": ""}, "completed_s": 12.34}
+    assert outcome(no_axis) == "breach at 12.3 s"
+    assert outcome(_run("stalled", t=267.345), digits=2) == "stalled at 267.35 s"
+    assert outcome(_run("failed", t=0.0)) == "failed at 0.0 s"
+
+
+def test_a_campaign_one_run_short_is_inconclusive():
+    """99 of 100 runs present, all ok: the missing run could be the breach, so not reproduced."""
+    assert corridor_verdict(_entry(ok=99), expected_runs=100) == (
+        "**inconclusive**: 99 of 100 runs present, 99 simulated"
+    )
+
+
+@pytest.mark.parametrize(
+    "ablation, full, ablation_tuned, full_tuned, expected",
+    [
+        # With our gains the ablation never fails (the full law stalls once): that supports
+        # nothing, so the paper's gains decide, where only the ablation fails.
+        (
+            "stalled",
+            "ok",
+            {"ok": 100},
+            {"stalled": 1, "ok": 99},
+            "**reproduced** with the paper's gains only",
+        ),
+        # A failed run of the tuned ablation is a failure as a breach or a stall is.
+        ("ok", "ok", {"failed": 2, "ok": 98}, {"ok": 100}, "**reproduced**"),
+        ("failed", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
+    ],
+)
+def test_ablation_verdict_reads_the_ablation_first_and_counts_failures(
+    ablation, full, ablation_tuned, full_tuned, expected
+):
+    assert (
+        ablation_verdict(
+            ablation_literal=_run(ablation),
+            full_literal=_run(full),
+            ablation_tuned=_entry(**ablation_tuned),
+            full_tuned=_entry(**full_tuned),
+        )
+        == expected
+    )
+
+
+@pytest.mark.parametrize(
+    "ppc, pid, medians, expected",
+    [
+        # A tie on one axis (0.11 and 0.11) is not "more accurate": refuted; 0.1/0.05 = 2.0x.
+        ((0.05, 0.11, 0.05), (0.11, 0.11, 0.11), (0.05, 0.1), "**refuted** (2.0x)"),
+        # Equal campaign medians: not more accurate either, 1.0x.
+        ((0.05, 0.05, 0.05), (0.11, 0.11, 0.11), (0.1, 0.1), "**refuted** (1.0x)"),
+        # PID's campaign has no median (NaN): nothing to compare with.
+        (
+            (0.05, 0.05, 0.05),
+            (0.11, 0.11, 0.11),
+            (0.05, math.nan),
+            "**inconclusive**: a campaign has no steady median",
+        ),
+    ],
+)
+def test_accuracy_verdict_ties_and_a_missing_pid_median(ppc, pid, medians, expected):
+    ppc_median_m, pid_median_m = medians
+    verdict = accuracy_verdict(
+        _run("ok", ppc), _run("ok", pid), ppc_median_m=ppc_median_m, pid_median_m=pid_median_m
+    )
+    assert verdict == expected
+
+
+def test_transient_verdict_edges_and_missing_windows():
+    """later 2^-8 m, early exactly 3 x 2^-8 m (both exact in binary): "more than 3x" is not
+    met at 3x itself, refuted. A NaN later or PID early window, or a PID run that did not fly
+    its steady window, leaves the claim inconclusive."""
+    later = 2.0**-8
+    assert 3 * later == 0.01171875  # exact
+    assert transient_verdict(
+        _run("ok"), _run("ok"), early_m=0.01171875, later_m=later, pid_early_m=0.0
+    ) == ("**refuted** (no large early error)")
+    for early, later_m, pid_early in ((0.043, math.nan, 0.01), (0.043, 0.0041, math.nan)):
+        assert transient_verdict(
+            _run("ok"), _run("ok"), early_m=early, later_m=later_m, pid_early_m=pid_early
+        ) == ("**inconclusive**: a window has no samples")
+    words = transient_verdict(
+        _run("ok"),
+        _run("stalled", None, t=150.0),
+        early_m=0.043,
+        later_m=0.0041,
+        pid_early_m=0.01,
+    )
+    assert words == (
+        "**inconclusive**: PID stalled at 150.0 s, before the end of its steady window"
+    )
+
+
+def test_about_verdict_one_axis_inside_one_above_is_partly_outside():
+    """5 mm is inside 3-7 mm and 8 mm above it: partly outside, not "above"."""
+    assert about_verdict(_run("ok", (0.005, 0.008)), 0.005) == "**refuted**: partly outside 3–7 mm"
+
+
+def test_an_ablation_is_judged_by_its_worst_axis_and_the_tolerance_edge_is_within():
+    """The full law's worst axis 2^-8 m; tolerance 25 % (exact in binary): 1.25 x 2^-8 =
+    0.0048828125 m is on the edge, so within ("not supported"). An ablation whose best axis
+    equals the full law's but whose worst axis is 1.5x it is worse by more than 5 %."""
+    w = 2.0**-8
+    edge = {
+        "ppc": _run("ok", (w, w)),
+        "ppc-only": _run("ok", (w, 0.0048828125)),
+    }
+    assert same_as_full_law_verdict(edge, tolerance=0.25) == (
+        "**not supported**: the ablations do as well as the full law"
+    )
+    one_axis = {"ppc": _run("ok", (0.004, 0.004)), "ppc-only": _run("ok", (0.004, 0.006))}
+    assert same_as_full_law_verdict(one_axis) == (
+        "**reproduced**: an ablation fails or is worse by more than 5 %"
+    )
+
+
+def test_the_assumptions_note_names_them_in_alphabetical_order():
+    """Whatever order the runs list them in: hold before sensing (a stable report text)."""
+    from ppc_drake.studies.verdicts import outside_assumptions
+
+    runs = [{"assumptions_broken": ["sensing"]}, {"assumptions_broken": ["hold"]}]
+    assert outside_assumptions(runs) == (
+        "; tested outside the law's assumptions: hold (1 run), sensing (1 run)"
+    )
