@@ -1,6 +1,8 @@
 """The comparison table and the recommendation are made from the campaigns' numbers: the most
 precise controller among those that kept the corridor in every run, and never a partial one."""
 
+import pytest
+
 from ppc_drake.studies.alternatives import (
     COMPARED,
     comparison_rows,
@@ -155,3 +157,26 @@ def test_the_kept_count_leaves_out_stalls_and_failures_and_a_zero_impulse_is_a_n
     assert rows["pid"][2] == "97 of 100"
     assert rows["mpc"][5] == "0" and rows["ppc-ff"][5] == "100"
     assert rows["mpc"][8] == "not benched" and rows["ppc-ff-cbf"][8] == "closed form"
+
+
+@pytest.mark.xfail(
+    strict=True,
+    raises=TypeError,
+    reason="bug, fix queued until the regeneration at 393aa75a lands (a hash change): "
+    "recommendation ranks a controller with nothing simulated (rate None) as the fewest "
+    "failures, then multiplies None",
+)
+def test_with_nothing_kept_a_campaign_not_started_is_not_the_fewest_failures():
+    """Every controller breached 10 + i of 100 runs, pid 3; mpc's campaign has not started
+    (nothing simulated, rate None): the line names pid (3 %), not mpc."""
+    controllers = {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)}
+    controllers["pid"] = _entry(1.0, 1.0, breached=3)
+    controllers["mpc"] = {
+        **_entry(1.0, 1.0),
+        "simulated": 0,
+        "ok": 0,
+        "complete": False,
+        "breach_or_stall_rate": None,
+    }
+    (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
+    assert line.endswith("the fewest failures: pid (3 % of runs).")
