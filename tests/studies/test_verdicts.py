@@ -96,6 +96,18 @@ def test_an_accuracy_claim_is_inconclusive_when_a_run_did_not_fly_its_window():
         ),
         ("stalled", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
         ("ok", "ok", {"ok": 100}, {"ok": 100}, "**refuted**"),
+        # With our gains the ablation never fails (the full law stalls once): that supports
+        # nothing, so the paper's gains decide, where only the ablation fails.
+        (
+            "stalled",
+            "ok",
+            {"ok": 100},
+            {"stalled": 1, "ok": 99},
+            "**reproduced** with the paper's gains only",
+        ),
+        # A failed run of the tuned ablation is a failure as a breach or a stall is.
+        ("ok", "ok", {"failed": 2, "ok": 98}, {"ok": 100}, "**reproduced**"),
+        ("failed", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
     ],
 )
 def test_ablation_verdict_counts_stalls_as_failures(
@@ -257,37 +269,6 @@ def test_a_campaign_one_run_short_is_inconclusive():
     """99 of 100 runs present, all ok: the missing run could be the breach, so not reproduced."""
     assert corridor_verdict(_entry(ok=99), expected_runs=100) == (
         "**inconclusive**: 99 of 100 runs present, 99 simulated"
-    )
-
-
-@pytest.mark.parametrize(
-    "ablation, full, ablation_tuned, full_tuned, expected",
-    [
-        # With our gains the ablation never fails (the full law stalls once): that supports
-        # nothing, so the paper's gains decide, where only the ablation fails.
-        (
-            "stalled",
-            "ok",
-            {"ok": 100},
-            {"stalled": 1, "ok": 99},
-            "**reproduced** with the paper's gains only",
-        ),
-        # A failed run of the tuned ablation is a failure as a breach or a stall is.
-        ("ok", "ok", {"failed": 2, "ok": 98}, {"ok": 100}, "**reproduced**"),
-        ("failed", "ok", {"ok": 100}, {"ok": 100}, "**reproduced** with the paper's gains only"),
-    ],
-)
-def test_ablation_verdict_reads_the_ablation_first_and_counts_failures(
-    ablation, full, ablation_tuned, full_tuned, expected
-):
-    assert (
-        ablation_verdict(
-            ablation_literal=_run(ablation),
-            full_literal=_run(full),
-            ablation_tuned=_entry(**ablation_tuned),
-            full_tuned=_entry(**full_tuned),
-        )
-        == expected
     )
 
 
