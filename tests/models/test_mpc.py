@@ -7,6 +7,7 @@ import itertools
 import numpy as np
 import pytest
 from pydrake.math import DiscreteAlgebraicRiccatiEquation
+from pydrake.solvers import ClarabelSolver, MathematicalProgram
 
 from ppc_drake.models.mpc import (
     Mpc,
@@ -199,6 +200,60 @@ def test_the_box_qp_is_the_enumerated_optimum(seed):
     np.testing.assert_allclose(a, expected, atol=1e-9)
     np.testing.assert_array_equal(upper, np.isclose(expected, high, rtol=0, atol=1e-12))
     np.testing.assert_array_equal(lower, np.isclose(expected, low, rtol=0, atol=1e-12))
+
+
+def test_the_box_qp_at_the_orbit_pwm_mpcs_size_is_the_kkt_point_and_clarabels_optimum():
+    """The program the orbit-pwm MPC solves (30 accelerations, 0.01 N on 300 kg, its weights),
+    from states near the corridor's centre where some bounds bind and some do not: box_qp with
+    its production iteration limit, from the empty guess, returns a point that this test's own
+    KKT check accepts, that Clarabel (on the program scaled to unit size: its 1e-8 tolerances
+    then leave about sqrt(1e-8) in the variables) finds too, and that the receding horizon's
+    warm start (its own active set) reproduces in one iteration."""
+    scenario = load_scenario("orbit-pwm")
+    h = condensed_horizon(scenario.mpc, scenario.control_period_s)
+    n = scenario.mpc.horizon_steps
+    mass = scenario.mpc.mass_kg or scenario.pid.nominal_mass_kg  # as mpc_program
+    thrust = scenario.force_limits_n()[0]  # N, along -x and +x
+    authority = float(np.max(thrust)) / mass  # m/s^2
+    rng = np.random.default_rng(7)
+    none, mixed = np.zeros(n, bool), 0
+    for _ in range(120):
+        x0 = np.array([rng.uniform(-0.02, 0.02), rng.uniform(-3e-4, 3e-4)])
+        path_ddot = rng.uniform(-3e-6, 3e-6)
+        low = np.full(n, -thrust[0] / mass - path_ddot)
+        high = np.full(n, thrust[1] / mass - path_ddot)
+        q = h.gradient @ x0
+        plan = box_qp(h.hessian, q, low, high, none, none)
+        assert plan is not None
+        a, upper, lower = plan
+        assert np.all(a >= low) and np.all(a <= high)
+        gradient = h.hessian @ a + q
+        scale = np.max(np.abs(q)) + np.max(np.abs(h.hessian)) * 2 * authority
+        free = ~(upper | lower)
+        assert np.all(np.abs(gradient[free]) <= 1e-9 * scale)
+        assert np.all(gradient[upper] <= 1e-9 * scale) and np.all(gradient[lower] >= -1e-9 * scale)
+        np.testing.assert_array_equal(a[upper], high[upper])
+        np.testing.assert_array_equal(a[lower], low[lower])
+        mixed += 0 < np.count_nonzero(~free) < n
+
+        cost_scale = authority**2 * np.max(h.hessian)
+        prog = MathematicalProgram()
+        b = prog.NewContinuousVariables(n)  # a / authority
+        prog.AddQuadraticCost(
+            authority**2 * h.hessian / cost_scale, authority * q / cost_scale, b, is_convex=True
+        )
+        prog.AddBoundingBoxConstraint(low / authority, high / authority, b)
+        result = ClarabelSolver().Solve(prog)
+        assert result.is_success()
+        reference = authority * result.GetSolution(b)
+        np.testing.assert_allclose(a, reference, rtol=0, atol=1e-4 * 2 * authority)
+        cost = lambda v: 0.5 * v @ h.hessian @ v + q @ v  # noqa: E731
+        assert cost(a) <= cost(reference) + 1e-12 * abs(cost(reference))
+
+        again = box_qp(h.hessian, q, low, high, upper, lower, max_iterations=1)
+        assert again is not None
+        np.testing.assert_allclose(again[0], a, rtol=0, atol=1e-15 * authority)
+    assert mixed >= 10  # the draws reach the regime where the active set is not all or nothing
 
 
 def test_the_box_qp_returns_nothing_it_has_not_verified():

@@ -177,7 +177,9 @@ def test_accuracy_verdict_without_a_steady_window_is_inconclusive():
             0.005,
             "**reproduced**",
         ),  # just above 3x the later error; PID's below half
-        (0.0123, 0.0041, 0.0, "**refuted** (no large early error)"),  # exactly 3x: not large
+        # 3x to the digits shown, a hair below in binary (3 x 0.0041 = 0.012300000000000002):
+        # the exact edge is test_transient_verdict_edges_and_missing_windows'.
+        (0.0123, 0.0041, 0.0, "**refuted** (no large early error)"),
         (math.nan, 0.0041, 0.01, "**inconclusive**: a window has no samples"),
     ],
 )
