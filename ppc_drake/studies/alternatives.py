@@ -91,11 +91,17 @@ def recommendation(summaries):
         where = f"**{scenario}** ({summary['runs']} runs per controller)"
         kept = [k for k in COMPARED if kept_everywhere(c[k]) and c[k]["steady_max_abs_error_m"]]
         if not kept:
-            best = min(COMPARED, key=lambda k: c[k]["breach_or_stall_rate"] or 0.0)
-            lines.append(
-                f"- {where}: no controller kept the corridor in every run; the fewest "
-                f"failures: {best} ({100 * c[best]['breach_or_stall_rate']:.0f} % of runs)."
-            )
+            # Only a finished campaign's rate ranks: one that flew no run, or not all of its
+            # runs, has no rate or one its missing runs could still raise.
+            done = [k for k in COMPARED if c[k]["complete"] and c[k]["simulated"] > 0]
+            line = f"- {where}: no controller kept the corridor in every run"
+            if done:
+                best = min(done, key=lambda k: c[k]["breach_or_stall_rate"])
+                rate = 100 * c[best]["breach_or_stall_rate"]
+                line += f"; the fewest failures: {best} ({rate:.0f} % of runs)"
+            else:
+                line += ", and no campaign is complete"
+            lines.append(line + ".")
             continue
         precise = sorted(kept, key=lambda k: c[k]["steady_max_abs_error_m"]["max"])
         frugal = sorted(

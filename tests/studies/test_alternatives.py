@@ -1,7 +1,6 @@
 """The comparison table and the recommendation are made from the campaigns' numbers: the most
 precise controller among those that kept the corridor in every run, and never a partial one."""
 
-import pytest
 
 from ppc_drake.studies.alternatives import (
     COMPARED,
@@ -159,13 +158,6 @@ def test_the_kept_count_leaves_out_stalls_and_failures_and_a_zero_impulse_is_a_n
     assert rows["mpc"][8] == "not benched" and rows["ppc-ff-cbf"][8] == "closed form"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=TypeError,
-    reason="bug, fix queued until the regeneration at 393aa75a lands (a hash change): "
-    "recommendation ranks a controller with nothing simulated (rate None) as the fewest "
-    "failures, then multiplies None",
-)
 def test_with_nothing_kept_a_campaign_not_started_is_not_the_fewest_failures():
     """Every controller breached 10 + i of 100 runs, pid 3; mpc's campaign has not started
     (nothing simulated, rate None): the line names pid (3 %), not mpc."""
@@ -180,3 +172,25 @@ def test_with_nothing_kept_a_campaign_not_started_is_not_the_fewest_failures():
     }
     (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
     assert line.endswith("the fewest failures: pid (3 % of runs).")
+
+
+def test_with_nothing_kept_a_partial_campaign_is_not_the_fewest_failures():
+    """ppc-ff-cbf has flown 40 of its 100 runs without a failure, every finished campaign
+    breached: the fewest failures are a finished campaign's (pid, 3 %); with no campaign
+    finished, the line says so and names none."""
+    controllers = {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)}
+    controllers["pid"] = _entry(1.0, 1.0, breached=3)
+    controllers["ppc-ff-cbf"] = {
+        **_entry(1.0, 1.0, complete=False),
+        "simulated": 40,
+        "ok": 40,
+        "breach_or_stall_rate": 0.0,
+    }
+    (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
+    assert line.endswith("the fewest failures: pid (3 % of runs).")
+    for c in COMPARED:
+        controllers[c] = {**controllers[c], "complete": False}
+    (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
+    assert line.endswith(
+        "no controller kept the corridor in every run, and no campaign is complete."
+    )
