@@ -230,6 +230,73 @@ def bench(data):
     )
 
 
+# The campaigns `ppc-drake report` flies, one folder each (studies/report.py names them; a
+# test checks that the committed report has no other).
+REPORT_CAMPAIGNS = tuple(
+    f"campaign-{name}"
+    for name in (
+        "paper-orbit",
+        "paper-orbit-tuned",
+        "paper-orbit-bias",
+        "air-bearing",
+        "air-bearing-tuned",
+        "orbit-pwm",
+        "paper-orbit-compare",
+        "air-bearing-compare",
+        "orbit-pwm-compare",
+    )
+)
+CAMPAIGN_FILES = tuple(f"{c}/summary.json" for c in REPORT_CAMPAIGNS)
+# What the report's time is measured against: 1000 runs per controller in every campaign, on
+# the 2 cores of the machines it is developed on, within 5 minutes.
+TARGET_RUNS, TARGET_CORES, TARGET_WALL_S = 1000, 2, 300.0
+
+
+def report_cost(files):
+    """What each of the report's campaigns cost in run time (each summary's runs and their
+    mean wall time) and what 1000 runs per controller would cost on 2 cores at that rate."""
+    rows, total_s, target_s = [], 0.0, 0.0
+    for name, path in zip(REPORT_CAMPAIGNS, CAMPAIGN_FILES):
+        summary = files[path]
+        flown = [
+            (c["simulated"], c["mean_wall_time_s"])
+            for c in summary["controllers"].values()
+            if c["simulated"] and c["mean_wall_time_s"] is not None
+        ]
+        spent = sum(n * wall for n, wall in flown)
+        at_target = sum(TARGET_RUNS * wall for _, wall in flown)
+        total_s, target_s = total_s + spent, target_s + at_target
+        walls = [wall for _, wall in flown]
+        rows.append(
+            (
+                name,
+                f"{len(summary['controllers'])} x {summary['runs']}",
+                f"{spent / 60:,.1f}",
+                f"{min(walls):.2f}-{max(walls):.2f}" if walls else "-",
+                f"{at_target / TARGET_CORES / 3600:,.1f}",
+            )
+        )
+    header = (
+        "campaign",
+        "controllers x runs",
+        "run time (min, summed)",
+        "wall per run (s, mean per controller)",
+        f"at {TARGET_RUNS} runs per controller on {TARGET_CORES} cores (h)",
+    )
+    wall_s, target_wall_s = total_s / TARGET_CORES, target_s / TARGET_CORES
+    return "\n".join(
+        [
+            table(header, rows),
+            "",
+            f"In all, {total_s / 3600:.1f} h of runs, about {wall_s / 3600:.1f} h of wall time on "
+            f"{TARGET_CORES} cores; at {TARGET_RUNS} runs per controller, "
+            f"{target_wall_s / 3600:,.1f} h, {target_wall_s / TARGET_WALL_S:,.0f}x the target of "
+            f"{TARGET_WALL_S / 60:.0f} minutes. A batched run's wall time is its batch's shared "
+            "out (docs/batch.md); the others are each run's own, two at a time.",
+        ]
+    )
+
+
 # The towing study flies every controller with the preset's gains; the tuned PID is the same
 # spread flown again with its overlay (ppc_drake/scenario/tuned/towing-pid.yaml), and the
 # barrier-filtered controllers and the MPC each fly it on their own (report/studies.sh).
@@ -690,6 +757,7 @@ RENDERERS = {
     "plugin-example": ("report.json", plugin_example),
     "bias": (BIAS_FILES, bias),
     "bench": ("bench.json", bench),
+    "report-cost": (CAMPAIGN_FILES, report_cost),
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
     "alternatives": (("report.json", "bench.json"), alternatives),

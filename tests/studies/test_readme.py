@@ -14,10 +14,12 @@ from ppc_drake.studies.readme import (
     CBF_MASS_FILES,
     FALSIFY_FILES,
     NO_SEARCH,
+    REPORT_CAMPAIGNS,
     _towing_bias_rows,
     block_files,
     falsification_worst,
     render,
+    report_cost,
 )
 from ppc_drake.studies.report import check, provenance, stale_result_files
 
@@ -34,6 +36,7 @@ def test_the_committed_readme_is_what_the_committed_result_files_give():
         "rbf-design",
         "adaptive-drive",
         "bench",
+        "report-cost",
         "towing",
     } <= set(names)
     assert render(text, ROOT / "report") == text, "README is stale: run `ppc-drake report --readme`"
@@ -231,3 +234,34 @@ def test_the_stall_block_without_its_search_says_what_to_run():
     from ppc_drake.studies.readme import STALL_FILES, stall
 
     assert "report/falsify.sh orbit-pwm" in stall(dict.fromkeys(STALL_FILES))
+
+
+def test_the_report_cost_block_reads_every_campaign_the_committed_report_has():
+    """A campaign the report flies but the block does not read would leave its cost out."""
+    folders = {p.name for p in (ROOT / "report").glob("campaign-*") if p.is_dir()}
+    assert folders == set(REPORT_CAMPAIGNS)
+
+
+def test_the_report_cost_is_runs_times_their_mean_wall_time_per_controller():
+    """Two controllers of 10 runs at 6 s and 12 s: 180 s of runs; at 1000 runs each, 18000 s,
+    9000 s = 2.5 h on 2 cores; a controller that flew nothing adds nothing. The other
+    campaigns cost 0."""
+    empty = {"runs": 10, "controllers": {}}
+    files = {f"{c}/summary.json": empty for c in REPORT_CAMPAIGNS}
+    files["campaign-orbit-pwm/summary.json"] = {
+        "runs": 10,
+        "controllers": {
+            "pid": {"simulated": 10, "mean_wall_time_s": 6.0},
+            "mpc": {"simulated": 10, "mean_wall_time_s": 12.0},
+            "ppc": {"simulated": 0, "mean_wall_time_s": None},
+        },
+    }
+    text = report_cost(files)
+    assert "| campaign-orbit-pwm | 3 x 10 | 3.0 | 6.00-12.00 | 2.5 |" in text
+    assert "| campaign-paper-orbit | 0 x 10 | 0.0 | - | 0.0 |" in text
+    # 180 s = 0.05 h of runs, 90 s of wall; 9000 s at the target, 30x its 300 s.
+    assert text.endswith(
+        "In all, 0.1 h of runs, about 0.0 h of wall time on 2 cores; at 1000 runs per "
+        "controller, 2.5 h, 30x the target of 5 minutes. A batched run's wall time is its "
+        "batch's shared out (docs/batch.md); the others are each run's own, two at a time."
+    )
