@@ -39,7 +39,7 @@ from ppc_drake.simulation.simulator import make_simulator, simulate
 TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
 TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
 TARGET_PEER_RATIO = 1.0  # peer wall time / ppc-drake wall time, at least
-TARGET_RTF_SENSED = 200.0  # presets with actuators, camera noise and estimator in the loop
+TARGET_RTF_SENSED = 300.0  # presets with actuators, camera noise and estimator, at least
 TARGET_CAMPAIGN_SPEEDUP = 10.0  # batched / one-run-per-task campaign throughput, at least
 TARGET_CAMPAIGN_FLOOR_RATIO = 3.0  # batched campaign CPU per run / floor run CPU, at most
 # The controllers timed per preset: the two Diagrams and ppc-ff-bias (its bias filter is the
