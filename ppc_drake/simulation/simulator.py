@@ -249,23 +249,25 @@ def _pwm_totals(pwm, context):
     }
 
 
-def simulate(scenario, controller, *, loop=None, progress=None):
+def simulate(scenario, controller, *, loop=None, progress=None, guard=True):
     """Simulate one controller on the scenario; stops at a PPC corridor breach (see CorridorMonitor)
     or when the integrator stalls (more than scenario.max_steps_per_period steps in one period)
     or a state turns non-finite (RunGuard). The result's status says which (run_status).
 
     progress, if given, is called as progress(t_s, duration_s) about 20 times during the run.
+    guard=False leaves the RunGuard out, for the bench's ablation only: a stall then runs on.
     """
     loop = loop or build_closed_loop(scenario, controller)
     simulator = make_simulator(scenario, loop)
     context = simulator.get_mutable_context()
-    guard = RunGuard(
+    monitor = RunGuard(
         simulator,
         loop.diagram,
         period_s=scenario.control_period_s,
         max_steps=scenario.max_steps_per_period,
     )
-    simulator.set_monitor(guard)
+    if guard:
+        simulator.set_monitor(monitor)
     pwm = (
         [loop.systems["actuator"]] if isinstance(loop.systems.get("actuator"), ThrusterPwm) else []
     )
@@ -286,13 +288,13 @@ def simulate(scenario, controller, *, loop=None, progress=None):
         loop.diagram.ForcedPublish(context)  # log the state at the instant the run ended
 
     breach, closeness = _first_breach(loop, context, scenario, stopped_early)
-    message = (failure or guard.message or status.FormatMessage()) + closeness
+    message = (failure or monitor.message or status.FormatMessage()) + closeness
     if breach is not None:
         ended = run_status.BREACHED  # a PID run goes on after it: sim_time_s says how far it flew
     elif not stopped_early:
         ended = run_status.OK
-    elif failure is None and guard.status is not None:
-        ended = guard.status
+    elif failure is None and monitor.status is not None:
+        ended = monitor.status
     else:  # the integrator threw, or the run ended for a reason nothing here foresaw
         ended = run_status.FAILED
     integrator = simulator.get_integrator()

@@ -83,6 +83,46 @@ def time_closed_loop(scenario, controller):
     }
 
 
+# The Python callbacks at every integrator step, taken out one at a time and together: the
+# corridor's witness (evaluated twice per step) and the run guard (once). Such a run sees a
+# breach only at the sample the law refuses and no stall, so it is a timing only.
+CALLBACK_ABLATIONS = {
+    "everything": (True, True),
+    "no run guard": (False, True),
+    "no corridor witness": (True, False),
+    "neither": (False, False),
+}
+PROFILED_LOOPS = ("paper-orbit/ppc", "orbit-pwm/ppc")
+
+
+def callback_costs(scenario, controller, repeats):
+    """Wall time (s, best of `repeats`, the variants interleaved) of one loop with and without
+    its per-step Python callbacks, each variant's share of the whole, and the real-time factor
+    the loop would have with neither."""
+    loop = build_closed_loop(scenario, controller)
+    monitor = loop.systems["corridor"]
+    walls = {name: [] for name in CALLBACK_ABLATIONS}
+    simulate(scenario, controller, loop=loop)  # untimed: the law's first call loads its code
+    try:
+        for _ in range(repeats):
+            for name, (guard, witness) in CALLBACK_ABLATIONS.items():
+                monitor.locates_breach = witness
+                run = simulate(scenario, controller, loop=loop, guard=guard)
+                walls[name].append(run.wall_time_s)
+    finally:
+        monitor.locates_breach = True
+    best = {name: min(w) for name, w in walls.items()}
+    return {
+        "wall_s": best,
+        "saved_share": {
+            name: 1.0 - wall / best["everything"]
+            for name, wall in best.items()
+            if name != "everything"
+        },
+        "rtf_with_neither": scenario.duration_s / best["neither"],
+    }
+
+
 def floor_loop(scenario):
     """The floor: CW LinearSystem, a MatrixGain PD and a ZeroOrderHold, the same period, duration
     and integrator as the scenario; no Python anywhere on the simulated path."""
@@ -408,6 +448,15 @@ def run_bench(quick=False, log=print, *, plugins=()):
         f"{c['batched']['runs_per_minute']:.1f} batched ({c['speedup']:.1f}x)"
     )
     report["unit_costs_us"] = unit_costs(scenario)
+    report["callbacks"] = {}
+    for loop_name in PROFILED_LOOPS:
+        name, controller = loop_name.split("/")
+        profiled = load_scenario(name, assignments=[f"duration_s={duration}"])
+        costs = report["callbacks"][loop_name] = callback_costs(profiled, controller, repeats)
+        log(
+            f"  {loop_name} without the per-step witness and guard: "
+            f"{costs['wall_s']['everything']:.3f} -> {costs['wall_s']['neither']:.3f} s"
+        )
     report["qp_costs"] = qp_costs(duration)
     for name, q in report["qp_costs"].items():
         log(
@@ -503,6 +552,13 @@ def format_report(report):
             f"campaign paper-orbit/{c['controller']}, {c['runs']} runs, {label.replace('_', ' ')} "
             f"(batch {k['batch']}): {k['runs_per_minute']:.1f} runs/min, "
             f"{k['worker_cpu_s_per_run']:.3f} CPU s per run"
+        )
+    for name, c in report.get("callbacks", {}).items():
+        w = c["wall_s"]
+        lines.append(
+            f"{name} per-step callbacks: {w['everything']:.3f} s; no run guard "
+            f"{w['no run guard']:.3f}, no corridor witness {w['no corridor witness']:.3f}, "
+            f"neither {w['neither']:.3f} ({c['rtf_with_neither']:.0f}x real time)"
         )
     r = report["ratios"]
     lines.append(

@@ -162,6 +162,25 @@ def _law_cost_line(u):
     )
 
 
+def _callback_cost_line(callbacks):
+    """The per-step Python callbacks taken out in the bench's run (a bench.json older than the
+    ablation has none)."""
+    if not callbacks:
+        return ""
+    parts = [
+        f"{name} {c['wall_s']['everything']:.2f} s, "
+        f"{c['wall_s']['no corridor witness']:.2f} s without the witness, "
+        f"{c['wall_s']['no run guard']:.2f} s without the guard, "
+        f"{c['wall_s']['neither']:.2f} s without both ({c['rtf_with_neither']:,.0f}x real time)"
+        for name, c in callbacks.items()
+    ]
+    return (
+        "\n\nThe per-step Python callbacks (the corridor's witness, twice per step; the run "
+        "guard, once), taken out in the same run (a timing only: such a run sees a breach only "
+        f"at the sample the law refuses, and no stall): {'; '.join(parts)}."
+    )
+
+
 def bench(data):
     """The bench table, from bench.json."""
     rows = [
@@ -212,7 +231,7 @@ def bench(data):
         f"{mem['campaign']['after_first_mib']:.0f} → "
         f"{mem['campaign']['after_last_mib']:.0f} MiB over {mem['campaign']['runs']} runs on one "
         "Diagram."
-    )
+    ) + _callback_cost_line(data.get("callbacks"))
     c = data["campaign"]
     one, batched = c["one_run_per_task"], c["batched"]
     ratios += (

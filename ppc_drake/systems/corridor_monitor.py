@@ -62,8 +62,12 @@ class CorridorMonitor(LeafSystem):
             UnrestrictedUpdateEvent(lambda context, event, state: self._on_breach(context, state)),
         )
 
+    # The bench's ablation only (studies/bench.callback_costs): without its witness a breach
+    # is seen only at the sample the law refuses, late, so a run flown so is a timing only.
+    locates_breach = True
+
     def DoGetWitnessFunctions(self, context):
-        return [self._witness]
+        return [self._witness] if self.locates_breach else []
 
     def _e_h(self, context):
         # math.exp: this runs at every integrator step, where numpy's scalar overhead shows.

@@ -1,9 +1,20 @@
 """The bench's per-sample costs: the MPC's replay is what the run solved; the law's two timings
-are of the same arithmetic; the README line reads them (and is absent for an older bench)."""
+are of the same arithmetic; the callbacks' ablation times the same run without them; the README
+lines read them (and are absent for an older bench)."""
+
+import numpy as np
 
 from ppc_drake.scenario import load_scenario
-from ppc_drake.studies.bench import FLIGHT_SLOWDOWN, qp_costs, unit_costs
-from ppc_drake.studies.readme import _law_cost_line
+from ppc_drake.simulation.closed_loop import build_closed_loop
+from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.bench import (
+    CALLBACK_ABLATIONS,
+    FLIGHT_SLOWDOWN,
+    callback_costs,
+    qp_costs,
+    unit_costs,
+)
+from ppc_drake.studies.readme import _callback_cost_line, _law_cost_line
 
 
 def test_the_qp_costs_replay_the_runs_samples_and_count_those_that_needed_the_qp():
@@ -27,3 +38,58 @@ def test_the_unit_costs_time_the_law_in_numpy_and_compiled_and_the_readme_quotes
     line = _law_cost_line({"ppc_law_numpy_us": 120.0, "ppc_law_compiled_us": 12.0})
     assert "120 µs in numpy" in line and "12.0 µs compiled" in line and "(10x)" in line
     assert _law_cost_line({"ppc_update_us": 175.0}) == ""
+
+
+def test_the_callbacks_ablation_flies_the_same_run_and_restores_the_witness():
+    """Without the witness and the guard an ok run takes the same steps to the same state (the
+    ablation times the callbacks, not other work); callback_costs leaves the witness on."""
+    scenario = load_scenario("orbit-pwm", assignments=["duration_s=20"])
+    loop = build_closed_loop(scenario, "ppc")
+    whole = simulate(scenario, "ppc", loop=loop)
+    loop.systems["corridor"].locates_breach = False
+    bare = simulate(scenario, "ppc", loop=loop, guard=False)
+    loop.systems["corridor"].locates_breach = True
+    assert whole.status == bare.status == "ok"
+    assert whole.integrator_steps == bare.integrator_steps
+    np.testing.assert_array_equal(whole.series["state"][-1], bare.series["state"][-1])
+
+    costs = callback_costs(scenario, "ppc", repeats=1)
+    assert set(costs["wall_s"]) == set(CALLBACK_ABLATIONS)
+    assert all(w > 0 for w in costs["wall_s"].values())
+    assert costs["rtf_with_neither"] == 20.0 / costs["wall_s"]["neither"]
+
+
+def test_without_its_witness_the_breach_is_only_the_sample_the_law_refused():
+    """What makes an ablated run a timing only: the literal gains breach at about 239.28 s; the
+    witness locates the crossing (|e| = e_h there), without it the run ends at the next sample,
+    239.3 s, already well outside (the law is undefined there)."""
+    scenario = load_scenario("paper-orbit-literal", assignments=["duration_s=300"])
+    loop = build_closed_loop(scenario, "ppc")
+    located = simulate(scenario, "ppc", loop=loop).breach
+    loop.systems["corridor"].locates_breach = False
+    sampled = simulate(scenario, "ppc", loop=loop).breach
+    assert abs(located["error_m"] - located["bound_m"]) < 1e-4 * located["bound_m"]
+    assert located["t_s"] < sampled["t_s"] < located["t_s"] + scenario.control_period_s
+    assert sampled["t_s"] == round(sampled["t_s"] / 0.1) * 0.1  # on the sampler's grid
+    assert sampled["error_m"] > 2 * sampled["bound_m"]
+
+
+def test_the_readme_line_quotes_each_profiled_loops_four_timings():
+    line = _callback_cost_line(
+        {
+            "orbit-pwm/ppc": {
+                "wall_s": {
+                    "everything": 7.0,
+                    "no run guard": 6.5,
+                    "no corridor witness": 6.0,
+                    "neither": 5.0,
+                },
+                "rtf_with_neither": 200.0,
+            }
+        }
+    )
+    assert (
+        "orbit-pwm/ppc 7.00 s, 6.00 s without the witness, 6.50 s without the guard, 5.00 s "
+        "without both (200x real time)."
+    ) in line
+    assert _callback_cost_line(None) == ""
