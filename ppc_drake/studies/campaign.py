@@ -353,7 +353,7 @@ class Campaign:
         controllers, the seed rule, the code, the dispersions and the resolved scenario."""
         from pydrake.common.yaml import yaml_dump_typed
 
-        v = versions()
+        v = versions(__name__)
         dispersions = yaml_dump_typed(_Dispersions(self.config.dispersions)).strip()
         return "\n".join(
             [
@@ -559,7 +559,7 @@ def summarize(campaign):
     summary = {
         "scenario": campaign.scenario_name,
         "runs": campaign.runs,
-        "versions": versions(),
+        "versions": versions(__name__),
         "controllers": {},
     }
     for controller in campaign.names:

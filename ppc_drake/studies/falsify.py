@@ -185,7 +185,7 @@ class Falsification:
 
     def manifest(self):
         """The settings and code its rows depend on (the budget may grow; rows are kept)."""
-        v = versions()
+        v = versions(__name__)
         return "\n".join(
             [
                 "# Everything this folder's rows depend on: reusing it with any of it different",
@@ -429,7 +429,7 @@ def summarize(search, rows):
         "scenario": search.scenario_name,
         "controller": search.name,
         "budget": search.budget,
-        "versions": versions(),
+        "versions": versions(__name__),
         "methods": methods,
         "worst": worst,
         "convergence": convergence,

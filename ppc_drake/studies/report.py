@@ -254,8 +254,10 @@ def check(report_dir):
 
 def stale_result_files(report_dir, filenames):
     """Lines for the result files (JSON, relative to report_dir) that another code made: each
-    records its source hash under versions (runs, campaigns, searches) or machine (bench)."""
-    now, problems = source_hash(), []
+    records its source hash under versions (runs, campaigns, searches) or machine (bench), of
+    the sources its producer can import where it names one (output/provenance.py), else of the
+    whole package."""
+    problems = []
     for name in filenames:
         path = Path(report_dir) / name
         try:
@@ -266,7 +268,13 @@ def stale_result_files(report_dir, filenames):
         if not isinstance(data, dict):
             problems.append(f"{path}: not a result file (a JSON object)")
             continue
-        made = (data.get("versions") or data.get("machine") or {}).get("ppc_drake_source")
+        recorded = data.get("versions") or data.get("machine") or {}
+        made = recorded.get("ppc_drake_source")
+        try:
+            now = source_hash(recorded.get("ppc_drake_producer"))
+        except (ValueError, TypeError) as err:  # a producer this package has not (any more)
+            problems.append(f"{path}: made by other code: {err}")
+            continue
         if made is None:
             problems.append(f"{path}: records no source hash (made by an older ppc-drake)")
         elif made != now:

@@ -290,7 +290,7 @@ def write_study(out_dir, *, scenario, rows, summary):
     write_csv(out / "towing.csv", rows)
     write_json(
         out / "summary.json",
-        {"scenario": scenario.name, "versions": versions(), "controllers": summary},
+        {"scenario": scenario.name, "versions": versions(__name__), "controllers": summary},
     )
     write_atomic(
         out / "towing.png", lambda p: plot_towing(scenario, rows, series_dir=out / "series", path=p)
