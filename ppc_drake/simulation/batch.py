@@ -201,7 +201,8 @@ def _columns(name, run, runs):
 
 
 def _fly(scenarios, loop):
-    """Fly one batch; its RunResults, or None if it stalled or failed (it must be split)."""
+    """Fly one batch; (its RunResults, or None if it stalled or failed and must be split, and
+    the flight's wall time in s)."""
     base, runs = scenarios[0], len(scenarios)
     simulator = _make_simulator(scenarios, loop)
     context = simulator.get_mutable_context()
@@ -217,7 +218,7 @@ def _fly(scenarios, loop):
     wall = time.perf_counter() - start
     simulator.clear_monitor()
     if failure is not None or guard.status is not None:
-        return None
+        return None, wall
     t_batch = context.get_time()
     corridor = loop.systems["corridor"]
     corridor_context = corridor.GetMyContextFromRoot(context)
@@ -283,7 +284,7 @@ def _fly(scenarios, loop):
             ended = run_status.BREACHED
             message = "corridor breached"
         elif ended == run_status.OK and t_end < base.duration_s:
-            return None  # the batch ended early with this run still flying: nothing foresaw it
+            return None, wall  # the batch ended early with this run still flying: unforeseen
         results.append(
             RunResult(
                 controller=loop.controller_name,
@@ -292,26 +293,38 @@ def _fly(scenarios, loop):
                 stopped_early=t_end < base.duration_s,
                 status_message=message,
                 status=ended,
-                # Batch-wide: the batch's wall time shared out, and its integrator's counts.
-                wall_time_s=wall / runs,
+                # Batch-wide: its integrator's counts; simulate_batch adds the wall time.
+                wall_time_s=0.0,
                 sim_time_s=float(t_end),
                 integrator_steps=integrator.get_num_steps_taken(),
                 derivative_evaluations=integrator.get_num_derivative_evaluations(),
             )
         )
-    return results
+    return results, wall
 
 
 def simulate_batch(scenarios, controller):
     """Simulate every scenario (their batch_key must agree) with one controller, as one batch;
-    a batch that stalls or fails is split in halves, down to single runs. RunResults, in order."""
+    a batch that stalls or fails is split in halves, down to single runs. RunResults, in order.
+
+    A run that ended before the duration (breached, or its law undefined) is flown again alone
+    and its single run's result taken: the batch logs its series to the last sample before the
+    end, the single run to the end's instant, and the force held in between (enormous just
+    inside the bound) makes the impulse of the two differ by a large factor. Each result's wall
+    time includes its share of every flight it was part of, split ones too."""
     scenarios = list(scenarios)
     if len(scenarios) == 1:
         return [simulate(scenarios[0], controller)]
-    results = _fly(scenarios, build_batch(scenarios, controller))
-    if results is not None:
-        return results
-    half = len(scenarios) // 2
-    return simulate_batch(scenarios[:half], controller) + simulate_batch(
-        scenarios[half:], controller
-    )
+    results, wall = _fly(scenarios, build_batch(scenarios, controller))
+    if results is None:
+        half = len(scenarios) // 2
+        results = simulate_batch(scenarios[:half], controller) + simulate_batch(
+            scenarios[half:], controller
+        )
+    else:
+        results = [
+            simulate(scenario, controller) if result.status != run_status.OK else result
+            for scenario, result in zip(scenarios, results)
+        ]
+    share = wall / len(scenarios)  # a split flight's too: it was spent on these runs
+    return [dc.replace(r, wall_time_s=r.wall_time_s + share) for r in results]

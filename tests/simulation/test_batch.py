@@ -112,7 +112,7 @@ def _compare(batched, single, scenario):
 def test_a_batch_of_one_is_its_single_run_to_the_bit():
     (scenario,) = _scenarios([0.1])
     loop = build_batch([scenario], "ppc")
-    (batched,) = batch._fly([scenario], loop)
+    (batched,), _ = batch._fly([scenario], loop)
     single = simulate(scenario, "ppc")
     for name in single.series:
         np.testing.assert_array_equal(batched.series[name], single.series[name], err_msg=name)
@@ -126,14 +126,19 @@ def test_batched_runs_are_their_single_runs_and_a_breach_ends_only_its_run(contr
     batched = simulate_batch(scenarios, controller)
     singles = [simulate(s, controller) for s in scenarios]
     assert [r.status for r in singles] == ["ok", "ok", "ok", "breached"]
-    # One flight of the whole batch (a split would fly the breaching run alone): the breached
-    # run was frozen, not left to fail the batch.
-    assert len({r.integrator_steps for r in batched}) == 1
+    # One flight of the whole batch for the runs that kept the corridor (a split would fly
+    # them in halves): the breached run was frozen, not left to fail the batch.
+    assert len({r.integrator_steps for r in batched[:3]}) == 1
     for b, s, scenario in zip(batched, singles, scenarios):
         _compare(b, s, scenario)
+    # The breached run's result is its single run's, to the bit (flown again alone), impulse
+    # included: the batch's series stop a sample short of the breach, with a huge force held.
+    for name in singles[3].series:
+        np.testing.assert_array_equal(batched[3].series[name], singles[3].series[name])
+    mb, ms = run_metrics(batched[3], scenarios[3]), run_metrics(singles[3], scenarios[3])
+    assert mb["commanded_impulse_n_s"] == ms["commanded_impulse_n_s"]
     if controller == "ppc":  # the PPC stops at its breach; the PID flies on past it
-        assert batched[3].sim_time_s == pytest.approx(singles[3].sim_time_s, abs=BREACH_TOL_S)
-        assert batched[3].sim_time_s < 35.0
+        assert batched[3].sim_time_s == singles[3].sim_time_s < 35.0
 
 
 def test_a_batch_whose_every_run_breaches_ends_at_the_last_breach():
@@ -141,9 +146,10 @@ def test_a_batch_whose_every_run_breaches_ends_at_the_last_breach():
     batched = simulate_batch(scenarios, "ppc")
     singles = [simulate(s, "ppc") for s in scenarios]
     assert [r.status for r in singles] == ["breached", "breached"]
-    assert len({r.integrator_steps for r in batched}) == 1  # one flight, no split
-    for b, s, scenario in zip(batched, singles, scenarios):
-        _compare(b, s, scenario)
+    for b, s in zip(batched, singles):  # each flown again alone: its single run's result
+        assert b.breach == s.breach and b.integrator_steps == s.integrator_steps
+        for name in s.series:
+            np.testing.assert_array_equal(b.series[name], s.series[name])
 
 
 def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypatch):
@@ -155,7 +161,7 @@ def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypat
     def fly(members, loop):
         flown.append([s.random_seed for s in members])
         if any(s.random_seed == bad_seed for s in members):
-            return None  # as a stalled batch
+            return None, 8.0  # as a stalled batch, after 8 s
         return real_fly(members, loop)
 
     monkeypatch.setattr(batch, "_fly", fly)
@@ -164,6 +170,10 @@ def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypat
     assert flown == [seeds, seeds[:2], seeds[2:]]  # then seeds[2] and seeds[3] alone
     for r, s in zip(results, scenarios):
         _compare(r, simulate(s, "ppc"), s)
+    # The split flights' 8 s each are charged to their runs: 2 s each of the first, 4 s each of
+    # the second's two runs, beyond what their own flights took.
+    assert all(r.wall_time_s > 2.0 for r in results[:2])
+    assert all(r.wall_time_s > 6.0 for r in results[2:])
 
 
 def test_only_what_a_campaign_disperses_may_differ_within_a_batch():
@@ -350,7 +360,8 @@ def test_a_breach_the_witness_missed_ends_its_run_at_the_refused_sample(monkeypa
     # not its breach (the run had ended at the refused sample, as it does alone).
     _blind_witness(monkeypatch, seen_from_s)
     scenarios = _scenarios([0.1, 0.2, 0.05, 5000.0], duration_s=10.0)
-    batched = simulate_batch(scenarios, "ppc")
+    # The batch's own reading of the run's end (simulate_batch then flies it again alone).
+    batched, _ = batch._fly(scenarios, build_batch(scenarios, "ppc"))
     singles = [simulate(s, "ppc") for s in scenarios]
     assert [r.status for r in singles] == ["ok", "ok", "ok", "breached"]
     assert len({r.integrator_steps for r in batched}) == 1  # one flight, no split
@@ -384,7 +395,8 @@ def test_an_rbfnn_only_run_flies_on_past_its_breach_in_a_batch_as_it_does_alone(
     breach is recorded and the run flies to its end (closed_loop.py, stop_on_breach). In a batch
     it must too, not end at its breach like the PPC's runs. Truth: the single runs."""
     scenarios = _scenarios([0.1, 5e4], duration_s=10.0)
-    batched = simulate_batch(scenarios, "rbfnn-only")
+    # The batch's own reading of the run's end (simulate_batch then flies it again alone).
+    batched, _ = batch._fly(scenarios, build_batch(scenarios, "rbfnn-only"))
     singles = [simulate(s, "rbfnn-only") for s in scenarios]
     assert [r.status for r in singles] == ["ok", "breached"]
     assert singles[1].sim_time_s == 10.0 and singles[1].breach["t_s"] < 5.0  # flew on
@@ -417,7 +429,8 @@ def test_a_run_whose_law_refused_a_sample_inside_the_corridor_fails_at_that_samp
 
     monkeypatch.setattr(batch, "advance", advance)
     monkeypatch.setattr(PpcRbfnnSampler, "undefined_times", undefined_times)
-    batched = simulate_batch(scenarios, "ppc")
+    # The batch's own reading of the run's end (simulate_batch then flies it again alone).
+    batched, _ = batch._fly(scenarios, build_batch(scenarios, "ppc"))
     monkeypatch.undo()
     singles = [simulate(s, "ppc") for s in scenarios]
     assert len(flown) == 1 and len({r.integrator_steps for r in batched}) == 1  # no split

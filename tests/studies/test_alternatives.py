@@ -1,7 +1,6 @@
 """The comparison table and the recommendation are made from the campaigns' numbers: the most
 precise controller among those that kept the corridor in every run, and never a partial one."""
 
-
 from ppc_drake.studies.alternatives import (
     COMPARED,
     comparison_rows,
