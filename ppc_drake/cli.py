@@ -42,7 +42,7 @@ from ppc_drake.simulation.controllers import resolve_controllers
 from ppc_drake.simulation.metrics import breach_line
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
 from ppc_drake.studies.bench import format_report, run_bench, write_report
-from ppc_drake.studies.executors import EXECUTORS, WorkerDied
+from ppc_drake.studies.executors import EXECUTORS, CodeChanged, WorkerDied
 from ppc_drake.studies.falsify import (
     METHODS,
     Falsification,
@@ -822,6 +822,9 @@ def main(argv=None):
         print(f"ppc-drake: error: {err}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except RuntimeError as err:
+        if isinstance(err, CodeChanged):
+            print(f"ppc-drake: {err}", file=sys.stderr)
+            return 1
         if not isinstance(err, WorkerDied):
             raise
         print(f"ppc-drake: {err}; the same command resumes a campaign", file=sys.stderr)

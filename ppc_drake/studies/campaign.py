@@ -29,7 +29,7 @@ from pydrake.common.schema import (
 
 from ppc_drake.output.files import write_csv, write_json, write_text
 from ppc_drake.output.plots import plot_campaign
-from ppc_drake.output.provenance import versions
+from ppc_drake.output.provenance import source_hash, versions
 from ppc_drake.scenario import (
     Scenario,
     ScenarioError,
@@ -54,7 +54,7 @@ from ppc_drake.simulation.run_status import (
     OK,
     status_counts,
 )
-from ppc_drake.studies.executors import Executor, map_tasks
+from ppc_drake.studies.executors import CodeChanged, Executor, map_tasks
 
 Distribution = (
     float | Deterministic | Gaussian | Uniform | UniformDiscrete | UniformVectorX | GaussianVectorX
@@ -195,7 +195,7 @@ def map_runs(tasks, on_result, executor=Executor(), *, wanted=None):
     all). Only the batches that hold a wanted run fly, whole."""
     wanted = wanted or (lambda task: True)
     groups = [
-        RunGroup(group, tuple(map(wanted, group)))
+        RunGroup(group, tuple(map(wanted, group)), source_hash(__name__))
         for group in batch_groups(tasks, executor.batch_size)
         if any(map(wanted, group))
     ]
@@ -214,6 +214,7 @@ class RunGroup:
 
     tasks: tuple
     keep: tuple
+    source: str = ""  # the study's source hash (output/provenance.py), "" not to check it
 
     @property
     def controller(self):
@@ -227,7 +228,15 @@ class RunGroup:
 
 
 def run_group(group):
-    """run_tasks of a RunGroup: what map_runs sends to a worker."""
+    """run_tasks of a RunGroup: what map_runs sends to a worker. CodeChanged if the worker's
+    package sources are not the study's: its rows would be another code's under this one's
+    hash."""
+    if group.source and source_hash(__name__) != group.source:
+        raise CodeChanged(
+            f"a worker runs ppc-drake sources {source_hash(__name__)}, the study "
+            f"{group.source}: the package changed while the study ran; the rows finished "
+            "before it are kept"
+        )
     return run_tasks(group.tasks, group.keep)
 
 
@@ -371,7 +380,8 @@ class Campaign:
                 # A batched run's numbers depend on its company (simulation/batch.py).
                 f"batch: {self.batch} runs per block of run indices",
                 f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
-                f"drake: {v['drake']}}}",
+                f"drake: {v['drake']}, numpy: {v['numpy']}, numba: {v['numba']}, "
+                f"python: {v['python']}}}",
                 dispersions,
                 "scenario:",
                 *(f"  {line}" for line in self.scenario_yaml.splitlines()),
@@ -563,7 +573,13 @@ def summarize(campaign):
         "controllers": {},
     }
     for controller in campaign.names:
-        mine = [r for r in rows if r["controller"] == controller]
+        # One row per run: two commands writing the same folder at once would each have
+        # flown every run (the same seeds, the same code: the same row but its wall time).
+        first = {}
+        for r in rows:
+            if r["controller"] == controller:
+                first.setdefault(int(r["run"]), r)
+        mine = [first[i] for i in sorted(first)]
         counts = status_counts(r["status"] for r in mine)
         simulated = len(mine) - counts[INVALID]
         breached = counts[BREACHED]
@@ -579,7 +595,7 @@ def summarize(campaign):
         walls = [float(r["wall_time_s"]) for r in mine if r.get("wall_time_s") not in ("", None)]
         summary["controllers"][controller] = {
             "runs": len(mine),
-            "complete": len(mine) == campaign.runs,
+            "complete": len(mine) == campaign.runs,  # distinct indices below campaign.runs
             "simulated": simulated,
             **counts,
             "breach_rate": breached / simulated if simulated else None,

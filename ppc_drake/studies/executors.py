@@ -38,6 +38,12 @@ class WorkerDied(RuntimeError):
         )
 
 
+class CodeChanged(RuntimeError):
+    """A worker imported other package sources than the study's process: the package was
+    edited while the study ran (workers are spawned afresh and import it from disk), or a Dask
+    worker runs another version."""
+
+
 def _map_processes(tasks, on_result, function, workers, weight):
     import multiprocessing
     from concurrent.futures import ProcessPoolExecutor, as_completed

@@ -702,3 +702,71 @@ def test_a_row_torn_by_a_kill_is_flown_again_once_and_no_finished_run_is_repeate
     assert [p[:3] for p in progress] == [(4, 1, 0), (5, 1, 1), (6, 1, 2)]
     assert {p[4] for p in progress} == {3}
     assert list(campaign.tasks()) == []  # nothing left: a third start flies nothing
+
+
+def test_a_run_written_twice_counts_once_and_a_missing_one_keeps_the_campaign_incomplete(
+    tmp_path,
+):
+    """Two commands on one folder write every run twice: runs 0, 0 and 1 of a 3-run campaign
+    (two writers, one of them killed) are 2 distinct runs, not 3: incomplete, rates over 2."""
+    campaign = _hand_campaign(tmp_path, runs=3, controllers=("ppc",))
+    _write_rows(
+        campaign,
+        [
+            _hand_row(0, "ppc", "ok", steady_max_abs_error_m=0.01, max_bound_ratio=0.4),
+            _hand_row(
+                0, "ppc", "ok", steady_max_abs_error_m=0.01, max_bound_ratio=0.4, wall_time_s=2.0
+            ),
+            _hand_row(
+                1,
+                "ppc",
+                "breached",
+                breached=1,
+                breach_t_s=250.0,
+                completed_s=250.0,
+                max_bound_ratio=1.0,
+            ),
+        ],
+    )
+    ppc = summarize(campaign)["controllers"]["ppc"]
+    assert [ppc[k] for k in ("runs", "complete", "simulated", "ok", "breached")] == [
+        2,
+        False,
+        2,
+        1,
+        1,
+    ]
+    assert ppc["breach_rate"] == 1 / 2 and ppc["mean_wall_time_s"] == 1.0  # the first row's
+
+
+def test_a_worker_with_other_sources_refuses_its_runs(monkeypatch):
+    """A group carries the study's source hash; a worker whose package differs (edited while
+    the study ran) raises CodeChanged instead of writing another code's rows."""
+    from ppc_drake.studies import campaign as c
+    from ppc_drake.studies.executors import CodeChanged
+
+    group = c.RunGroup((), (), source="0000000000000000")
+    with pytest.raises(CodeChanged, match="the package changed while the study ran"):
+        c.run_group(group)
+    assert c.run_group(c.RunGroup((), (), source=c.source_hash(c.__name__))) == []
+
+
+def test_the_folders_identity_names_the_libraries_that_move_the_last_digits(tmp_path):
+    from ppc_drake.output.provenance import versions
+
+    v, manifest = versions(), _hand_campaign(tmp_path, runs=1).manifest()
+    for library in ("drake", "numpy", "numba", "python"):
+        assert f"{library}: {v[library]}" in manifest
+
+
+def test_the_command_line_says_the_code_changed_in_one_line(tmp_path, monkeypatch, capsys):
+    import ppc_drake.cli as cli
+    from ppc_drake.studies.executors import CodeChanged
+
+    def changed(*args, **kwargs):
+        raise CodeChanged("a worker runs ppc-drake sources x, the study y: the package changed")
+
+    monkeypatch.setattr(cli, "run_campaign", changed)
+    assert main(["campaign", "--runs", "1", "--out", str(tmp_path / "c")]) == 1
+    err = capsys.readouterr().err
+    assert "ppc-drake: a worker runs ppc-drake sources x" in err and "Traceback" not in err
