@@ -717,15 +717,7 @@ def test_a_run_written_twice_counts_once_and_a_missing_one_keeps_the_campaign_in
             _hand_row(
                 0, "ppc", "ok", steady_max_abs_error_m=0.01, max_bound_ratio=0.4, wall_time_s=2.0
             ),
-            _hand_row(
-                1,
-                "ppc",
-                "breached",
-                breached=1,
-                breach_t_s=250.0,
-                completed_s=250.0,
-                max_bound_ratio=1.0,
-            ),
+            _hand_row(1, "ppc", "breached", breached=1, completed_s=250.0, max_bound_ratio=1.0),
         ],
     )
     ppc = summarize(campaign)["controllers"]["ppc"]
