@@ -180,11 +180,11 @@ def hold_rates(series, scenario, controller, *, ppc, samples=HOLD_SAMPLES):
 def hold(series, scenario, controller, *, ppc):
     """max over the checked samples of max(lam1, lam2) T, against 1."""
     t, ratio = hold_rates(series, scenario, controller, ppc=ppc)
-    finite = np.isfinite(ratio)
-    if not finite.any():
+    known = ~np.isnan(ratio)  # an infinite rate is known, and breaks the assumption
+    if not known.any():
         return _entry(False, float("inf"), 1.0, t[0] if len(t) else None, "lam T")
-    broken = finite & (ratio >= 1.0)
-    return _entry(not broken.any(), ratio[finite].max(), 1.0, _first(t, broken), "lam T")
+    broken = known & (ratio >= 1.0)
+    return _entry(not broken.any(), ratio[known].max(), 1.0, _first(t, broken), "lam T")
 
 
 def assess(series, scenario, controller, *, force_limits, ppc=None):

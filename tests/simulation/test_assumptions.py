@@ -220,3 +220,21 @@ def test_the_mass_assumption_counts_the_truss_the_tug_tows():
     light = mass(load_scenario("towing", assignments=towing))
     assert light["held"] is True and light["first_t_s"] is None
     assert light["measure"] == pytest.approx(650.0 * 8.333e-4, rel=1e-15)
+
+
+def test_an_infinite_hold_rate_breaks_the_hold_and_an_unknown_one_is_left_out(monkeypatch):
+    """Samples at 0, 100 and 200 s: lam T of 0.5, inf (the law's slope blew up there) and 0.6:
+    broken at 100 s, measure inf. With NaN (not computable) at 100 s instead: held, 0.6."""
+    from ppc_drake.simulation import assumptions
+
+    t = np.array([0.0, 100.0, 200.0])
+    monkeypatch.setattr(
+        assumptions, "hold_rates", lambda *a, **k: (t, np.array([0.5, np.inf, 0.6]))
+    )
+    entry = assumptions.hold({}, None, "ppc", ppc=None)
+    assert entry["held"] is False and entry["measure"] == np.inf and entry["first_t_s"] == 100.0
+    monkeypatch.setattr(
+        assumptions, "hold_rates", lambda *a, **k: (t, np.array([0.5, np.nan, 0.6]))
+    )
+    entry = assumptions.hold({}, None, "ppc", ppc=None)
+    assert entry["held"] is True and entry["measure"] == 0.6
