@@ -452,10 +452,17 @@ def cmd_report(args):
     """Run the claims' scenarios and campaign; write one markdown page with the verdicts.
     --check: say whether the committed report (and the README's generated numbers) is what this
     code makes; --readme: only rewrite the README's generated blocks from the report's files."""
-    readme = Path("README.md")
+    # The README whose generated blocks this report renders: the repository's, beside its
+    # report/ folder (not the working folder's: from elsewhere it would be skipped or wrong).
+    readme = Path(args.out).resolve().parent / "README.md"
     if args.check:
         problems = check(args.out)
-        if (
+        if not (readme.exists() and "begin generated" in readme.read_text()):
+            print(
+                f"report --check: no README.md with generated blocks beside {args.out}/: only "
+                "report.json checked, not the files a README's blocks would read"
+            )
+        elif (
             readme.exists()
             and (args.out / Path("report.json")).exists()
             and "begin generated" in readme.read_text()

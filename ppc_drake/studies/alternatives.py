@@ -81,9 +81,27 @@ def comparison_rows(summaries, qp_costs):
     return rows
 
 
+# Values this close are one value: a filter that never acted leaves its nominal law's numbers
+# equal but for the last bits (pid-cbf and pid on the table: 4e-16 m apart).
+TIE_RTOL = 1e-6
+
+
+def _leaders(controllers, value):
+    """(the controllers tied for the least value, the first one behind them or None)."""
+    ranked = sorted(controllers, key=value)
+    best = value(ranked[0])
+    tied = [k for k in ranked if value(k) <= best + TIE_RTOL * abs(best)]
+    return tied, ranked[len(tied)] if len(tied) < len(ranked) else None
+
+
+def _named(tied):
+    return tied[0] if len(tied) == 1 else f"{', '.join(tied[:-1])} and {tied[-1]}, tied"
+
+
 def recommendation(summaries):
     """Per scenario, the plain answer the table supports: among the controllers that kept the
-    corridor in every run, the most precise and the most frugal, with their margins."""
+    corridor in every run, the most precise and the most frugal (every one tied for it, within
+    TIE_RTOL), each against the first behind them."""
     lines = []
     for scenario, summary in summaries.items():
         c = summary["controllers"]
@@ -103,23 +121,23 @@ def recommendation(summaries):
                 line += ", and no campaign is complete"
             lines.append(line + ".")
             continue
-        precise = sorted(kept, key=lambda k: c[k]["steady_max_abs_error_m"]["max"])
-        frugal = sorted(
-            (k for k in kept if c[k]["median_delivered_impulse_n_s"] is not None),
-            key=lambda k: c[k]["median_delivered_impulse_n_s"],
-        )
-        lost = [k for k in COMPARED if k not in kept]
-        line = f"- {where}: for precision, {precise[0]}"
-        worst = c[precise[0]]["steady_max_abs_error_m"]["max"]
-        if len(precise) > 1:
-            runner = c[precise[1]]["steady_max_abs_error_m"]["max"]
-            line += (
-                f" (worst steady max|e| {1000 * worst:.2f} mm, against {precise[1]}'s "
-                f"{1000 * runner:.2f} mm)"
-            )
+
+        def worst(k):
+            return c[k]["steady_max_abs_error_m"]["max"]
+
+        def spent(k):
+            return c[k]["median_delivered_impulse_n_s"]
+
+        tied, behind = _leaders(kept, worst)
+        line = f"- {where}: for precision, {_named(tied)} (worst steady max|e| "
+        line += f"{1000 * worst(tied[0]):.2f} mm"
+        line += f", against {behind}'s {1000 * worst(behind):.2f} mm)" if behind else ")"
+        frugal = [k for k in kept if spent(k) is not None]
         if frugal:
-            spent = c[frugal[0]]["median_delivered_impulse_n_s"]
-            line += f"; for propellant, {frugal[0]} (median impulse {spent:.0f} N s)"
+            tied, behind = _leaders(frugal, spent)
+            line += f"; for propellant, {_named(tied)} (median impulse {spent(tied[0]):.0f} N s"
+            line += f", against {behind}'s {spent(behind):.0f} N s)" if behind else ")"
+        lost = [k for k in COMPARED if k not in kept]
         if lost:
             line += f". Not kept in every run: {', '.join(lost)}"
         lines.append(line + ".")

@@ -43,7 +43,7 @@ from ppc_drake.studies.design_choices import (
     rbf_table,
     run_studies,
 )
-from ppc_drake.studies.executors import Executor
+from ppc_drake.studies.executors import CodeChanged, Executor
 from ppc_drake.studies.towing import truss_scenarios
 from ppc_drake.studies.verdicts import (
     ablation_verdict,
@@ -52,6 +52,7 @@ from ppc_drake.studies.verdicts import (
     corridor_verdict,
     outcome,
     outside_assumptions,
+    partial_campaigns,
     same_as_full_law_verdict,
     single_run_corridor_verdict,
     transient_verdict,
@@ -79,8 +80,8 @@ BIAS_TUNED_FILES = {
     # The PPC family flies the preset's gains here; only the PID's are tuned.
     "orbit-pwm": [package_file("tuned", "orbit-pwm-pid.yaml")],
 }
-# orbit-pwm's runs (4000 s of PWM) take about 20 s each on this 2-core machine: 100 runs of
-# three controllers would add 50 minutes to the report (issue #15 is about that speed).
+# orbit-pwm's runs (4000 s of PWM) are the slowest, half a minute or more each on a 2-core
+# machine (the README's report-cost table): 100 runs of three would add well over an hour.
 ORBIT_PWM_RUNS = 30
 
 
@@ -189,6 +190,12 @@ def _steady_percentile(entry, key):
     return e[key] if e else None
 
 
+def _steady_runs(c, name):
+    """The runs behind a campaign controller's steady percentiles (breached PID runs fly on and
+    count), 0 if none."""
+    return (c[name]["steady_max_abs_error_m"] or {}).get("runs", 0)
+
+
 def _p50(c, name, key="p50"):
     """As _steady_percentile, NaN if absent (for arithmetic in the page's sentences)."""
     value = _steady_percentile(c[name], key)
@@ -233,6 +240,20 @@ def provenance():
     }
 
 
+# The libraries whose versions can move a result's last digits (numba compiles the law).
+COMPARED_VERSIONS = ("python", "drake", "numpy", "numba")
+
+
+def version_differences(recorded, where=""):
+    """Lines for each library a result was made with at another version than this one's."""
+    now = versions()
+    return [
+        f"{where}made with {name} {recorded[name]}, this is {now[name]}"
+        for name in COMPARED_VERSIONS
+        if name in recorded and recorded[name] != now[name]
+    ]
+
+
 def check(report_dir):
     """Lines saying how the committed report differs from what this code makes (none: current)."""
     path = Path(report_dir) / "report.json"
@@ -244,6 +265,7 @@ def check(report_dir):
     problems = []
     if made["source"] != now["source"]:
         problems.append(f"made by other code: source {made['source']}, this code {now['source']}")
+    problems += version_differences(json.loads(path.read_text()).get("versions", {}))
     if made.get("example_plugin") != now["example_plugin"]:
         problems.append(f"made with another {EXAMPLE_FILE.name} than this one")
     for name, digest in now["scenarios"].items():
@@ -279,6 +301,7 @@ def stale_result_files(report_dir, filenames):
             problems.append(f"{path}: records no source hash (made by an older ppc-drake)")
         elif made != now:
             problems.append(f"{path}: made by other code: source {made}, this code {now}")
+        problems += version_differences(recorded, f"{path}: ")
     return problems
 
 
@@ -356,9 +379,10 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
                 f"{_mm(pid['steady_max_abs_error_m'] or [])} mm; "
                 f"campaign medians {1000 * _p50(c, 'ppc'):.1f} vs "
                 f"{1000 * _p50(c, 'pid'):.1f} mm "
-                f"(over {c['ppc']['ok']} and {c['pid']['ok']} ok runs)"
+                f"(over the {_steady_runs(c, 'ppc')} and {_steady_runs(c, 'pid')} runs that "
+                "flew their steady window)"
             ),
-            accuracy_verdict(ppc, pid, ppc_median_m=_p50(c, "ppc"), pid_median_m=_p50(c, "pid"))
+            accuracy_verdict(ppc, pid, ppc_campaign=c["ppc"], pid_campaign=c["pid"])
             + " with our tuning"
             + outside_assumptions([ppc, pid], [c["ppc"], c["pid"]]),
         ),
@@ -464,26 +488,43 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
     ff_p50, ff_p95, pid_t50 = _p50(t, "ppc-ff"), _p50(t, "ppc-ff", "p95"), _p50(t, "pid")
     pid_p50 = _p50(c, "pid")
     ff, table_ff = t["ppc-ff"], table_m["ppc-ff"]
+    corridor = corridor_verdict(ff, campaign_runs)
+
+    def below(times, mine, theirs, *entries):
+        """The target "mine at least `times` x below theirs" over complete campaigns whose runs
+        all flew their steady window; else inconclusive, saying why."""
+        partial = partial_campaigns(**dict(entries))
+        if partial:
+            return partial
+        unflown = [n for n, e in entries if _steady_runs({n: e}, n) < e["simulated"]]
+        if unflown:
+            return f"**inconclusive**: runs of {', '.join(unflown)} without their steady window"
+        return "met" if theirs >= times * mine else "**missed**"
+
     return [
         (
             "ppc-ff (tuned) keeps the corridor",
             f"paper-orbit campaign, {campaign_runs} runs",
             f"{ff['breached']} breached, {ff['stalled']} stalled, "
             f"{ff['failed']} failed of {ff['simulated']}",
-            "met" if corridor_verdict(ff, campaign_runs) == "**reproduced**" else "**missed**",
+            "met"
+            if corridor == "**reproduced**"
+            else corridor
+            if corridor.startswith("**inconclusive**")
+            else "**missed**",
         ),
         (
             "ppc-ff at least 10x below the paper's PID",
             "the two campaigns",
             f"median {1000 * ff_p50:.2f} mm (p95 {1000 * ff_p95:.2f}) vs {1000 * pid_p50:.1f} mm: "
             f"{pid_p50 / ff_p50:.0f}x",
-            "met" if pid_p50 >= 10 * ff_p50 else "**missed**",
+            below(10, ff_p50, pid_p50, ("ppc-ff (tuned)", ff), ("PID", c["pid"])),
         ),
         (
             "ppc-ff at least 3x below the tuned PID",
             "paper-orbit campaign with tuned gains",
             f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
-            "met" if pid_t50 >= 3 * ff_p50 else "**missed**",
+            below(3, ff_p50, pid_t50, ("ppc-ff (tuned)", ff), ("PID (tuned)", t["pid"])),
         ),
         (
             "air-bearing: ppc-ff no worse than PID, inside the corridor",
@@ -635,7 +676,8 @@ def _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_row
         "air-bearing ranges in `ppc_drake/scenario/tune/`, search histories in "
         "`report/tune/`), or the preset's where marked: on orbit-pwm only the PID is tuned. "
         f"Dispersions: `ppc_drake/scenario/campaigns/`. orbit-pwm flies {ORBIT_PWM_RUNS} runs: "
-        "its 4000 s PWM runs take about 20 s each here.",
+        "its 4000 s PWM runs are the slowest (the project README's report-cost table gives "
+        "what each campaign took).",
         "",
         *table_lines(BIAS_HEADER, bias_rows),
         "",
@@ -813,6 +855,9 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
         raise PluginError(f"{err} (run the report from the repository's root)") from None
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
+    # What made the report is the code at its start: an edit during its hours would otherwise
+    # stamp the old code's results with the new hash (checked again at the end).
+    made = provenance()
     # The paper's claims' runs; the MPC and the filtered controllers fly in the comparison's
     # campaigns below.
     flown = (*(c for c in CONTROLLERS if c != "mpc" and c not in FILTERED), EXAMPLE_PLUGIN)
@@ -880,11 +925,17 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
     )
     bias_rows = _bias_rows(bias_campaigns)
     page = _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows)
+    source_hash.cache_clear()
+    if provenance()["source"] != made["source"]:
+        raise CodeChanged(
+            f"the package changed while the report ran (source {made['source']} at its start, "
+            f"{provenance()['source']} now): its results would mix two codes; nothing written"
+        )
     write_text(out / "README.md", page + _compare_section(compare))
     write_json(
         out / "report.json",
         {
-            "provenance": provenance(),
+            "provenance": made,
             "versions": versions(),
             "headline": _headline(summary, tuned, literal_m, table_m),
             "rbf_design": rbf_json(rbf),

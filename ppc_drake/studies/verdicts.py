@@ -60,9 +60,23 @@ def single_run_corridor_verdict(metrics):
     return f"**refuted** ({metrics['status']})"
 
 
+def partial_campaigns(**entries):
+    """An "inconclusive" verdict naming the campaigns (summary entries, by name) that are not
+    complete or simulated nothing, or None when all are: a claim over a campaign rests on all
+    of its runs, and the missing ones could change it."""
+    partial = [
+        f"{name} has {e['simulated']} of its runs simulated"
+        + ("" if e["complete"] else ", the campaign incomplete")
+        for name, e in entries.items()
+        if not e["complete"] or e["simulated"] == 0
+    ]
+    return f"**inconclusive**: {'; '.join(partial)}" if partial else None
+
+
 def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tuned):
     """The claim is that the ablation fails where the full law does not. A run "fails" if it
-    breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign)."""
+    breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign).
+    Inconclusive while either tuned campaign is partial: "never fails" needs all its runs."""
 
     def fails(metrics):
         return metrics["status"] in NOT_KEPT
@@ -70,6 +84,9 @@ def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tun
     def failures(entry):
         return entry["breached"] + entry["stalled"] + entry["failed"]
 
+    partial = partial_campaigns(ablation=ablation_tuned, **{"full law": full_tuned})
+    if partial:
+        return partial
     if failures(ablation_tuned) > 0 and failures(full_tuned) == 0:
         return "**reproduced**"
     if failures(ablation_tuned) > 0:
@@ -84,14 +101,25 @@ def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tun
     return "**refuted**"
 
 
-def accuracy_verdict(ppc, pid, *, ppc_median_m, pid_median_m):
+def accuracy_verdict(ppc, pid, *, ppc_campaign, pid_campaign):
     """Verdict of "PPC more accurate than PID": on every axis of the two runs and in the campaign
-    medians. Inconclusive when a run has no steady window or a median is missing (NaN)."""
-    missing = not_flown(("PPC", ppc), ("PID", pid))
+    medians (summary entries). Inconclusive when a run has no steady window, a campaign is
+    partial, or a campaign run did not fly its window (a median without it is biased)."""
+    missing = not_flown(("PPC", ppc), ("PID", pid)) or partial_campaigns(
+        PPC=ppc_campaign, PID=pid_campaign
+    )
     if missing:
         return missing
-    if not (math.isfinite(ppc_median_m) and math.isfinite(pid_median_m)):
-        return "**inconclusive**: a campaign has no steady median"
+    unflown = [
+        f"{name} {e['simulated'] - (e['steady_max_abs_error_m'] or {}).get('runs', 0)} of "
+        f"{e['simulated']}"
+        for name, e in (("PPC", ppc_campaign), ("PID", pid_campaign))
+        if (e["steady_max_abs_error_m"] or {}).get("runs", 0) < e["simulated"]
+    ]
+    if unflown:
+        return f"**inconclusive**: campaign runs without their steady window: {', '.join(unflown)}"
+    ppc_median_m = ppc_campaign["steady_max_abs_error_m"]["p50"]
+    pid_median_m = pid_campaign["steady_max_abs_error_m"]["p50"]
     better = (
         all(a < b for a, b in zip(ppc["steady_max_abs_error_m"], pid["steady_max_abs_error_m"]))
         and ppc_median_m < pid_median_m
@@ -139,19 +167,24 @@ def about_verdict(metrics, target_m, tolerance=ABOUT_TOLERANCE):
 
 
 def same_as_full_law_verdict(named_metrics, full="ppc", tolerance=0.05):
-    """An ablation claim on one scenario: "not supported" if every ablation completes inside
-    the corridor within `tolerance` of the full law's steady error; else the numbers decide."""
+    """An ablation claim on one scenario (paper 5: without either half the law "breaks down" or
+    "does not converge safely"): reproduced only if an ablation breached, stalled or failed
+    while the full law did not, as ablation_verdict has it. When none failed, the steady errors
+    say how much the halves matter: within `tolerance` of the full law's, or worse by more."""
     missing = not_flown(*named_metrics.items())
     if missing:
         return missing
+    if named_metrics[full]["status"] in NOT_KEPT:
+        return "**not supported**: the full law fails too"
+    ablations = {k: m for k, m in named_metrics.items() if k != full}
+    if any(m["status"] in NOT_KEPT for m in ablations.values()):
+        return "**reproduced**"
     worst = {k: max(m["steady_max_abs_error_m"]) for k, m in named_metrics.items()}
-    if (
-        all(m["status"] == OK for m in named_metrics.values())
-        and max(worst.values()) <= (1 + tolerance) * worst[full]
-    ):
-        return "**not supported**: the ablations do as well as the full law"
+    if max(worst[k] for k in ablations) <= (1 + tolerance) * worst[full]:
+        return "**refuted**: no ablation fails, and each does as well as the full law"
     return (
-        "**reproduced**: an ablation fails or is worse by more than " + f"{100 * tolerance:.0f} %"
+        "**refuted**: no ablation fails, though one is worse by more than "
+        f"{100 * tolerance:.0f} % in its steady error"
     )
 
 

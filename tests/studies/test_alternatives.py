@@ -39,7 +39,7 @@ def test_the_most_precise_and_the_most_frugal_of_those_that_kept_the_corridor_ar
     )
     (line,) = recommendation({"orbit-pwm": summary})
     assert "for precision, mpc (worst steady max|e| 2.00 mm, against ppc-ff's 10.00 mm)" in line
-    assert "for propellant, ppc-ff (median impulse 100 N s)" in line
+    assert "for propellant, ppc-ff (median impulse 100 N s, against ppc-ff-bias's 101 N s)" in line
     assert "Not kept in every run: pid" in line
     assert line.startswith("- **orbit-pwm** (100 runs per controller): ")
 
@@ -118,7 +118,8 @@ def test_a_stall_or_a_failure_loses_the_corridor_like_a_breach_and_two_kept_are_
     assert line == (
         "- **air-bearing** (100 runs per controller): for precision, ppc-ff (worst steady "
         "max|e| 10.00 mm, against ppc-ff-bias's 11.00 mm); for propellant, ppc-ff (median "
-        "impulse 100 N s). Not kept in every run: pid, mpc, pid-cbf, ppc-ff-cbf."
+        "impulse 100 N s, against ppc-ff-bias's 101 N s). Not kept in every run: pid, mpc, "
+        "pid-cbf, ppc-ff-cbf."
     )
     assert not kept_everywhere(summary["controllers"]["pid"])
     assert not kept_everywhere(summary["controllers"]["mpc"])
@@ -193,3 +194,21 @@ def test_with_nothing_kept_a_partial_campaign_is_not_the_fewest_failures():
     assert line.endswith(
         "no controller kept the corridor in every run, and no campaign is complete."
     )
+
+
+def test_controllers_equal_to_the_last_bits_are_named_together_against_the_next():
+    """pid-cbf's filter never acted: its worst error is pid's but for 4e-16 m (the committed
+    air-bearing numbers), and their impulses are equal: both are named, tied, against the
+    first behind them. A 1 % difference is not a tie."""
+    pid_max = 0.0027675204008965615
+    summary = _summary(
+        pid=_entry(1000 * pid_max, 50.0),
+        **{"pid-cbf": _entry(1000 * 0.0027675204008961174, 50.0)},
+        mpc=_entry(1000 * pid_max * 1.01, 60.0),
+    )
+    (line,) = recommendation({"air-bearing": summary})
+    assert (
+        "for precision, pid-cbf and pid, tied (worst steady max|e| 2.77 mm, against mpc's "
+        "2.80 mm); for propellant, pid and pid-cbf, tied (median impulse 50 N s, against mpc's "
+        "60 N s)"
+    ) in line

@@ -265,3 +265,37 @@ def test_the_report_cost_is_runs_times_their_mean_wall_time_per_controller():
         "controller, 2.5 h, 30x the target of 5 minutes. A batched run's wall time is its "
         "batch's shared out (docs/batch.md); the others are each run's own, two at a time."
     )
+
+
+def test_report_check_reads_the_readme_beside_the_report_from_any_working_folder(
+    tmp_path, monkeypatch, capsys
+):
+    """From another folder the check still reads the README beside report/ (it skipped it, and
+    every file its blocks read, and passed); with no README there it says what it did not check."""
+    report = tmp_path / "repo" / "report"
+    report.mkdir(parents=True)
+    (report / "report.json").write_text(json.dumps({"provenance": provenance()}))
+    (report.parent / "README.md").write_text(
+        "<!-- begin generated: towing -->\nold\n<!-- end generated: towing -->\n"
+    )
+    (tmp_path / "elsewhere").mkdir()
+    monkeypatch.chdir(tmp_path / "elsewhere")
+    assert main(["report", "--check", "--out", str(report)]) == 1
+    assert "towing/summary.json" in capsys.readouterr().out
+    (report.parent / "README.md").unlink()
+    assert main(["report", "--check", "--out", str(report)]) == 0
+    assert "only report.json checked" in capsys.readouterr().out
+
+
+def test_a_result_made_with_other_library_versions_is_stale(tmp_path):
+    """numba compiles the law and drake integrates it: another version can move the last
+    digits, so a file that records one is named, like one made by other code."""
+    now = versions()
+    (tmp_path / "summary.json").write_text(
+        json.dumps({"versions": {**now, "numba": "0.0.1", "drake": "0.1"}})
+    )
+    problems = stale_result_files(tmp_path, ["summary.json"])
+    assert problems == [
+        f"{tmp_path / 'summary.json'}: made with drake 0.1, this is {now['drake']}",
+        f"{tmp_path / 'summary.json'}: made with numba 0.0.1, this is {now['numba']}",
+    ]

@@ -20,12 +20,19 @@ from ppc_drake.studies.verdicts import (
 )
 
 
-def _entry(**counts):
+def _entry(complete=True, **counts):
     """A summary entry with the given status counts (the rest 0)."""
     c = status_counts([])
     c.update(counts)
     simulated = sum(v for k, v in c.items() if k != "invalid")
-    return {**c, "runs": simulated + c["invalid"], "simulated": simulated}
+    return {**c, "runs": simulated + c["invalid"], "simulated": simulated, "complete": complete}
+
+
+def _campaign(median_m, flown=100, complete=True):
+    """A 100-run campaign entry, all ok, whose steady median is median_m over `flown` runs
+    (None: no run flew its window)."""
+    steady = None if median_m is None else {"p50": median_m, "runs": flown}
+    return {**_entry(complete=complete, ok=100), "steady_max_abs_error_m": steady}
 
 
 def _run(status, steady=(0.05, 0.05, 0.05), t=1000.0):
@@ -141,22 +148,28 @@ def test_outcome_words():
         (
             (0.05, 0.05, 0.05),
             (0.11, 0.11, 0.11),
-            (math.nan, 0.10),
-            "**inconclusive**: a campaign has no steady median",
+            (None, 0.10),
+            "**inconclusive**: campaign runs without their steady window: PPC 100 of 100",
         ),
     ],
 )
 def test_accuracy_verdict(ppc, pid, medians, expected):
     ppc_median_m, pid_median_m = medians
     verdict = accuracy_verdict(
-        _run("ok", ppc), _run("ok", pid), ppc_median_m=ppc_median_m, pid_median_m=pid_median_m
+        _run("ok", ppc),
+        _run("ok", pid),
+        ppc_campaign=_campaign(ppc_median_m),
+        pid_campaign=_campaign(pid_median_m),
     )
     assert verdict == expected
 
 
 def test_accuracy_verdict_without_a_steady_window_is_inconclusive():
     words = accuracy_verdict(
-        _run("stalled", None, t=300.0), _run("ok"), ppc_median_m=0.05, pid_median_m=0.1
+        _run("stalled", None, t=300.0),
+        _run("ok"),
+        ppc_campaign=_campaign(0.05),
+        pid_campaign=_campaign(0.1),
     )
     assert words.startswith("**inconclusive**: PPC stalled at 300.0 s")
 
@@ -217,17 +230,19 @@ def test_about_verdict_on_a_run_stopped_before_its_window():
         (
             {"ppc": 0.00413, "ppc-only": 0.00413, "rbfnn-only": 0.00413},
             "ok",
-            "**not supported**: the ablations do as well as the full law",
+            "**refuted**: no ablation fails, and each does as well as the full law",
         ),
         (
             {"ppc": 0.004, "ppc-only": 0.0042, "rbfnn-only": 0.004},
             "ok",
-            "**not supported**: the ablations do as well as the full law",
+            "**refuted**: no ablation fails, and each does as well as the full law",
         ),
+        # 5.25 % worse: the halves matter, but nothing "breaks down" (paper 5's claim).
         (
             {"ppc": 0.004, "ppc-only": 0.00421, "rbfnn-only": 0.004},
             "ok",
-            "**reproduced**: an ablation fails or is worse by more than 5 %",
+            "**refuted**: no ablation fails, though one is worse by more than 5 % in its "
+            "steady error",
         ),
     ],
 )
@@ -236,18 +251,44 @@ def test_ablations_on_one_scenario(worst, statuses, expected):
     assert same_as_full_law_verdict(runs) == expected
 
 
-def test_an_ablation_that_breached_is_not_as_good_as_the_full_law_whatever_its_error():
+def test_an_ablation_that_breached_reproduces_the_claim_whatever_its_error():
     """rbfnn-only flies on past a breach (its law is defined outside the corridor), so a
-    breached run has a steady error: equal to the full law's here, it still failed the claim's
-    test ("every ablation completes inside the corridor"), so the ablation is worse."""
+    breached run has a steady error: equal to the full law's here, it still failed, which is
+    the claim ("does not converge safely"). The full law failing too supports nothing."""
     runs = {
         "ppc": _run("ok", (0.004, 0.004)),
         "ppc-only": _run("ok", (0.004, 0.004)),
         "rbfnn-only": _run("breached", (0.004, 0.004), t=400.0),
     }
-    assert same_as_full_law_verdict(runs) == (
-        "**reproduced**: an ablation fails or is worse by more than 5 %"
-    )
+    assert same_as_full_law_verdict(runs) == "**reproduced**"
+    runs["ppc"] = _run("stalled", (0.004, 0.004), t=1000.0)
+    assert same_as_full_law_verdict(runs) == "**not supported**: the full law fails too"
+
+
+def test_an_ablation_verdict_over_a_partial_tuned_campaign_is_inconclusive():
+    """ "With ours the ablation never fails" needs every run: 3 of 100 present, or an empty
+    campaign, decide nothing, whatever the literal runs did."""
+    for ablation_tuned, full_tuned, expected in (
+        (
+            _entry(complete=False, ok=3),
+            _entry(ok=100),
+            "**inconclusive**: ablation has 3 of its runs simulated, the campaign incomplete",
+        ),
+        (
+            _entry(ok=100),
+            _entry(complete=False),
+            "**inconclusive**: full law has 0 of its runs simulated, the campaign incomplete",
+        ),
+    ):
+        assert (
+            ablation_verdict(
+                ablation_literal=_run("breached", None, t=120.0),
+                full_literal=_run("ok"),
+                ablation_tuned=ablation_tuned,
+                full_tuned=full_tuned,
+            )
+            == expected
+        )
 
 
 def test_a_pid_transient_exactly_half_as_large_is_at_least_half():
@@ -285,17 +326,32 @@ def test_a_campaign_one_run_short_is_inconclusive():
         (
             (0.05, 0.05, 0.05),
             (0.11, 0.11, 0.11),
-            (0.05, math.nan),
-            "**inconclusive**: a campaign has no steady median",
+            (0.05, None),
+            "**inconclusive**: campaign runs without their steady window: PID 100 of 100",
         ),
     ],
 )
 def test_accuracy_verdict_ties_and_a_missing_pid_median(ppc, pid, medians, expected):
     ppc_median_m, pid_median_m = medians
     verdict = accuracy_verdict(
-        _run("ok", ppc), _run("ok", pid), ppc_median_m=ppc_median_m, pid_median_m=pid_median_m
+        _run("ok", ppc),
+        _run("ok", pid),
+        ppc_campaign=_campaign(ppc_median_m),
+        pid_campaign=_campaign(pid_median_m),
     )
     assert verdict == expected
+
+
+def test_accuracy_over_a_partial_campaign_or_one_whose_runs_missed_their_window_is_inconclusive():
+    """A median over 70 of 100 runs (30 stalled before their window) or over a campaign with
+    runs missing would compare the survivors: inconclusive, saying which."""
+    ok = (_run("ok", (0.05, 0.05, 0.05)), _run("ok", (0.11, 0.11, 0.11)))
+    assert accuracy_verdict(
+        *ok, ppc_campaign=_campaign(0.05, flown=70), pid_campaign=_campaign(0.1)
+    ) == ("**inconclusive**: campaign runs without their steady window: PPC 30 of 100")
+    assert accuracy_verdict(
+        *ok, ppc_campaign=_campaign(0.05), pid_campaign=_campaign(0.1, complete=False)
+    ) == ("**inconclusive**: PID has 100 of its runs simulated, the campaign incomplete")
 
 
 def test_transient_verdict_edges_and_missing_windows():
@@ -330,7 +386,7 @@ def test_about_verdict_one_axis_inside_one_above_is_partly_outside():
 
 def test_an_ablation_is_judged_by_its_worst_axis_and_the_tolerance_edge_is_within():
     """The full law's worst axis 2^-8 m; tolerance 25 % (exact in binary): 1.25 x 2^-8 =
-    0.0048828125 m is on the edge, so within ("not supported"). An ablation whose best axis
+    0.0048828125 m is on the edge, so within. An ablation whose best axis
     equals the full law's but whose worst axis is 1.5x it is worse by more than 5 %."""
     w = 2.0**-8
     edge = {
@@ -338,11 +394,11 @@ def test_an_ablation_is_judged_by_its_worst_axis_and_the_tolerance_edge_is_withi
         "ppc-only": _run("ok", (w, 0.0048828125)),
     }
     assert same_as_full_law_verdict(edge, tolerance=0.25) == (
-        "**not supported**: the ablations do as well as the full law"
+        "**refuted**: no ablation fails, and each does as well as the full law"
     )
     one_axis = {"ppc": _run("ok", (0.004, 0.004)), "ppc-only": _run("ok", (0.004, 0.006))}
     assert same_as_full_law_verdict(one_axis) == (
-        "**reproduced**: an ablation fails or is worse by more than 5 %"
+        "**refuted**: no ablation fails, though one is worse by more than 5 % in its steady error"
     )
 
 
