@@ -149,8 +149,14 @@ def _literal_metrics(row):
 
 
 def _counts(rows):
+    """The rows of one design's tuned runs as a summary entry: complete with every seed."""
     counts = status_counts(r["status"] for r in rows)
-    return {**counts, "runs": len(rows), "simulated": len(rows) - counts["invalid"]}
+    return {
+        **counts,
+        "runs": len(rows),
+        "simulated": len(rows) - counts["invalid"],
+        "complete": sorted(int(r["seed"]) for r in rows) == sorted(TUNED_SEEDS),
+    }
 
 
 def rbf_table(rows):
