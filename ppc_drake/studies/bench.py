@@ -553,12 +553,12 @@ def format_report(report):
             f"(batch {k['batch']}): {k['runs_per_minute']:.1f} runs/min, "
             f"{k['worker_cpu_s_per_run']:.3f} CPU s per run"
         )
-    for name, c in report.get("callbacks", {}).items():
-        w = c["wall_s"]
+    for name, costs in report.get("callbacks", {}).items():
+        w = costs["wall_s"]
         lines.append(
             f"{name} per-step callbacks: {w['everything']:.3f} s; no run guard "
             f"{w['no run guard']:.3f}, no corridor witness {w['no corridor witness']:.3f}, "
-            f"neither {w['neither']:.3f} ({c['rtf_with_neither']:.0f}x real time)"
+            f"neither {w['neither']:.3f} ({costs['rtf_with_neither']:.0f}x real time)"
         )
     r = report["ratios"]
     lines.append(

@@ -11,6 +11,7 @@ from ppc_drake.studies.bench import (
     CALLBACK_ABLATIONS,
     FLIGHT_SLOWDOWN,
     callback_costs,
+    format_report,
     qp_costs,
     unit_costs,
 )
@@ -93,3 +94,21 @@ def test_the_readme_line_quotes_each_profiled_loops_four_timings():
         "without both (200x real time)."
     ) in line
     assert _callback_cost_line(None) == ""
+
+
+def test_the_text_report_prints_every_section_of_a_full_bench():
+    """The committed bench.json with a callbacks section (the last section added): the text
+    names the ablation and still the campaign's speedup (a loop variable once shadowed it)."""
+    import json
+    from pathlib import Path
+
+    report = json.loads((Path(__file__).resolve().parents[2] / "report" / "bench.json").read_text())
+    report["callbacks"] = {
+        "orbit-pwm/ppc": {
+            "wall_s": dict.fromkeys(CALLBACK_ABLATIONS, 5.0),
+            "rtf_with_neither": 200.0,
+        }
+    }
+    text = format_report(report)
+    assert "orbit-pwm/ppc per-step callbacks: 5.000 s" in text
+    assert f"campaign speedup {report['campaign']['speedup']:.1f}" in text
