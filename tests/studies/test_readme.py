@@ -299,3 +299,11 @@ def test_a_result_made_with_other_library_versions_is_stale(tmp_path):
         f"{tmp_path / 'summary.json'}: made with drake 0.1, this is {now['drake']}",
         f"{tmp_path / 'summary.json'}: made with numba 0.0.1, this is {now['numba']}",
     ]
+
+
+def test_report_check_names_a_report_made_with_another_numba(tmp_path):
+    now = versions()
+    (tmp_path / "report.json").write_text(
+        json.dumps({"provenance": provenance(), "versions": {**now, "numba": "0.0.1"}})
+    )
+    assert check(tmp_path) == [f"made with numba 0.0.1, this is {now['numba']}"]

@@ -410,3 +410,14 @@ def test_the_assumptions_note_names_them_in_alphabetical_order():
     assert outside_assumptions(runs) == (
         "; tested outside the law's assumptions: hold (1 run), sensing (1 run)"
     )
+
+
+def test_a_complete_campaign_of_invalid_draws_decides_no_ablation_claim():
+    """Every draw refused (100 invalid): complete, but nothing flew, so nothing "never fails"."""
+    words = ablation_verdict(
+        ablation_literal=_run("ok"),
+        full_literal=_run("ok"),
+        ablation_tuned=_entry(invalid=100),
+        full_tuned=_entry(ok=100),
+    )
+    assert words == "**inconclusive**: ablation has 0 of its runs simulated"
