@@ -49,7 +49,7 @@ from ppc_drake.studies.falsify import (
     load_search_config,
     run_falsification,
 )
-from ppc_drake.studies.readme import block_files, render
+from ppc_drake.studies.readme import block_files, missing_searches, render
 from ppc_drake.studies.report import build_report, check, stale_result_files
 from ppc_drake.studies.towing import TOWING_CONTROLLERS, format_study, summarize_study, write_study
 from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config
@@ -481,6 +481,11 @@ def cmd_report(args):
                 # the README reads record their own source.
                 names = [n for n in block_files(readme.read_text(), args.out) if n != "report.json"]
                 problems += stale_result_files(args.out, names)
+                problems += [
+                    f"{Path(args.out) / n}: missing (report/falsify.sh): the README's words beside "
+                    "its block were written from it"
+                    for n in missing_searches(readme.read_text(), args.out)
+                ]
         for line in problems:
             print(f"report --check: {line}")
         print(

@@ -788,14 +788,27 @@ RENDERERS = {
 }
 
 
-def block_files(text, report_dir):
-    """The result files (relative to report_dir) the README's generated blocks read, a search
-    not yet run (OPTIONAL and absent) left out."""
+def _read_by_blocks(text):
     names = set()
     for match in BLOCK.finditer(text):  # names render has accepted: each is a RENDERERS key
         filenames = RENDERERS[match.group("name")][0]
         names |= {filenames} if isinstance(filenames, str) else set(filenames)
+    return names
+
+
+def block_files(text, report_dir):
+    """The result files (relative to report_dir) the README's generated blocks read, a search
+    not yet run (OPTIONAL and absent) left out."""
+    names = _read_by_blocks(text)
     return sorted(n for n in names if n not in OPTIONAL or (Path(report_dir) / n).exists())
+
+
+def missing_searches(text, report_dir):
+    """The OPTIONAL files the README's blocks would read that report_dir lacks: the blocks say
+    "not searched", but the README's own words around them were written from the searches."""
+    return sorted(
+        n for n in _read_by_blocks(text) & OPTIONAL if not (Path(report_dir) / n).exists()
+    )
 
 
 def render(text, report_dir):

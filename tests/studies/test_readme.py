@@ -307,3 +307,22 @@ def test_report_check_names_a_report_made_with_another_numba(tmp_path):
         json.dumps({"provenance": provenance(), "versions": {**now, "numba": "0.0.1"}})
     )
     assert check(tmp_path) == [f"made with numba 0.0.1, this is {now['numba']}"]
+
+
+def test_report_check_names_a_search_the_readme_was_written_from_but_the_report_lacks(
+    tmp_path, capsys
+):
+    """A missing search renders as "not searched" (the README still builds), but the words
+    around the falsification blocks were written from the searches: --check names each one."""
+    report = tmp_path / "report"
+    report.mkdir()
+    (report / "report.json").write_text(
+        json.dumps({"provenance": provenance(), "compare_campaigns": {}, "campaign": {}})
+    )
+    block = "falsification-worst"
+    text = f"<!-- begin generated: {block} -->\nx\n<!-- end generated: {block} -->\n"
+    (tmp_path / "README.md").write_text(render(text, report))
+    assert main(["report", "--check", "--out", str(report)]) == 1
+    out = capsys.readouterr().out
+    assert out.count("missing (report/falsify.sh)") == len(FALSIFY_FILES)
+    assert f"{report / FALSIFY_FILES[0]}: missing (report/falsify.sh)" in out
