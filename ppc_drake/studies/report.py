@@ -254,6 +254,24 @@ def version_differences(recorded, where=""):
     ]
 
 
+def _folder_differences(report_dir, made):
+    """Lines for the campaign folders whose summary is not the copy report.json holds (a folder
+    grown or flown again after the report): the README reads both."""
+    copies = {
+        "campaign-paper-orbit": made.get("campaign"),
+        "campaign-paper-orbit-tuned": made.get("campaign_tuned"),
+    }
+    copies |= {f"campaign-{n}-compare": c for n, c in made.get("compare_campaigns", {}).items()}
+    problems = []
+    for folder, copy in copies.items():
+        path = Path(report_dir) / folder / "summary.json"
+        if copy is None or not path.exists():
+            continue
+        if json.loads(path.read_text()).get("controllers") != copy.get("controllers"):
+            problems.append(f"{path}: not the summary report.json holds (changed after the report)")
+    return problems
+
+
 def check(report_dir):
     """Lines saying how the committed report differs from what this code makes (none: current)."""
     path = Path(report_dir) / "report.json"
@@ -265,7 +283,9 @@ def check(report_dir):
     problems = []
     if made["source"] != now["source"]:
         problems.append(f"made by other code: source {made['source']}, this code {now['source']}")
-    problems += version_differences(json.loads(path.read_text()).get("versions", {}))
+    report = json.loads(path.read_text())
+    problems += version_differences(report.get("versions", {}))
+    problems += _folder_differences(report_dir, report)
     if made.get("example_plugin") != now["example_plugin"]:
         problems.append(f"made with another {EXAMPLE_FILE.name} than this one")
     for name, digest in now["scenarios"].items():

@@ -326,3 +326,21 @@ def test_report_check_names_a_search_the_readme_was_written_from_but_the_report_
     out = capsys.readouterr().out
     assert out.count("missing (report/falsify.sh)") == len(FALSIFY_FILES)
     assert f"{report / FALSIFY_FILES[0]}: missing (report/falsify.sh)" in out
+
+
+def test_report_check_names_a_campaign_folder_that_is_not_the_reports_copy(tmp_path):
+    """The README's cost block reads the folders' summaries, the comparison blocks report.json's
+    copies: a folder flown again (10 runs grown to 20) after the report is named."""
+    copy = {"runs": 10, "controllers": {"pid": {"runs": 10, "simulated": 10}}}
+    (tmp_path / "report.json").write_text(
+        json.dumps({"provenance": provenance(), "compare_campaigns": {"orbit-pwm": copy}})
+    )
+    folder = tmp_path / "campaign-orbit-pwm-compare"
+    folder.mkdir()
+    (folder / "summary.json").write_text(json.dumps(copy))
+    assert check(tmp_path) == []
+    grown = {"runs": 20, "controllers": {"pid": {"runs": 20, "simulated": 20}}}
+    (folder / "summary.json").write_text(json.dumps(grown))
+    assert check(tmp_path) == [
+        f"{folder / 'summary.json'}: not the summary report.json holds (changed after the report)"
+    ]
