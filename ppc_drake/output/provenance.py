@@ -90,9 +90,10 @@ def versions(producer=None):
     return v
 
 
-def machine():
+def machine(producer=None):
     """What a timing was measured on: the CPU, Python, drake, numpy, numba, the platform, and
-    the package's source hash (the code timed)."""
+    the source hash of the code timed (of what `producer`, the module that times, can import,
+    as versions() has it)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -102,13 +103,9 @@ def machine():
                     break
     except OSError:
         pass
-    v = versions()
+    v = versions(producer)
     return {
         "cpu": cpu,
-        "python": v["python"],
-        "drake": v["drake"],
-        "numpy": v["numpy"],
-        "numba": v["numba"],
         "platform": platform.platform(),
-        "ppc_drake_source": v["ppc_drake_source"],
+        **{k: v[k] for k in v if k != "ppc_drake"},
     }

@@ -427,7 +427,7 @@ def run_bench(quick=False, log=print, *, plugins=()):
     controllers (docs/plugins.md) timed on every preset beside the built-in ones."""
     duration = 200.0 if quick else 1000.0
     repeats = 1 if quick else 3
-    report = {"machine": machine(), "duration_s": duration, "repeats": repeats, "loops": {}}
+    report = {"machine": machine(__name__), "duration_s": duration, "repeats": repeats, "loops": {}}
     plugins = resolve_controllers(plugins)
     for name in preset_names():
         scenario = load_scenario(name, assignments=[f"duration_s={duration}"])

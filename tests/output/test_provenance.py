@@ -157,3 +157,23 @@ def test_report_check_reads_each_files_producer(tmp_path):
         )
         (problem,) = stale_result_files(tmp_path, ["a/summary.json"])
         assert "a/summary.json: made by other code" in problem
+
+
+def test_a_bench_records_the_sources_it_timed_not_the_reports():
+    """bench.json's machine names the bench's module: current though the report's wording
+    changes, stale once a timed module does (its closure holds the simulator, not verdicts)."""
+    from ppc_drake.output.provenance import machine
+
+    m = machine("ppc_drake.studies.bench")
+    assert m["ppc_drake_producer"] == "ppc_drake.studies.bench"
+    names = _names(imported_closure("ppc_drake.studies.bench"))
+    assert "ppc_drake.simulation.simulator" in names and "ppc_drake.studies.verdicts" not in names
+
+
+def test_report_check_reads_a_benchs_producer(tmp_path):
+    from ppc_drake.output.provenance import machine
+
+    (tmp_path / "bench.json").write_text(
+        json.dumps({"machine": machine("ppc_drake.studies.bench")})
+    )
+    assert stale_result_files(tmp_path, ["bench.json"]) == []
