@@ -7,8 +7,6 @@ import shutil
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from ppc_drake import (
     CONTROLLERS,
     Campaign,
@@ -18,23 +16,18 @@ from ppc_drake import (
     animation_html,
     apply_assignments,
     build_closed_loop,
-    dump_scenario,
     format_summary,
     load_campaign_config,
     load_scenario,
-    plot_planar_path,
-    plot_tracking_error,
     preset_names,
     run_campaign,
-    run_metrics,
     run_search,
     run_study,
     simulate,
     truss_scenarios,
 )
-from ppc_drake.output.files import write_atomic, write_json, write_text
+from ppc_drake.output.files import write_text
 from ppc_drake.output.graphviz import write_graphviz
-from ppc_drake.output.provenance import versions
 from ppc_drake.scenario import package_file
 from ppc_drake.simulation.assumptions import describe
 from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS
@@ -51,6 +44,7 @@ from ppc_drake.studies.falsify import (
 )
 from ppc_drake.studies.readme import block_files, missing_searches, render
 from ppc_drake.studies.report import build_report, check, stale_result_files
+from ppc_drake.studies.run_folder import fly, write_run_folder
 from ppc_drake.studies.towing import TOWING_CONTROLLERS, format_study, summarize_study, write_study
 from ppc_drake.studies.tune import TUNABLE_CONTROLLERS, load_tune_config
 
@@ -190,41 +184,17 @@ def cmd_simulate(args):
     if scenario.truss is not None and scenario.site is not None:
         return _simulate_towing(args, scenario, out)
     controllers = _controllers(args.controller, ["ppc", "pid"])
-    results, runs = {}, {}
-    for controller in controllers:
-        name = controller.name
-        progress = _progress(name)
-        result = simulate(scenario, controller.spec, progress=progress)
+
+    def flown(name, result, progress):
         print(
             ""
             if progress
             else f"  {name}: simulated {result.sim_time_s:g} s in {result.wall_time_s:.2f} s",
             file=sys.stderr,
         )
-        results[name] = result
-        runs[name] = run_metrics(result, scenario)
-        if controller.is_plugin:
-            runs[name]["plugin"] = {"spec": controller.spec, "sha256": controller.source_sha256}
 
-    out.mkdir(parents=True, exist_ok=True)
-    write_text(out / "scenario.yaml", dump_scenario(scenario))
-    for controller, result in results.items():
-        write_atomic(
-            out / f"{controller}.npz",
-            lambda p, r=result: np.savez_compressed(
-                p, axes=np.array(scenario.axis_names()), **r.series
-            ),
-        )
-    write_json(
-        out / "metrics.json", {"scenario": scenario.name, "versions": versions(), "runs": runs}
-    )
-    title = f"{scenario.name}, seed {scenario.random_seed}"
-    write_atomic(
-        out / "tracking_error.png",
-        lambda p: plot_tracking_error(results, p, scenario=scenario, title=title),
-    )
-    if scenario.table is not None:
-        write_atomic(out / "planar_path.png", lambda p: plot_planar_path(results, p, title=title))
+    results, runs = fly(scenario, controllers, progress_for=_progress, flown=flown)
+    write_run_folder(out, scenario, results, runs)
     print(
         f"{scenario.name}: {scenario.duration_s:g} s, seed {scenario.random_seed}, steady window "
         f"t >= {scenario.steady_from():g} s"

@@ -25,8 +25,12 @@ def test_an_unknown_name_is_an_attribute_error():
 
 
 def test_the_cli_uses_the_public_functions():
-    for name in ("load_scenario", "simulate", "run_metrics", "run_campaign", "build_closed_loop"):
+    from ppc_drake.studies import run_folder
+
+    for name in ("load_scenario", "simulate", "run_campaign", "build_closed_loop"):
         assert getattr(cli, name) is getattr(ppc_drake, name)
+    for name in ("simulate", "run_metrics"):  # `simulate`'s runs and their metrics
+        assert getattr(run_folder, name) is getattr(ppc_drake, name)
 
 
 def test_the_models_import_without_pydrake():

@@ -164,16 +164,16 @@ def test_one_stalled_run_of_two_makes_the_exit_code_3_with_both_written(
     as given: one ok, one stalled, exit 3, and both runs' files are written and marked."""
     import dataclasses as dc
 
-    import ppc_drake.cli as cli
+    from ppc_drake.studies import run_folder
 
-    real = cli.simulate
+    real = run_folder.simulate
 
     def pid_stalls(scenario, spec, **kwargs):
         if spec == "pid":
             scenario = dc.replace(scenario, max_steps_per_period=1)
         return real(scenario, spec, **kwargs)
 
-    monkeypatch.setattr(cli, "simulate", pid_stalls)
+    monkeypatch.setattr(run_folder, "simulate", pid_stalls)
     out = tmp_path / "out"
     assert main(["simulate", "--duration", "5", "--out", str(out)]) == 3
     runs = json.loads((out / "metrics.json").read_text())["runs"]

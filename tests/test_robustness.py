@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ppc_drake.cli import main
+from ppc_drake.output.provenance import source_hash
 from ppc_drake.scenario import load_scenario
 from ppc_drake.simulation.closed_loop import build_closed_loop
 from ppc_drake.simulation.simulator import RunGuard, make_simulator
@@ -39,7 +40,18 @@ def test_results_record_the_versions(tmp_path):
     out = tmp_path / "v"
     assert main(["simulate", "--duration", "2", "--controller", "pid", "--out", str(out)]) == 0
     versions = json.loads((out / "metrics.json").read_text())["versions"]
-    assert set(versions) == {"python", "drake", "numpy", "numba", "ppc_drake", "ppc_drake_source"}
+    assert set(versions) == {
+        "python",
+        "drake",
+        "numpy",
+        "numba",
+        "ppc_drake",
+        "ppc_drake_source",
+        "ppc_drake_producer",
+    }
+    # The sources of the module that flew and wrote the folder, not the command line's.
+    assert versions["ppc_drake_producer"] == "ppc_drake.studies.run_folder"
+    assert versions["ppc_drake_source"] == source_hash("ppc_drake.studies.run_folder")
     assert versions["numpy"] == np.__version__
     assert versions["numba"] == metadata.version("numba")
 

@@ -177,3 +177,9 @@ def test_report_check_reads_a_benchs_producer(tmp_path):
         json.dumps({"machine": machine("ppc_drake.studies.bench")})
     )
     assert stale_result_files(tmp_path, ["bench.json"]) == []
+
+
+def test_a_run_folders_sources_are_the_run_layers_and_not_the_command_lines():
+    names = _names(imported_closure("ppc_drake.studies.run_folder"))
+    assert {"ppc_drake.simulation.simulator", "ppc_drake.simulation.metrics"} <= names
+    assert not {"ppc_drake.cli", "ppc_drake.studies.report", "ppc_drake.studies.verdicts"} & names
