@@ -198,7 +198,8 @@ class Falsification:
                 "parameters:",
                 *(f"  {c.label}: [{c.low!r}, {c.high!r}]" for c in self.coords),
                 f"code: {{ppc_drake: {v['ppc_drake']}, source: {v['ppc_drake_source']}, "
-                f"drake: {v['drake']}}}",
+                f"drake: {v['drake']}, numpy: {v['numpy']}, numba: {v['numba']}, "
+                f"python: {v['python']}}}",
                 "scenario:",
                 *(f"  {line}" for line in self.scenario_yaml.splitlines()),
                 "",

@@ -218,6 +218,19 @@ def test_a_folder_made_by_another_search_is_refused(tmp_path):
         _search(tmp_path, other, budget=2, methods=("random",)).prepare()
 
 
+def test_a_folder_made_with_another_numba_is_refused(tmp_path, monkeypatch):
+    """numba compiles the law: a search made with another version is not resumed under this
+    one's name (its summary would be restamped with today's versions)."""
+    from ppc_drake.studies import falsify
+
+    real = falsify.versions
+    monkeypatch.setattr(falsify, "versions", lambda *a: {**real(*a), "numba": "0.0.1"})
+    _search(tmp_path, budget=2, methods=("random",)).prepare()
+    monkeypatch.setattr(falsify, "versions", real)
+    with pytest.raises(ScenarioError, match="made with other code"):
+        _search(tmp_path, budget=2, methods=("random",)).prepare()
+
+
 @pytest.mark.parametrize(
     "parameters, message",
     [
