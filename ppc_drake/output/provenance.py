@@ -90,10 +90,9 @@ def versions(producer=None):
     return v
 
 
-def machine(producer=None):
+def machine():
     """What a timing was measured on: the CPU, Python, drake, numpy, numba, the platform, and
-    the source hash of the code timed (of what `producer`, the module that times, can import,
-    as versions() has it)."""
+    the package's source hash (the code timed)."""
     cpu = platform.processor() or platform.machine()
     try:
         with open("/proc/cpuinfo") as f:
@@ -103,9 +102,13 @@ def machine(producer=None):
                     break
     except OSError:
         pass
-    v = versions(producer)
+    v = versions()
     return {
         "cpu": cpu,
+        "python": v["python"],
+        "drake": v["drake"],
+        "numpy": v["numpy"],
+        "numba": v["numba"],
         "platform": platform.platform(),
-        **{k: v[k] for k in v if k != "ppc_drake"},
+        "ppc_drake_source": v["ppc_drake_source"],
     }

@@ -22,7 +22,7 @@ from ppc_drake.models.ppc_law import PpcRbfnnLaw, adaptive_law_leakage
 from ppc_drake.models.ppc_law_compiled import CompiledPpcLaw
 from ppc_drake.models.prescribed_performance import prescribed_bound, prescribed_bound_rate
 from ppc_drake.output.files import write_json
-from ppc_drake.output.provenance import machine
+from ppc_drake.output.provenance import machine, source_hash
 from ppc_drake.scenario import load_scenario, preset_names
 from ppc_drake.simulation.closed_loop import (
     DIAGRAM_CONTROLLERS,
@@ -422,12 +422,23 @@ def campaign_throughput(runs, duration_s, controller="ppc"):
     return out
 
 
+def timed_machine():
+    """provenance.machine() with the source hash of what this module imports (the simulator,
+    the systems, the bench: output/provenance.py), as a campaign records its own."""
+    return {**machine(), "ppc_drake_source": source_hash(__name__), "ppc_drake_producer": __name__}
+
+
 def run_bench(quick=False, log=print, *, plugins=()):
     """Measure everything; return the JSON-ready report. `plugins`: specs of plug-in
     controllers (docs/plugins.md) timed on every preset beside the built-in ones."""
     duration = 200.0 if quick else 1000.0
     repeats = 1 if quick else 3
-    report = {"machine": machine(__name__), "duration_s": duration, "repeats": repeats, "loops": {}}
+    report = {
+        "machine": timed_machine(),
+        "duration_s": duration,
+        "repeats": repeats,
+        "loops": {},
+    }
     plugins = resolve_controllers(plugins)
     for name in preset_names():
         scenario = load_scenario(name, assignments=[f"duration_s={duration}"])

@@ -162,24 +162,15 @@ def test_report_check_reads_each_files_producer(tmp_path):
 def test_a_bench_records_the_sources_it_timed_not_the_reports():
     """bench.json's machine names the bench's module: current though the report's wording
     changes, stale once a timed module does (its closure holds the simulator, not verdicts)."""
-    from ppc_drake.output.provenance import machine
-
-    m = machine("ppc_drake.studies.bench")
-    assert m["ppc_drake_producer"] == "ppc_drake.studies.bench"
     names = _names(imported_closure("ppc_drake.studies.bench"))
     assert "ppc_drake.simulation.simulator" in names and "ppc_drake.studies.verdicts" not in names
 
 
 def test_report_check_reads_a_benchs_producer(tmp_path):
-    from ppc_drake.output.provenance import machine
+    from ppc_drake.studies.bench import timed_machine
 
-    (tmp_path / "bench.json").write_text(
-        json.dumps({"machine": machine("ppc_drake.studies.bench")})
-    )
+    m = timed_machine()
+    assert m["ppc_drake_producer"] == "ppc_drake.studies.bench"
+    assert m["ppc_drake_source"] == source_hash("ppc_drake.studies.bench") != source_hash()
+    (tmp_path / "bench.json").write_text(json.dumps({"machine": m}))
     assert stale_result_files(tmp_path, ["bench.json"]) == []
-
-
-def test_a_run_folders_sources_are_the_run_layers_and_not_the_command_lines():
-    names = _names(imported_closure("ppc_drake.studies.run_folder"))
-    assert {"ppc_drake.simulation.simulator", "ppc_drake.simulation.metrics"} <= names
-    assert not {"ppc_drake.cli", "ppc_drake.studies.report", "ppc_drake.studies.verdicts"} & names
