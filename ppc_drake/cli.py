@@ -753,8 +753,8 @@ def _parser():
         type=int,
         metavar="N",
         help="runs of each comparison campaign (mpc, the safety filters and the others; "
-        "default: --campaign-runs; an orbit-pwm run of 4000 s takes about half a minute), "
-        "resumed if the folder has some",
+        "default: --campaign-runs; orbit-pwm's are the slowest runs, the README's "
+        "report-cost table says by how much), resumed if the folder has some",
     )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     rep.add_argument(

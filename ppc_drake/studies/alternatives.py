@@ -114,9 +114,9 @@ def recommendation(summaries):
             done = [k for k in COMPARED if c[k]["complete"] and c[k]["simulated"] > 0]
             line = f"- {where}: no controller kept the corridor in every run"
             if done:
-                best = min(done, key=lambda k: c[k]["breach_or_stall_rate"])
-                rate = 100 * c[best]["breach_or_stall_rate"]
-                line += f"; the fewest failures: {best} ({rate:.0f} % of runs)"
+                tied, _ = _leaders(done, lambda k: c[k]["breach_or_stall_rate"])
+                rate = 100 * c[tied[0]]["breach_or_stall_rate"]
+                line += f"; the fewest failures: {_named(tied)} ({rate:.0f} % of runs)"
             else:
                 line += ", and no campaign is complete"
             lines.append(line + ".")

@@ -95,11 +95,11 @@ CALLBACK_ABLATIONS = {
 PROFILED_LOOPS = ("paper-orbit/ppc", "orbit-pwm/ppc")
 
 
-def callback_costs(scenario, controller, repeats):
-    """Wall time (s, best of `repeats`, the variants interleaved) of one loop with and without
-    its per-step Python callbacks, each variant's share of the whole, and the real-time factor
-    the loop would have with neither."""
-    loop = build_closed_loop(scenario, controller)
+def callback_costs(scenario, controller, repeats, loop=None):
+    """Wall time (s, best of `repeats`, the variants interleaved) of one loop (built here unless
+    given) with and without its per-step Python callbacks, each variant's share of the whole,
+    and the real-time factor the loop would have with neither. The witness is on again after."""
+    loop = loop or build_closed_loop(scenario, controller)
     monitor = loop.systems["corridor"]
     walls = {name: [] for name in CALLBACK_ABLATIONS}
     simulate(scenario, controller, loop=loop)  # untimed: the law's first call loads its code

@@ -949,7 +949,9 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
     if provenance()["source"] != made["source"]:
         raise CodeChanged(
             f"the package changed while the report ran (source {made['source']} at its start, "
-            f"{provenance()['source']} now): its results would mix two codes; nothing written"
+            f"{provenance()['source']} now): its results would mix two codes, so report.json "
+            "and its page are not written; the figures and folders it wrote are this run's, "
+            "and `report --check` says stale until the report is rerun"
         )
     write_text(out / "README.md", page + _compare_section(compare))
     write_json(

@@ -171,14 +171,15 @@ def same_as_full_law_verdict(named_metrics, full="ppc", tolerance=0.05):
     "does not converge safely"): reproduced only if an ablation breached, stalled or failed
     while the full law did not, as ablation_verdict has it. When none failed, the steady errors
     say how much the halves matter: within `tolerance` of the full law's, or worse by more."""
-    missing = not_flown(*named_metrics.items())
-    if missing:
-        return missing
+    # The statuses decide first: a PPC run that breached stopped there, without a steady window.
     if named_metrics[full]["status"] in NOT_KEPT:
         return "**not supported**: the full law fails too"
     ablations = {k: m for k, m in named_metrics.items() if k != full}
     if any(m["status"] in NOT_KEPT for m in ablations.values()):
         return "**reproduced**"
+    missing = not_flown(*named_metrics.items())
+    if missing:
+        return missing
     worst = {k: max(m["steady_max_abs_error_m"]) for k, m in named_metrics.items()}
     if max(worst[k] for k in ablations) <= (1 + tolerance) * worst[full]:
         return "**refuted**: no ablation fails, and each does as well as the full law"

@@ -128,6 +128,34 @@ print(json.dumps(sorted(m for m in sys.modules if m.split(".")[0] == "ppc_drake"
 """
 
 
+_TOWING = """
+import json, sys
+from pathlib import Path
+from ppc_drake.scenario import load_scenario
+from ppc_drake.studies.towing import (
+    run_towing_task, summarize_study, towing_tasks, write_study, run_study
+)
+from ppc_drake.studies.executors import Executor
+out = Path(sys.argv[1])
+scenario = load_scenario("towing", assignments=["duration_s=2", "truss_spread.count=1"])
+tasks = towing_tasks(scenario, ["ppc-ff", "mpc"], out / "series")
+(out / "series").mkdir(parents=True)
+rows = [run_towing_task(t) for t in tasks]  # the workers' part, here
+write_study(out, scenario=scenario, rows=rows, summary=summarize_study(rows))
+print(json.dumps(sorted(m for m in sys.modules if m.split(".")[0] == "ppc_drake")))
+"""
+
+
+def test_the_towing_studys_runs_load_no_module_outside_its_closure(tmp_path):
+    out = subprocess.run(
+        [sys.executable, "-c", _TOWING, str(tmp_path)], capture_output=True, text=True, cwd=ROOT
+    )
+    assert out.returncode == 0, out.stderr[-2000:]
+    loaded = set(json.loads(out.stdout.splitlines()[-1]))
+    assert "ppc_drake.systems.truss_plant" in loaded  # the runs did fly
+    assert loaded <= _names(imported_closure("ppc_drake.studies.towing"))
+
+
 def test_a_campaigns_runs_load_no_module_outside_its_closure(tmp_path):
     """The runs a campaign flies (the PWM preset, the PPC law, the MPC and a barrier filter:
     the widest set of systems) load only modules of studies.campaign's closure."""

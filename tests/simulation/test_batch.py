@@ -141,15 +141,48 @@ def test_batched_runs_are_their_single_runs_and_a_breach_ends_only_its_run(contr
         assert batched[3].sim_time_s == singles[3].sim_time_s < 35.0
 
 
-def test_a_batch_whose_every_run_breaches_ends_at_the_last_breach():
+def test_a_batch_whose_every_run_breaches_flies_once_then_each_run_alone(monkeypatch):
+    """One flight of the whole batch (it ends at the last breach, not split: each breached run
+    was frozen), then each run flown alone, whose result is taken, to the bit."""
     scenarios = _scenarios([5000.0, 20000.0])
+    flights, real_fly = [], batch._fly
+
+    def fly(members, loop):
+        results, wall = real_fly(members, loop)
+        flights.append((len(members), results is not None))
+        return results, wall
+
+    monkeypatch.setattr(batch, "_fly", fly)
     batched = simulate_batch(scenarios, "ppc")
+    monkeypatch.undo()
+    assert flights == [(2, True)]
     singles = [simulate(s, "ppc") for s in scenarios]
     assert [r.status for r in singles] == ["breached", "breached"]
-    for b, s in zip(batched, singles):  # each flown again alone: its single run's result
+    for b, s in zip(batched, singles):
         assert b.breach == s.breach and b.integrator_steps == s.integrator_steps
         for name in s.series:
             np.testing.assert_array_equal(b.series[name], s.series[name])
+
+
+def test_each_run_is_charged_its_share_of_every_flight_exactly(monkeypatch):
+    """Flights of 8 s that fail, 2 s that succeed, 1 s single runs: the 4-run batch fails, its
+    first half flies (2 s), its second fails, then runs 2 and 3 alone. Runs 0 and 1: 8/4 + 2/2
+    = 3 s; runs 2 and 3: 8/4 + 8/2 + 1 = 7 s; 20 s in all, the flights' own sum."""
+    scenarios = _scenarios([0.1, 0.2, 0.05, 0.15], duration_s=10.0)
+    bad_seed, real_fly, real_simulate = scenarios[2].random_seed, batch._fly, batch.simulate
+
+    def fly(members, loop):
+        if any(s.random_seed == bad_seed for s in members):
+            return None, 8.0
+        results, _ = real_fly(members, loop)
+        return results, 2.0
+
+    monkeypatch.setattr(batch, "_fly", fly)
+    monkeypatch.setattr(
+        batch, "simulate", lambda *a, **k: dc.replace(real_simulate(*a, **k), wall_time_s=1.0)
+    )
+    walls = [r.wall_time_s for r in simulate_batch(scenarios, "ppc")]
+    assert walls == [3.0, 3.0, 7.0, 7.0]
 
 
 def test_a_batch_that_fails_is_split_until_the_failing_run_flies_alone(monkeypatch):

@@ -212,3 +212,11 @@ def test_controllers_equal_to_the_last_bits_are_named_together_against_the_next(
         "2.80 mm); for propellant, pid and pid-cbf, tied (median impulse 50 N s, against mpc's "
         "60 N s)"
     ) in line
+
+
+def test_with_nothing_kept_tied_failure_rates_are_named_together():
+    controllers = {c: _entry(1.0, 1.0, breached=10 + i) for i, c in enumerate(COMPARED)}
+    controllers["pid"] = _entry(1.0, 1.0, breached=3)
+    controllers["mpc"] = _entry(1.0, 1.0, breached=3)
+    (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
+    assert line.endswith("the fewest failures: pid and mpc, tied (3 % of runs).")

@@ -54,7 +54,8 @@ def test_the_callbacks_ablation_flies_the_same_run_and_restores_the_witness():
     assert whole.integrator_steps == bare.integrator_steps
     np.testing.assert_array_equal(whole.series["state"][-1], bare.series["state"][-1])
 
-    costs = callback_costs(scenario, "ppc", repeats=1)
+    costs = callback_costs(scenario, "ppc", repeats=1, loop=loop)
+    assert loop.systems["corridor"].locates_breach is True  # restored after the ablation
     assert set(costs["wall_s"]) == set(CALLBACK_ABLATIONS)
     assert all(w > 0 for w in costs["wall_s"].values())
     assert costs["rtf_with_neither"] == 20.0 / costs["wall_s"]["neither"]

@@ -15,12 +15,25 @@ def _committed_rows():
 
 
 def test_every_design_has_a_row_with_verdicts_from_its_own_runs():
-    table = rbf_table(_committed_rows())
+    """Each row's tuned counts are those of its own design's CSV rows, counted here by hand;
+    each verdict is a verdict word."""
+    rows = _committed_rows()
+    table = rbf_table(rows)
     assert [(r["reach"], r["width"], (r["l1"], r["l2"])) for r in table] == list(designs())
     for row in table:
-        assert sum(row["tuned_counts"]["ppc"][s] for s in ("ok", "breached", "stalled")) <= len(
-            TUNED_SEEDS
-        )
+        for controller, counts in row["tuned_counts"].items():
+            mine = [
+                r["status"]
+                for r in rows
+                if r["study"] == "rbf"
+                and float(r["reach"]) == row["reach"]
+                and float(r["width"]) == row["width"]
+                and int(r["l1"]) == row["l1"]
+                and r["scenario"] == "paper-orbit"
+                and r["controller"] == controller
+            ]
+            assert len(mine) == len(TUNED_SEEDS)
+            assert {k: counts[k] for k in set(mine)} == {k: mine.count(k) for k in set(mine)}
         for verdict in (row["ppc_only_verdict"], row["rbfnn_only_verdict"]):
             assert verdict.split("**")[1] in ("reproduced", "refuted", "not supported")
 

@@ -421,3 +421,16 @@ def test_a_complete_campaign_of_invalid_draws_decides_no_ablation_claim():
         full_tuned=_entry(ok=100),
     )
     assert words == "**inconclusive**: ablation has 0 of its runs simulated"
+
+
+def test_an_ablation_that_stopped_at_its_breach_reproduces_the_claim():
+    """A real ppc-only run stops at its breach, with no steady window (run_metrics gives None):
+    that is the claim's "breaks down", not an inconclusive accuracy comparison."""
+    runs = {
+        "ppc": _run("ok", (0.004, 0.004)),
+        "ppc-only": _run("breached", None, t=1.7),
+        "rbfnn-only": _run("ok", (0.004, 0.004)),
+    }
+    assert same_as_full_law_verdict(runs) == "**reproduced**"
+    runs["ppc"] = _run("stalled", None, t=900.0)  # as run_metrics gives a stalled run
+    assert same_as_full_law_verdict(runs) == "**not supported**: the full law fails too"
