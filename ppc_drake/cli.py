@@ -427,18 +427,15 @@ def cmd_report(args):
     readme = Path(args.out).resolve().parent / "README.md"
     if args.check:
         problems = check(args.out)
-        if not (readme.exists() and "begin generated" in readme.read_text()):
+        text = readme.read_text() if readme.exists() else ""
+        if "begin generated" not in text:
             print(
                 f"report --check: no README.md with generated blocks beside {args.out}/: only "
                 "report.json checked, not the files a README's blocks would read"
             )
-        elif (
-            readme.exists()
-            and (args.out / Path("report.json")).exists()
-            and "begin generated" in readme.read_text()
-        ):
+        elif (Path(args.out) / "report.json").exists():
             try:
-                stale = render(readme.read_text(), args.out) != readme.read_text()
+                stale = render(text, args.out) != text
             except (OSError, ValueError, KeyError) as err:
                 problems.append(f"README.md: cannot render its generated blocks ({err})")
             else:
@@ -449,12 +446,12 @@ def cmd_report(args):
                     )
                 # report.json's provenance covers the report; the studies' and the bench's files
                 # the README reads record their own source.
-                names = [n for n in block_files(readme.read_text(), args.out) if n != "report.json"]
+                names = [n for n in block_files(text, args.out) if n != "report.json"]
                 problems += stale_result_files(args.out, names)
                 problems += [
                     f"{Path(args.out) / n}: missing (report/falsify.sh): the README's words beside "
                     "its block were written from it"
-                    for n in missing_searches(readme.read_text(), args.out)
+                    for n in missing_searches(text, args.out)
                 ]
         for line in problems:
             print(f"report --check: {line}")

@@ -55,7 +55,9 @@ from ppc_drake.studies.verdicts import (
     partial_campaigns,
     same_as_full_law_verdict,
     single_run_corridor_verdict,
+    steady_runs,
     transient_verdict,
+    unflown_campaigns,
 )
 
 CAMPAIGN_FILE = package_file("campaigns", "paper-orbit.yaml")
@@ -190,12 +192,6 @@ def _steady_percentile(entry, key):
     return e[key] if e else None
 
 
-def _steady_runs(c, name):
-    """The runs behind a campaign controller's steady percentiles (breached PID runs fly on and
-    count), 0 if none."""
-    return (c[name]["steady_max_abs_error_m"] or {}).get("runs", 0)
-
-
 def _p50(c, name, key="p50"):
     """As _steady_percentile, NaN if absent (for arithmetic in the page's sentences)."""
     value = _steady_percentile(c[name], key)
@@ -277,13 +273,13 @@ def check(report_dir):
     path = Path(report_dir) / "report.json"
     if not path.exists():
         return [f"{path}: missing (run ppc-drake report)"]
-    made, now = json.loads(path.read_text()).get("provenance"), provenance()
+    report = json.loads(path.read_text())
+    made, now = report.get("provenance"), provenance()
     if made is None:
         return [f"{path}: records no provenance (made by an older ppc-drake)"]
     problems = []
     if made["source"] != now["source"]:
         problems.append(f"made by other code: source {made['source']}, this code {now['source']}")
-    report = json.loads(path.read_text())
     problems += version_differences(report.get("versions", {}))
     problems += _folder_differences(report_dir, report)
     if made.get("example_plugin") != now["example_plugin"]:
@@ -399,7 +395,7 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
                 f"{_mm(pid['steady_max_abs_error_m'] or [])} mm; "
                 f"campaign medians {1000 * _p50(c, 'ppc'):.1f} vs "
                 f"{1000 * _p50(c, 'pid'):.1f} mm "
-                f"(over the {_steady_runs(c, 'ppc')} and {_steady_runs(c, 'pid')} runs that "
+                f"(over the {steady_runs(c['ppc'])} and {steady_runs(c['pid'])} runs that "
                 "flew their steady window)"
             ),
             accuracy_verdict(ppc, pid, ppc_campaign=c["ppc"], pid_campaign=c["pid"])
@@ -510,15 +506,12 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
     ff, table_ff = t["ppc-ff"], table_m["ppc-ff"]
     corridor = corridor_verdict(ff, campaign_runs)
 
-    def below(times, mine, theirs, *entries):
+    def below(times, mine, theirs, **entries):
         """The target "mine at least `times` x below theirs" over complete campaigns whose runs
         all flew their steady window; else inconclusive, saying why."""
-        partial = partial_campaigns(**dict(entries))
-        if partial:
-            return partial
-        unflown = [n for n, e in entries if _steady_runs({n: e}, n) < e["simulated"]]
-        if unflown:
-            return f"**inconclusive**: runs of {', '.join(unflown)} without their steady window"
+        missing = partial_campaigns(**entries) or unflown_campaigns(**entries)
+        if missing:
+            return missing
         return "met" if theirs >= times * mine else "**missed**"
 
     return [
@@ -538,13 +531,13 @@ def _beyond_rows(summary, tuned_summary, table_m, campaign_runs):
             "the two campaigns",
             f"median {1000 * ff_p50:.2f} mm (p95 {1000 * ff_p95:.2f}) vs {1000 * pid_p50:.1f} mm: "
             f"{pid_p50 / ff_p50:.0f}x",
-            below(10, ff_p50, pid_p50, ("ppc-ff (tuned)", ff), ("PID", c["pid"])),
+            below(10, ff_p50, pid_p50, **{"ppc-ff (tuned)": ff, "PID": c["pid"]}),
         ),
         (
             "ppc-ff at least 3x below the tuned PID",
             "paper-orbit campaign with tuned gains",
             f"median {1000 * ff_p50:.2f} mm vs {1000 * pid_t50:.2f} mm: {pid_t50 / ff_p50:.1f}x",
-            below(3, ff_p50, pid_t50, ("ppc-ff (tuned)", ff), ("PID (tuned)", t["pid"])),
+            below(3, ff_p50, pid_t50, **{"ppc-ff (tuned)": ff, "PID (tuned)": t["pid"]}),
         ),
         (
             "air-bearing: ppc-ff no worse than PID, inside the corridor",

@@ -73,6 +73,26 @@ def partial_campaigns(**entries):
     return f"**inconclusive**: {'; '.join(partial)}" if partial else None
 
 
+def unflown_campaigns(**entries):
+    """An "inconclusive" verdict naming the campaigns (summary entries, by name) some of whose
+    simulated runs did not fly their steady window, with how many, or None: a median over the
+    others would compare the survivors."""
+    unflown = [
+        f"{name} {e['simulated'] - steady_runs(e)} of {e['simulated']}"
+        for name, e in entries.items()
+        if steady_runs(e) < e["simulated"]
+    ]
+    if unflown:
+        return f"**inconclusive**: campaign runs without their steady window: {', '.join(unflown)}"
+    return None
+
+
+def steady_runs(entry):
+    """The runs behind a campaign entry's steady percentiles (breached PID runs fly on and
+    count), 0 if none."""
+    return (entry["steady_max_abs_error_m"] or {}).get("runs", 0)
+
+
 def ablation_verdict(*, ablation_literal, full_literal, ablation_tuned, full_tuned):
     """The claim is that the ablation fails where the full law does not. A run "fails" if it
     breached, stalled or failed (statuses of the literal runs; counts of the tuned campaign).
@@ -105,19 +125,14 @@ def accuracy_verdict(ppc, pid, *, ppc_campaign, pid_campaign):
     """Verdict of "PPC more accurate than PID": on every axis of the two runs and in the campaign
     medians (summary entries). Inconclusive when a run has no steady window, a campaign is
     partial, or a campaign run did not fly its window (a median without it is biased)."""
-    missing = not_flown(("PPC", ppc), ("PID", pid)) or partial_campaigns(
-        PPC=ppc_campaign, PID=pid_campaign
+    campaigns = {"PPC": ppc_campaign, "PID": pid_campaign}
+    missing = (
+        not_flown(("PPC", ppc), ("PID", pid))
+        or partial_campaigns(**campaigns)
+        or unflown_campaigns(**campaigns)
     )
     if missing:
         return missing
-    unflown = [
-        f"{name} {e['simulated'] - (e['steady_max_abs_error_m'] or {}).get('runs', 0)} of "
-        f"{e['simulated']}"
-        for name, e in (("PPC", ppc_campaign), ("PID", pid_campaign))
-        if (e["steady_max_abs_error_m"] or {}).get("runs", 0) < e["simulated"]
-    ]
-    if unflown:
-        return f"**inconclusive**: campaign runs without their steady window: {', '.join(unflown)}"
     ppc_median_m = ppc_campaign["steady_max_abs_error_m"]["p50"]
     pid_median_m = pid_campaign["steady_max_abs_error_m"]["p50"]
     better = (

@@ -151,6 +151,17 @@ def test_outcome_words():
             (None, 0.10),
             "**inconclusive**: campaign runs without their steady window: PPC 100 of 100",
         ),
+        # A tie on one axis (0.11 and 0.11) is not "more accurate": refuted; 0.1/0.05 = 2.0x.
+        ((0.05, 0.11, 0.05), (0.11, 0.11, 0.11), (0.05, 0.1), "**refuted** (2.0x)"),
+        # Equal campaign medians: not more accurate either, 1.0x.
+        ((0.05, 0.05, 0.05), (0.11, 0.11, 0.11), (0.1, 0.1), "**refuted** (1.0x)"),
+        # PID's campaign has no median: nothing to compare with.
+        (
+            (0.05, 0.05, 0.05),
+            (0.11, 0.11, 0.11),
+            (0.05, None),
+            "**inconclusive**: campaign runs without their steady window: PID 100 of 100",
+        ),
     ],
 )
 def test_accuracy_verdict(ppc, pid, medians, expected):
@@ -313,33 +324,6 @@ def test_a_campaign_one_run_short_is_inconclusive():
     assert corridor_verdict(_entry(ok=99), expected_runs=100) == (
         "**inconclusive**: 99 of 100 runs present, 99 simulated"
     )
-
-
-@pytest.mark.parametrize(
-    "ppc, pid, medians, expected",
-    [
-        # A tie on one axis (0.11 and 0.11) is not "more accurate": refuted; 0.1/0.05 = 2.0x.
-        ((0.05, 0.11, 0.05), (0.11, 0.11, 0.11), (0.05, 0.1), "**refuted** (2.0x)"),
-        # Equal campaign medians: not more accurate either, 1.0x.
-        ((0.05, 0.05, 0.05), (0.11, 0.11, 0.11), (0.1, 0.1), "**refuted** (1.0x)"),
-        # PID's campaign has no median (NaN): nothing to compare with.
-        (
-            (0.05, 0.05, 0.05),
-            (0.11, 0.11, 0.11),
-            (0.05, None),
-            "**inconclusive**: campaign runs without their steady window: PID 100 of 100",
-        ),
-    ],
-)
-def test_accuracy_verdict_ties_and_a_missing_pid_median(ppc, pid, medians, expected):
-    ppc_median_m, pid_median_m = medians
-    verdict = accuracy_verdict(
-        _run("ok", ppc),
-        _run("ok", pid),
-        ppc_campaign=_campaign(ppc_median_m),
-        pid_campaign=_campaign(pid_median_m),
-    )
-    assert verdict == expected
 
 
 def test_accuracy_over_a_partial_campaign_or_one_whose_runs_missed_their_window_is_inconclusive():
