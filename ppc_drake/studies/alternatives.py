@@ -1,6 +1,8 @@
 """The controllers an engineer would pick instead (docs/mpc-cbf.md): the comparison table of
 every scenario's campaign, and the recommendation it supports, in words made from its numbers."""
 
+from ppc_drake.simulation.controllers import FILTERED
+
 # Compared on each scenario, with the preset's gains: the PPC family's two best, the PID, and
 # the methods that handle saturation and the corridor explicitly.
 COMPARED = ("ppc-ff", "ppc-ff-bias", "pid", "mpc", "pid-cbf", "ppc-ff-cbf")
@@ -24,14 +26,16 @@ def kept_everywhere(entry):
     return entry["complete"] and entry["simulated"] > 0 and not_kept == 0
 
 
-def _events(entry):
+def event_words(controller, entry):
+    """A summary entry's slack and failed solves, or infeasible filter samples, of its samples;
+    "-" for a controller that records neither, "not recorded" for one whose study kept none."""
     events = entry.get("controller_events", {})
     of = f" of {events.get('controller_samples')}"
     if "slack_samples" in events:
         return f"{events['slack_samples']} slack, {events['qp_failed_samples']} failed solves" + of
     if "filter_infeasible_samples" in events:
         return f"{events['filter_infeasible_samples']} infeasible" + of
-    return "-"
+    return "not recorded" if controller == "mpc" or controller in FILTERED else "-"
 
 
 def _saturated(controller, entry):
@@ -74,7 +78,7 @@ def comparison_rows(summaries, qp_costs):
                     f"{1000 * steady['p50']:.2f} / {1000 * steady['max']:.2f}" if steady else "-",
                     f"{impulse:.0f}" if impulse is not None else "-",
                     _saturated(controller, e),
-                    _events(e),
+                    event_words(controller, e),
                     _compute(controller, qp_costs.get(scenario)),
                 )
             )
@@ -149,6 +153,7 @@ __all__ = [
     "COMPARE_HEADER",
     "COMPARE_SCENARIOS",
     "comparison_rows",
+    "event_words",
     "kept_everywhere",
     "recommendation",
 ]

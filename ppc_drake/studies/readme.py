@@ -19,7 +19,7 @@ import re
 from pathlib import Path
 
 from ppc_drake.output.markdown import table
-from ppc_drake.studies.alternatives import COMPARE_HEADER, COMPARED, comparison_rows
+from ppc_drake.studies.alternatives import COMPARE_HEADER, COMPARED, comparison_rows, event_words
 from ppc_drake.studies.design_choices import row_outcome
 from ppc_drake.studies.verdicts import outcome
 
@@ -357,6 +357,7 @@ def towing(files):
                 clearance,
                 steady,
                 _grams(s.get("median_propellant_kg")),
+                event_words(name, s),
             )
         )
     return table(
@@ -370,6 +371,7 @@ def towing(files):
             "worst clearance (runs that flew to the end)",
             "median steady max|e|",
             "median propellant (same runs)",
+            "slack or infeasible samples",
         ),
         rows,
     )

@@ -22,9 +22,10 @@ from ppc_drake.output.plots import plot_towing
 from ppc_drake.output.provenance import versions
 from ppc_drake.scenario import Scenario, dump_scenario
 from ppc_drake.simulation.controllers import resolve_controller
-from ppc_drake.simulation.metrics import run_metrics, run_row
+from ppc_drake.simulation.metrics import EVENTS, run_metrics, run_row
 from ppc_drake.simulation.run_status import OK, RUN_STATUSES, status_counts
 from ppc_drake.simulation.simulator import simulate
+from ppc_drake.studies.campaign import _event_totals
 from ppc_drake.studies.executors import Executor, map_tasks
 
 # The paper's law is flown to show it cannot fly the transfer (README); ppc-ff and PID can.
@@ -190,6 +191,8 @@ def run_towing_task(task):
         "map_holds": bool(np.all(c["clearance_m"][inside] >= flown_map[inside] - 1e-9)),
         "propellant_kg": result.extras.get("propellant_kg"),
         **{k: run[k] for k in ("sim_time_s", "wall_time_s", "message", "assumptions_broken")},
+        # The safety filter's and the MPC's samples (None for the others): every solve counted.
+        **{k: run[k] for k in EVENTS},
     }
     np.savez_compressed(
         task.series_path,
@@ -278,6 +281,8 @@ def summarize_study(rows):
             if whole and all(r.get("propellant_kg") is not None for r in whole)
             else None,
             "map_holds": all(r["map_holds"] for r in ok) if ok else None,
+            # The MPC's and the safety filter's samples, summed over the trusses, as a campaign's.
+            **_event_totals(mine),
         }
     return summary
 

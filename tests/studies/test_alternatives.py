@@ -4,6 +4,7 @@ precise controller among those that kept the corridor in every run, and never a 
 from ppc_drake.studies.alternatives import (
     COMPARED,
     comparison_rows,
+    event_words,
     kept_everywhere,
     recommendation,
 )
@@ -88,6 +89,12 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
     assert rows["mpc"][2] == "100 of 100" and rows["mpc"][4] == "1.00 / 2.00"
     partial = comparison_rows({"x": _summary(pid=_entry(1.0, 1.0, complete=False))}, {})
     assert {r[1]: r for r in partial}["pid"][2] == "100 of 100 (partial)"
+
+
+def test_a_study_that_kept_no_counts_of_a_solving_controller_says_so():
+    """An MPC or filter row without counts is "not recorded", not "-" (nothing to record)."""
+    assert event_words("mpc", {}) == event_words("ppc-ff-cbf", {}) == "not recorded"
+    assert event_words("pid", {}) == "-"
 
 
 def _not_kept(worst_mm, impulse, **counts):

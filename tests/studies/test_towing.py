@@ -172,6 +172,43 @@ def test_cli_simulate_towing_writes_the_study(tmp_path):
     assert (out / "series" / "truss0-ppc-ff.npz").exists()
 
 
+def test_a_towing_study_of_the_mpc_accounts_for_every_sample(tmp_path):
+    """One drawn truss, mpc, 2 s at the 0.1 s period: 20 samples, each a plan taken or a QP
+    solved or failed; the row and the summary count them (the study dropped them)."""
+    out = tmp_path / "towing"
+    args = ["simulate", "towing", "--set", "truss_spread.count=1", "--duration", "2"]
+    assert main([*args, "--controller", "mpc", "--out", str(out)]) == 0
+    with open(out / "towing.csv") as f:
+        (row,) = list(csv.DictReader(f))
+    assert int(row["controller_samples"]) == 20
+    assert int(row["qp_failed_samples"]) <= int(row["qp_samples"]) <= 20
+    assert row["filter_infeasible_samples"] == ""  # the MPC has no filter
+    events = json.loads((out / "summary.json").read_text())["controllers"]["mpc"]
+    counts = ("controller_samples", "qp_samples", "qp_failed_samples", "slack_samples")
+    assert events["controller_events"] == {k: int(row[k]) for k in counts}
+
+
+def test_study_summary_sums_the_controllers_samples_over_the_trusses():
+    """Two filtered runs of 100 samples, 3 and 0 infeasible: 3 of 200; a PID records none."""
+    from ppc_drake.studies.towing import summarize_study
+
+    def row(controller, infeasible, samples):
+        r = summary_row(controller, "ok", 1200.0, 1.0, 0.1, True, 0.01)
+        keys = ("filter_active_samples", "filter_infeasible_samples", "filter_saturated_samples")
+        r.update(dict.fromkeys(keys, infeasible), controller_samples=samples)
+        return r
+
+    rows = [row("pid-cbf", 3, 100), row("pid-cbf", 0, 100), row("pid", None, None)]
+    summary = summarize_study(rows)
+    assert summary["pid-cbf"]["controller_events"] == {
+        "filter_active_samples": 3,
+        "filter_infeasible_samples": 3,
+        "filter_saturated_samples": 3,
+        "controller_samples": 200,
+    }
+    assert "controller_events" not in summary["pid"]
+
+
 def test_study_summary_has_no_verdicts_without_a_finished_run():
     """A controller none of whose runs flew the whole path has no worst clearance and no map
     verdict (an empty all() would say the map held)."""
