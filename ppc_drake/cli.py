@@ -32,8 +32,9 @@ from ppc_drake.scenario import package_file
 from ppc_drake.simulation.assumptions import describe
 from ppc_drake.simulation.closed_loop import DIAGRAM_CONTROLLERS
 from ppc_drake.simulation.controllers import resolve_controllers
-from ppc_drake.simulation.metrics import breach_line
+from ppc_drake.simulation.metrics import EVENTS, breach_line
 from ppc_drake.simulation.run_status import BREACHED, INCOMPLETE, OK, RUN_STATUSES, status_counts
+from ppc_drake.studies.alternatives import event_words
 from ppc_drake.studies.bench import format_report, run_bench, write_report
 from ppc_drake.studies.executors import EXECUTORS, CodeChanged, WorkerDied
 from ppc_drake.studies.falsify import (
@@ -213,6 +214,9 @@ def cmd_simulate(args):
                 f"{m['commanded_impulse_n_s']:.2f} N s commanded, propellant "
                 f"{m['propellant_kg'] * 1000:.1f} g"
             )
+        events = {k: m[k] for k in EVENTS if m.get(k) is not None}
+        if events:
+            print(f"{name}: {event_words(name, {'controller_events': events})} samples")
     print(f"results in {out}/")
     if any(m["status"] in INCOMPLETE for m in runs.values()):
         print(
@@ -275,6 +279,8 @@ def _simulate_towing(args, scenario, out):
         )
         counts = ", ".join(f"{s[status]} {status}" for status in RUN_STATUSES)
         print(f"{controller}: {s['trusses']} trusses: {counts}; {worst}")
+        if "controller_events" in s:
+            print(f"{controller}: {event_words(controller, s)} samples")
     print(f"results in {out}/")
     return 0  # a study: its stalls are counted results, as in a campaign
 

@@ -1,6 +1,7 @@
 """The command line as a user meets it: outputs, reruns from scenario.yaml, and bad input."""
 
 import json
+import re
 import subprocess
 import sys
 
@@ -61,6 +62,19 @@ def test_simulate_writes_results_that_rerun_identically(tmp_path, capsys):
     with np.load(again / "ppc.npz") as data:
         for key, value in first.items():
             assert np.array_equal(data[key], value), key
+
+
+def test_simulate_says_how_the_mpcs_and_the_filters_samples_went(tmp_path, capsys):
+    """2 s at the 0.1 s period: each solving controller's 20 samples counted on the console."""
+    for controller, words in (
+        ("mpc", r"\d+ slack, \d+ failed solves"),
+        ("pid-cbf", r"\d+ infeasible"),
+    ):
+        out = tmp_path / controller
+        argv = ["simulate", "orbit-pwm", "--duration", "2", "--out", str(out)]
+        assert main([*argv, "--controller", controller]) == 0
+        text = capsys.readouterr().out
+        assert re.search(rf"^{controller}: {words} of 20 samples$", text, re.M), text
 
 
 def test_breach_is_a_result_not_an_error(tmp_path, capsys):

@@ -40,22 +40,36 @@ def event_words(controller, entry):
 
 def _saturated(controller, entry):
     """The median share of samples the actuator cut; for a filtered controller, which clips to
-    the limits itself, the pooled share whose nominal force was beyond them."""
+    the limits itself, the pooled share whose nominal force was beyond them; none for the MPC,
+    whose plans keep the limits (a 0 would read as never at them)."""
+    saturated = entry.get("median_saturated_fraction")
+    if controller == "mpc" and saturated is not None:
+        return "none (plans within the limits)"
     events = entry.get("controller_events", {})
     if "filter_saturated_samples" in events and events.get("controller_samples"):
         share = events["filter_saturated_samples"] / events["controller_samples"]
         return f"{share:.2f} (nominal)"
-    saturated = entry.get("median_saturated_fraction")
     return f"{saturated:.2f}" if saturated is not None else "-"
 
 
 def _compute(controller, qp_cost):
+    if controller in FILTERED:
+        timed = (qp_cost or {}).get("barrier_filter")
+        if timed is None:
+            return "closed form"
+        return f"closed form {timed['median_us']:.0f} µs median, {timed['worst_us']:.0f} µs worst"
     if controller != "mpc":
-        return "closed form" if controller in ("pid-cbf", "ppc-ff-cbf") else "law"
+        return "law"
     if qp_cost is None:
-        return "not benched"
+        return "in `ppc-drake bench` (README)"
     q = qp_cost["qp"]
     return f"QP {q['median_ms']:.2f} ms median, {q['worst_ms']:.2f} ms worst"
+
+
+def _not_kept_words(entry):
+    """ " (2 breached, 1 stalled)": how the runs that did not keep the corridor ended."""
+    lost = [f"{entry[s]} {s}" for s in ("breached", "stalled", "failed") if entry[s]]
+    return f" ({', '.join(lost)})" if lost else ""
 
 
 def comparison_rows(summaries, qp_costs):
@@ -73,7 +87,9 @@ def comparison_rows(summaries, qp_costs):
                 (
                     scenario,
                     controller,
-                    f"{kept} of {e['simulated']}" + ("" if e["complete"] else " (partial)"),
+                    f"{kept} of {e['simulated']}"
+                    + _not_kept_words(e)
+                    + ("" if e["complete"] else " (partial)"),
                     f"{100 * low:.1f}-{100 * high:.1f} %",
                     f"{1000 * steady['p50']:.2f} / {1000 * steady['max']:.2f}" if steady else "-",
                     f"{impulse:.0f}" if impulse is not None else "-",

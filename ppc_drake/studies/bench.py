@@ -35,6 +35,7 @@ from ppc_drake.simulation.controllers import resolve_controllers
 from ppc_drake.simulation.metrics import controller_events
 from ppc_drake.simulation.run_status import FAILED, OK, status_counts
 from ppc_drake.simulation.simulator import make_simulator, simulate
+from ppc_drake.studies.towing import truss_scenarios
 
 TARGET_RTF_PPC = 1000.0  # paper-orbit with PPC, simulated s per wall s
 TARGET_FLOOR_RATIO = 5.0  # ppc-drake wall time / floor wall time, at most
@@ -291,14 +292,28 @@ def unit_costs(scenario):
     return costs
 
 
-def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm")):
+def _spread(times_s, unit, scale):
+    """Median, p95 and worst of timings (s), in `unit` (scale per second)."""
+    times = scale * np.asarray(times_s)
+    return {
+        f"median_{unit}": float(np.median(times)),
+        f"p95_{unit}": float(np.percentile(times, 95)),
+        f"worst_{unit}": float(times.max()),
+    }
+
+
+def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm", "towing")):
     """Per preset, the MPC's compute per sample (ms) over one run's samples, solved again from
-    what the controller saw: the QP every time (median, p95, worst) and with the LQR plan and
-    the plan under the thrust limits tried first (the controller's default); how many samples
-    needed the QP; the barrier filter's cost (us)."""
+    what the controller saw: the QP every time (median, p95, worst, failed solves) and with the
+    LQR plan and the plan under the thrust limits tried first (the controller's default); how
+    many samples needed the QP; the barrier filter's (us) on the same samples, the MPC's force
+    as its nominal command. Each sample's time is CPU time: on a shared machine a sample's wall
+    time takes in whatever preempted it (a 5 ms worst for a 50 us filter), not what it cost."""
     costs = {}
     for name in presets:
         scenario = load_scenario(name, assignments=[f"duration_s={duration_s}"])
+        if scenario.truss_spread is not None:
+            scenario = truss_scenarios(scenario)[0]  # the spread's first truss, as a study's
         result = simulate(scenario, "mpc")
         n, T = len(scenario.axis_names()), scenario.control_period_s
         s = result.series
@@ -319,26 +334,25 @@ def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm")):
         timed = {}
         for label, shortcut in (("qp", False), ("with_shortcut", True)):
             program = mpc_program(scenario, n, shortcut=shortcut)
-            times, active = [], None
+            times, active, failed = [], None, 0
             for args in inputs:
-                start = time.perf_counter()
-                active = program.move(*args, active).active  # as MpcController keeps them
-                times.append(time.perf_counter() - start)
-            times = 1e3 * np.array(times)
-            timed[label] = {
-                "median_ms": float(np.median(times)),
-                "p95_ms": float(np.percentile(times, 95)),
-                "worst_ms": float(times.max()),
-            }
-        t_k, e, e_dot, _ = inputs[-1]
-        filtering, nominal = barrier(scenario), np.zeros(n)
-        filter_us = _mean_time_us(lambda: filtering.apply(t_k, nominal, e, e_dot, ref[-1, 2 * n :]))
+                start = time.process_time()
+                move = program.move(*args, active)  # the bounds kept as MpcController keeps them
+                times.append(time.process_time() - start)
+                active, failed = move.active, failed + (not move.solved)
+            timed[label] = {**_spread(times, "ms", 1e3), "failed_samples": failed}
+        filtering, filter_times = barrier(scenario), []
+        for k, (t_k, e, e_dot, _) in zip(rows, inputs):
+            start = time.process_time()
+            filtering.apply(t_k, s["force"][k], e, e_dot, ref[k, 2 * n :])
+            filter_times.append(time.process_time() - start)
         events = controller_events(s)
         costs[name] = {
             **timed,
             "samples": events["controller_samples"],
             "qp_samples": events["qp_samples"],
-            "barrier_filter_us": filter_us,
+            "replayed_samples": len(inputs),
+            "barrier_filter": _spread(filter_times, "us", 1e6),
             "flight_worst_ms": FLIGHT_SLOWDOWN * timed["qp"]["worst_ms"],
         }
     return costs
@@ -540,8 +554,10 @@ def format_report(report):
             f"mpc on {name}: QP per sample {q['qp']['median_ms']:.2f} ms median, "
             f"{q['qp']['p95_ms']:.2f} p95, {q['qp']['worst_ms']:.2f} worst; with the LQR "
             f"and limited plans first {q['with_shortcut']['median_ms']:.3f} ms median "
-            f"({q['qp_samples']} of {q['samples']} samples needed the QP); barrier filter "
-            f"{q['barrier_filter_us']:.0f} us"
+            f"({q['qp_samples']} of {q['samples']} samples needed the QP; "
+            f"{q['qp']['failed_samples']} of {q['replayed_samples']} replayed solves failed); "
+            f"barrier filter {q['barrier_filter']['median_us']:.0f} us median, "
+            f"{q['barrier_filter']['worst_us']:.0f} us worst"
         )
     u = report["unit_costs_us"]
     lines.append(

@@ -471,6 +471,17 @@ def walk(files):
     return table(("scenario", "walk", "outcome", "steady max|e| (mm)", "spent"), rows)
 
 
+def _failed_solves(cost):
+    """The bench's replayed solves that failed, in words ("" from a bench that did not count)."""
+    if "failed_samples" not in cost["qp"]:
+        return ""
+    return (
+        f" Of its {cost['replayed_samples']} samples solved again, the QP failed on "
+        f"{cost['qp']['failed_samples']}, the default path on "
+        f"{cost['with_shortcut']['failed_samples']}."
+    )
+
+
 def alternatives(files):
     """The comparison of every controller per scenario (report.json's campaigns, bench.json's
     compute per sample) and the recommendation the report made from the same campaigns."""
@@ -485,7 +496,7 @@ def alternatives(files):
     ] + [
         f"- {scenario}: the QP was needed on {c['qp_samples']} of {c['samples']} samples; "
         f"with that shortcut a sample takes {c['with_shortcut']['median_ms']:.2f} ms median, "
-        f"{c['with_shortcut']['worst_ms']:.2f} ms worst."
+        f"{c['with_shortcut']['worst_ms']:.2f} ms worst." + _failed_solves(c)
         for scenario, c in costs.items()
     ]
     return "\n".join([table(COMPARE_HEADER, rows), "", *note, "", *report["recommendation"]])

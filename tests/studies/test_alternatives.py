@@ -79,13 +79,23 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
             )
         },
     )
-    qp = {"orbit-pwm": {"qp": {"median_ms": 2.5, "worst_ms": 9.0}}}
+    qp = {
+        "orbit-pwm": {
+            "qp": {"median_ms": 2.5, "worst_ms": 9.0},
+            "barrier_filter": {"median_us": 52.4, "worst_us": 80.6},
+        }
+    }
     rows = {r[1]: r for r in comparison_rows({"orbit-pwm": summary}, qp)}
     assert rows["mpc"][7] == "3 slack, 1 failed solves of 90"
     assert rows["pid-cbf"][7] == "4 infeasible of 90"
     # The filter clips to the limits itself: its saturation is the nominal force's.
-    assert rows["pid-cbf"][6] == "0.50 (nominal)" and rows["mpc"][6] == "0.25"
+    assert rows["pid-cbf"][6] == "0.50 (nominal)" and rows["pid"][6] == "0.25"
+    assert rows["mpc"][6] == "none (plans within the limits)"
+    ideal = _summary(mpc={**_entry(2.0, 1.0), "median_saturated_fraction": None})
+    assert comparison_rows({"paper-orbit": ideal}, {})[3][6] == "-"  # no limits to keep
     assert rows["mpc"][8] == "QP 2.50 ms median, 9.00 ms worst"
+    assert rows["pid-cbf"][8] == "closed form 52 µs median, 81 µs worst"
+    assert rows["pid"][8] == "law"
     assert rows["mpc"][2] == "100 of 100" and rows["mpc"][4] == "1.00 / 2.00"
     partial = comparison_rows({"x": _summary(pid=_entry(1.0, 1.0, complete=False))}, {})
     assert {r[1]: r for r in partial}["pid"][2] == "100 of 100 (partial)"
@@ -160,9 +170,11 @@ def test_the_kept_count_leaves_out_stalls_and_failures_and_a_zero_impulse_is_a_n
     0 N s is a measured value ("0"), not a missing one ("-")."""
     summary = _summary(pid=_not_kept(1.0, 10.0, stalled=2, failed=1), mpc=_entry(2.0, 0.0))
     rows = {r[1]: r for r in comparison_rows({"paper-orbit": summary}, {})}
-    assert rows["pid"][2] == "97 of 100"
+    assert rows["pid"][2] == "97 of 100 (2 stalled, 1 failed)"
     assert rows["mpc"][5] == "0" and rows["ppc-ff"][5] == "100"
-    assert rows["mpc"][8] == "not benched" and rows["ppc-ff-cbf"][8] == "closed form"
+    assert (
+        rows["mpc"][8] == "in `ppc-drake bench` (README)" and rows["ppc-ff-cbf"][8] == "closed form"
+    )
 
 
 def test_with_nothing_kept_a_campaign_not_started_is_not_the_fewest_failures():

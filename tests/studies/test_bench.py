@@ -19,17 +19,38 @@ from ppc_drake.studies.readme import _callback_cost_line, _law_cost_line
 
 
 def test_the_qp_costs_replay_the_runs_samples_and_count_those_that_needed_the_qp():
-    costs = qp_costs(5.0, presets=("orbit-pwm", "paper-orbit"))
+    costs = qp_costs(5.0, presets=("orbit-pwm", "paper-orbit", "towing"))
     pwm, orbit = costs["orbit-pwm"], costs["paper-orbit"]
     # 10 mN thrusters: the LQR's plan asks for more at every sample, but in the first seconds
     # the plan under the limits alone keeps the 1.1 m corridor, so no sample needs the QP;
     # paper-orbit's ideal force never does then either.
-    assert pwm["samples"] == orbit["samples"] == 50
+    assert pwm["samples"] == orbit["samples"] == costs["towing"]["samples"] == 50
     assert pwm["qp_samples"] == orbit["qp_samples"] == 0
     for c in costs.values():
+        assert c["replayed_samples"] == 10  # every fifth of the 50
         q = c["qp"]
         assert 0 < q["median_ms"] <= q["p95_ms"] <= q["worst_ms"]
+        assert q["failed_samples"] == c["with_shortcut"]["failed_samples"] == 0
         assert c["flight_worst_ms"] == FLIGHT_SLOWDOWN * q["worst_ms"]
+        f = c["barrier_filter"]
+        assert 0 < f["median_us"] <= f["p95_us"] <= f["worst_us"]
+
+
+def test_a_replayed_solve_that_fails_is_counted(monkeypatch):
+    """Clarabel reporting failure at every solve: every replayed QP sample is a failed solve,
+    counted, not raised; the shortcut's plans never call it on orbit-pwm's first seconds."""
+    from pydrake.solvers import MathematicalProgramResult
+
+    from ppc_drake.systems import corridor_mpc
+
+    class Failing:
+        def Solve(self, prog):
+            return MathematicalProgramResult()  # not a success
+
+    monkeypatch.setattr(corridor_mpc, "ClarabelSolver", Failing)
+    c = qp_costs(2.0, presets=("orbit-pwm",))["orbit-pwm"]
+    assert c["qp"]["failed_samples"] == c["replayed_samples"] == 4
+    assert c["with_shortcut"]["failed_samples"] == 0
 
 
 def test_the_unit_costs_time_the_law_in_numpy_and_compiled_and_the_readme_quotes_both():
@@ -110,6 +131,21 @@ def test_the_text_report_prints_every_section_of_a_full_bench():
             "rtf_with_neither": 200.0,
         }
     }
+    report["qp_costs"] = {
+        "orbit-pwm": {
+            "qp": {"median_ms": 3.0, "p95_ms": 4.0, "worst_ms": 5.0, "failed_samples": 1},
+            "with_shortcut": {"median_ms": 0.25, "worst_ms": 2.0, "failed_samples": 0},
+            "samples": 100,
+            "qp_samples": 7,
+            "replayed_samples": 20,
+            "barrier_filter": {"median_us": 50.0, "p95_us": 60.0, "worst_us": 90.0},
+        }
+    }
     text = format_report(report)
+    assert (
+        "mpc on orbit-pwm: QP per sample 3.00 ms median, 4.00 p95, 5.00 worst; with the LQR and "
+        "limited plans first 0.250 ms median (7 of 100 samples needed the QP; 1 of 20 replayed "
+        "solves failed); barrier filter 50 us median, 90 us worst" in text
+    )
     assert "orbit-pwm/ppc per-step callbacks: 5.000 s" in text
     assert f"campaign speedup {report['campaign']['speedup']:.1f}" in text

@@ -344,3 +344,25 @@ def test_report_check_names_a_campaign_folder_that_is_not_the_reports_copy(tmp_p
     assert check(tmp_path) == [
         f"{folder / 'summary.json'}: not the summary report.json holds (changed after the report)"
     ]
+
+
+def test_the_comparison_block_says_how_many_replayed_solves_failed():
+    """A bench that counted its replayed solves: the block names the failures of each path."""
+    from ppc_drake.studies.readme import alternatives
+    from tests.studies.test_alternatives import _summary
+
+    cost = {
+        "qp": {"median_ms": 3.0, "worst_ms": 5.0, "failed_samples": 2},
+        "with_shortcut": {"median_ms": 0.5, "worst_ms": 4.0, "failed_samples": 1},
+        "samples": 100,
+        "qp_samples": 7,
+        "replayed_samples": 20,
+    }
+    report = {"compare_campaigns": {"orbit-pwm": _summary()}, "recommendation": ["- pick"]}
+    text = alternatives({"report.json": report, "bench.json": {"qp_costs": {"orbit-pwm": cost}}})
+    assert (
+        "- orbit-pwm: the QP was needed on 7 of 100 samples; with that shortcut a sample takes "
+        "0.50 ms median, 4.00 ms worst. Of its 20 samples solved again, the QP failed on 2, "
+        "the default path on 1." in text
+    )
+    assert text.endswith("- pick")
