@@ -2,8 +2,9 @@
 
 Candidate 0 is the scenario's own gains; candidates 1..budget are drawn log-uniformly within the
 ranges. A candidate's objective is its worst steady max|e| over the seeds; any breach, stall or
-invalid run makes it infeasible. Runs go through the study executors (studies/executors.py), so a
-search runs on all cores or on Dask, and its result does not depend on which.
+invalid run, or a failed solve of the MPC, makes it infeasible. Runs go through the study
+executors (studies/executors.py), so a search runs on all cores or on Dask, and its result does
+not depend on which.
 """
 
 import dataclasses as dc
@@ -23,10 +24,12 @@ from ppc_drake.scenario import (
     load_yaml_file,
     validate,
 )
+from ppc_drake.simulation.metrics import EVENTS
 from ppc_drake.simulation.run_status import OK
 from ppc_drake.studies.campaign import (
     Distribution,
     RunTask,
+    _event_totals,
     check_dispersion_keys,
     draw_dispersions,
     map_runs,
@@ -173,10 +176,16 @@ def run_search(
             log(f"  {len(rows)}/{len(tasks)} runs")
 
     map_runs(tasks, record, executor)
+    # The MPC's and the safety filter's samples, summed over each candidate's seeds: every
+    # solve accounted for, in columns every candidate has (docs/mpc-cbf.md).
+    counted = [k for k in EVENTS if any(r.get(k) not in ("", None) for r in rows.values())]
     history = []
     for index, values in gains:
         per_seed = [rows[index * len(config.seeds) + j] for j in range(len(config.seeds))]
+        events = _event_totals(per_seed).get("controller_events", {})
+        # A failed solve held the last force: gains that fail to compute a command are out.
         feasible = all(r.get("status") == OK for r in per_seed)
+        feasible = feasible and not events.get("qp_failed_samples")
         errors = [
             float(r["steady_max_abs_error_m"])
             for r in per_seed
@@ -190,6 +199,7 @@ def run_search(
                 "feasible": int(feasible),
                 "objective_m": objective,
                 "statuses": " ".join(r.get("status", "?") for r in per_seed),
+                **{k: events.get(k, "") for k in counted},
             }
         )
     write_csv(out / "history.csv", history)

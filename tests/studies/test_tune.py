@@ -148,10 +148,10 @@ def _fake_runs(monkeypatch, outcome, seen=None):
     def fake(tasks, on_result, executor=None, **_):
         for task in tasks:
             assigned = _assigned(task)
-            status, error = outcome(float(assigned["pid.kp"]), int(assigned["random_seed"]))
+            status, error, *extra = outcome(float(assigned["pid.kp"]), int(assigned["random_seed"]))
             if seen is not None:
                 seen.append(task)
-            row = {"run": task.index, "controller": "pid", "status": status}
+            row = {"run": task.index, "controller": "pid", "status": status, **dict(*extra)}
             on_result(task, {**row, "steady_max_abs_error_m": "" if error is None else error})
 
     monkeypatch.setattr(tune, "map_runs", fake)
@@ -203,6 +203,71 @@ def test_the_best_is_the_lowest_worst_seed_among_candidates_ok_on_every_seed(
     assert best.startswith(header)
     assert load_scenario("paper-orbit", [out / "best.yaml"]).pid.kp == 0.9
     assert "best (candidate 3): 0.028 m, pid.kp=0.9" in capsys.readouterr().out
+
+
+def test_a_candidate_whose_mpc_failed_a_solve_is_out_and_every_sample_is_counted(
+    tmp_path, monkeypatch
+):
+    """Seeds 3 and 8, 100 samples each. Candidate 0: 2 + 1 slack samples, no failed solve,
+    0.05 m. Candidate 1: 0.01 m, but one failed solve on seed 8 (the last force held): out,
+    whatever its error. History: each candidate's counts summed over its seeds."""
+    from ppc_drake.studies.tune import GainRange, TuneConfig
+
+    def outcome(kp, seed):
+        failed = 1 if (kp, seed) == (0.5, 8) else 0
+        slack = {3: 2, 8: 1}[seed] if kp == 0.3 else 0
+        counts = {
+            "qp_samples": 10,
+            "qp_failed_samples": failed,
+            "slack_samples": slack,
+            "controller_samples": 100,
+        }
+        return ("ok", 0.05 if kp == 0.3 else 0.01, counts)
+
+    _fixed_candidates(monkeypatch, [0.3, 0.5])
+    _fake_runs(monkeypatch, outcome)
+    config = TuneConfig(
+        scenario=load_scenario("paper-orbit"), seeds=[3, 8], ranges={"pid.kp": GainRange(0.1, 2.0)}
+    )
+    history, best = _pid_search(config, 1, tmp_path)
+    assert [h["feasible"] for h in history] == [1, 0] and best["candidate"] == 0
+    assert [(h["slack_samples"], h["qp_failed_samples"]) for h in history] == [(3, 0), (0, 1)]
+    assert {h["controller_samples"] for h in history} == {200}
+    with open(tmp_path / "t" / "history.csv") as f:
+        assert list(csv.DictReader(f))[1]["qp_failed_samples"] == "1"
+
+
+def test_a_tune_of_the_mpc_flies_it_and_counts_its_samples(tmp_path):
+    """The MPC's weights searched for real: orbit-pwm 2 s, one seed, two candidates; each
+    history row counts that run's 20 samples at the 0.1 s period."""
+    from ppc_drake.studies.tune import run_search
+
+    scenario = load_scenario("orbit-pwm", assignments=["duration_s=2"])
+    config = load_tune_config(None, scenario, "mpc")
+    config.seeds = [0]
+    history, best = run_search(
+        scenario_name="orbit-pwm",
+        controller="mpc",
+        config=config,
+        budget=1,
+        out_dir=tmp_path / "t",
+        log=lambda line: None,
+    )
+    assert [h["controller_samples"] for h in history] == [20, 20]
+    assert all(h["qp_failed_samples"] == 0 for h in history) and best is not None
+
+
+def test_a_controller_that_counts_nothing_adds_no_columns(tmp_path, monkeypatch):
+    """A PID's history has no sample counts (nothing to count)."""
+    from ppc_drake.studies.tune import GainRange, TuneConfig
+
+    _fixed_candidates(monkeypatch, [0.3])
+    _fake_runs(monkeypatch, lambda kp, seed: ("ok", 0.02))
+    config = TuneConfig(
+        scenario=load_scenario("paper-orbit"), seeds=[0], ranges={"pid.kp": GainRange(0.1, 2.0)}
+    )
+    (h,), _ = _pid_search(config, 0, tmp_path)
+    assert "controller_samples" not in h and h["feasible"] == 1
 
 
 def _pid_search(config, budget, tmp_path):
