@@ -164,6 +164,41 @@ def recommendation(summaries):
     return lines
 
 
+def towing_recommendation(entries):
+    """The towing study's plain answer ({controller: its summary}): among the controllers that
+    flew every truss ok, the most precise (median steady max|e|) and the most frugal (median
+    propellant), each against the first behind them, as `recommendation`."""
+    trusses = max(s["trusses"] for s in entries.values())
+    where = f"**towing** ({trusses} trusses of the spread, each unknown to every controller)"
+    kept = [
+        k
+        for k, s in entries.items()
+        if s["trusses"] and s["ok"] == s["trusses"] and s["median_steady_max_abs_error_m"]
+    ]
+    if not kept:
+        return f"- {where}: no controller flew every truss without a breach, stall or failure."
+
+    def error(k):
+        return entries[k]["median_steady_max_abs_error_m"]
+
+    def spent(k):
+        return entries[k]["median_propellant_kg"]
+
+    tied, behind = _leaders(kept, error)
+    line = f"- {where}: for precision, {_named(tied)} (median steady max|e| "
+    line += f"{1000 * error(tied[0]):.1f} mm"
+    line += f", against {behind}'s {1000 * error(behind):.1f} mm)" if behind else ")"
+    frugal = [k for k in kept if entries[k].get("median_propellant_kg") is not None]
+    if frugal:
+        tied, behind = _leaders(frugal, spent)
+        line += f"; for propellant, {_named(tied)} (median {1000 * spent(tied[0]):.0f} g"
+        line += f", against {behind}'s {1000 * spent(behind):.0f} g)" if behind else ")"
+    lost = [k for k in entries if k not in kept]
+    if lost:
+        line += f". Not every truss kept: {', '.join(lost)}"
+    return line + "."
+
+
 __all__ = [
     "COMPARED",
     "COMPARE_HEADER",
@@ -172,4 +207,5 @@ __all__ = [
     "event_words",
     "kept_everywhere",
     "recommendation",
+    "towing_recommendation",
 ]

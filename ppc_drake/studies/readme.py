@@ -19,7 +19,13 @@ import re
 from pathlib import Path
 
 from ppc_drake.output.markdown import table
-from ppc_drake.studies.alternatives import COMPARE_HEADER, COMPARED, comparison_rows, event_words
+from ppc_drake.studies.alternatives import (
+    COMPARE_HEADER,
+    COMPARED,
+    comparison_rows,
+    event_words,
+    towing_recommendation,
+)
 from ppc_drake.studies.design_choices import row_outcome
 from ppc_drake.studies.verdicts import outcome
 
@@ -330,12 +336,18 @@ def _towing_controllers(files):
     return files[TOWING_PRESET]["controllers"], files[TOWING_TUNED_PID]["controllers"]
 
 
+def _towing_entries(files):
+    """{controller: summary}: the towing study's with the preset's gains, the tuned PID's
+    ("pid (tuned)") and the alternatives', in the towing table's order."""
+    preset, tuned = _towing_controllers(files)
+    alternatives = {c: files[f]["controllers"][c] for c, f in ALTERNATIVE_FILES.items()}
+    return {**preset, "pid (tuned)": tuned["pid"], **alternatives}
+
+
 def towing(files):
     """The towing study's per-controller summary, then the tuned PID's and the alternatives'."""
     rows = []
-    preset, tuned = _towing_controllers(files)
-    alternatives = [(c, files[f]["controllers"][c]) for c, f in ALTERNATIVE_FILES.items()]
-    for name, s in [*preset.items(), ("pid (tuned)", tuned["pid"]), *alternatives]:
+    for name, s in _towing_entries(files).items():
         clearance = (
             f"{s['min_clearance_m']:.3f} m"
             if s["min_clearance_m"] is not None
@@ -499,7 +511,8 @@ def alternatives(files):
         f"{c['with_shortcut']['worst_ms']:.2f} ms worst." + _failed_solves(c)
         for scenario, c in costs.items()
     ]
-    return "\n".join([table(COMPARE_HEADER, rows), "", *note, "", *report["recommendation"]])
+    recommended = [*report["recommendation"], towing_recommendation(_towing_entries(files))]
+    return "\n".join([table(COMPARE_HEADER, rows), "", *note, "", *recommended])
 
 
 # The falsification study (report/falsify.sh): every compared controller and the paper's law,
@@ -792,7 +805,7 @@ RENDERERS = {
     "report-cost": (CAMPAIGN_FILES, report_cost),
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
-    "alternatives": (("report.json", "bench.json"), alternatives),
+    "alternatives": (("report.json", "bench.json", *TOWING_FILES), alternatives),
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
     "falsification-worst": (FALSIFY_FILES, falsification_worst),
     "cbf-mass": (CBF_MASS_FILES, cbf_mass),

@@ -7,6 +7,7 @@ from ppc_drake.studies.alternatives import (
     event_words,
     kept_everywhere,
     recommendation,
+    towing_recommendation,
 )
 
 
@@ -239,3 +240,34 @@ def test_with_nothing_kept_tied_failure_rates_are_named_together():
     controllers["mpc"] = _entry(1.0, 1.0, breached=3)
     (line,) = recommendation({"orbit-pwm": {"runs": 100, "controllers": controllers}})
     assert line.endswith("the fewest failures: pid and mpc, tied (3 % of runs).")
+
+
+def _truss_entry(ok, error_m, propellant_kg, trusses=8):
+    return {
+        "trusses": trusses,
+        "ok": ok,
+        "median_steady_max_abs_error_m": error_m,
+        "median_propellant_kg": propellant_kg,
+    }
+
+
+def test_the_towing_answer_names_the_best_of_the_controllers_that_kept_every_truss():
+    """ppc-ff and its filter tied (the filter never acted), pid behind on both; ppc-ff-bias
+    more precise and cheaper but it lost 3 trusses; ppc stalled on every one (no error)."""
+    line = towing_recommendation(
+        {
+            "ppc": _truss_entry(0, None, None),
+            "ppc-ff": _truss_entry(8, 0.0349, 0.456),
+            "ppc-ff-bias": _truss_entry(5, 0.0121, 0.190),
+            "pid": _truss_entry(8, 0.0992, 3.307),
+            "ppc-ff-cbf": _truss_entry(8, 0.0349, 0.456),
+        }
+    )
+    assert line == (
+        "- **towing** (8 trusses of the spread, each unknown to every controller): for "
+        "precision, ppc-ff and ppc-ff-cbf, tied (median steady max|e| 34.9 mm, against pid's "
+        "99.2 mm); for propellant, ppc-ff and ppc-ff-cbf, tied (median 456 g, against pid's "
+        "3307 g). Not every truss kept: ppc, ppc-ff-bias."
+    )
+    lost = towing_recommendation({"ppc": _truss_entry(0, None, None)})
+    assert lost.endswith("no controller flew every truss without a breach, stall or failure.")

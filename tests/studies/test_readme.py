@@ -348,7 +348,7 @@ def test_report_check_names_a_campaign_folder_that_is_not_the_reports_copy(tmp_p
 
 def test_the_comparison_block_says_how_many_replayed_solves_failed():
     """A bench that counted its replayed solves: the block names the failures of each path."""
-    from ppc_drake.studies.readme import alternatives
+    from ppc_drake.studies.readme import TOWING_ALTERNATIVES, TOWING_FILES, alternatives
     from tests.studies.test_alternatives import _summary
 
     cost = {
@@ -359,10 +359,19 @@ def test_the_comparison_block_says_how_many_replayed_solves_failed():
         "replayed_samples": 20,
     }
     report = {"compare_campaigns": {"orbit-pwm": _summary()}, "recommendation": ["- pick"]}
-    text = alternatives({"report.json": report, "bench.json": {"qp_costs": {"orbit-pwm": cost}}})
+    truss = {"trusses": 2, "ok": 0, "median_steady_max_abs_error_m": None}
+    files = {
+        "report.json": report,
+        "bench.json": {"qp_costs": {"orbit-pwm": cost}},
+        **{
+            f: {"controllers": dict.fromkeys(("pid", *TOWING_ALTERNATIVES), truss)}
+            for f in TOWING_FILES
+        },
+    }
+    text = alternatives(files)
     assert (
         "- orbit-pwm: the QP was needed on 7 of 100 samples; with that shortcut a sample takes "
         "0.50 ms median, 4.00 ms worst. Of its 20 samples solved again, the QP failed on 2, "
         "the default path on 1." in text
     )
-    assert text.endswith("- pick")
+    assert "- pick\n- **towing** (2 trusses" in text
