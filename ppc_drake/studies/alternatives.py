@@ -118,6 +118,24 @@ def _named(tied):
     return tied[0] if len(tied) == 1 else f"{', '.join(tied[:-1])} and {tied[-1]}, tied"
 
 
+def _choice(controllers, value, words, show):
+    """ "X (words <value>, against Y's <value>)": the controllers tied for the least value and
+    the first behind them; show formats a value with its unit."""
+    tied, behind = _leaders(controllers, value)
+    text = f"{_named(tied)} ({words} {show(value(tied[0]))}"
+    return text + (f", against {behind}'s {show(value(behind))})" if behind else ")")
+
+
+def _choices(kept, error, error_words, spent, spent_words, show_error, show_spent):
+    """ "for precision, ...; for propellant, ...": the precision choice among kept, and the
+    propellant choice among those of them with a figure."""
+    text = "for precision, " + _choice(kept, error, error_words, show_error)
+    frugal = [k for k in kept if spent(k) is not None]
+    if frugal:
+        text += "; for propellant, " + _choice(frugal, spent, spent_words, show_spent)
+    return text
+
+
 def recommendation(summaries):
     """Per scenario, the plain answer the table supports: among the controllers that kept the
     corridor in every run, the most precise and the most frugal (every one tied for it, within
@@ -148,15 +166,15 @@ def recommendation(summaries):
         def spent(k):
             return c[k]["median_delivered_impulse_n_s"]
 
-        tied, behind = _leaders(kept, worst)
-        line = f"- {where}: for precision, {_named(tied)} (worst steady max|e| "
-        line += f"{1000 * worst(tied[0]):.2f} mm"
-        line += f", against {behind}'s {1000 * worst(behind):.2f} mm)" if behind else ")"
-        frugal = [k for k in kept if spent(k) is not None]
-        if frugal:
-            tied, behind = _leaders(frugal, spent)
-            line += f"; for propellant, {_named(tied)} (median impulse {spent(tied[0]):.0f} N s"
-            line += f", against {behind}'s {spent(behind):.0f} N s)" if behind else ")"
+        line = f"- {where}: " + _choices(
+            kept,
+            worst,
+            "worst steady max|e|",
+            spent,
+            "median impulse",
+            lambda v: f"{1000 * v:.2f} mm",
+            lambda v: f"{v:.0f} N s",
+        )
         lost = [k for k in COMPARED if k not in kept]
         if lost:
             line += f". Not kept in every run: {', '.join(lost)}"
@@ -178,21 +196,15 @@ def towing_recommendation(entries):
     if not kept:
         return f"- {where}: no controller flew every truss without a breach, stall or failure."
 
-    def error(k):
-        return entries[k]["median_steady_max_abs_error_m"]
-
-    def spent(k):
-        return entries[k]["median_propellant_kg"]
-
-    tied, behind = _leaders(kept, error)
-    line = f"- {where}: for precision, {_named(tied)} (median steady max|e| "
-    line += f"{1000 * error(tied[0]):.1f} mm"
-    line += f", against {behind}'s {1000 * error(behind):.1f} mm)" if behind else ")"
-    frugal = [k for k in kept if entries[k].get("median_propellant_kg") is not None]
-    if frugal:
-        tied, behind = _leaders(frugal, spent)
-        line += f"; for propellant, {_named(tied)} (median {1000 * spent(tied[0]):.0f} g"
-        line += f", against {behind}'s {1000 * spent(behind):.0f} g)" if behind else ")"
+    line = f"- {where}: " + _choices(
+        kept,
+        lambda k: entries[k]["median_steady_max_abs_error_m"],
+        "median steady max|e|",
+        lambda k: entries[k].get("median_propellant_kg"),
+        "median",
+        lambda v: f"{1000 * v:.1f} mm",
+        lambda v: f"{1000 * v:.0f} g",
+    )
     lost = [k for k in entries if k not in kept]
     if lost:
         line += f". Not every truss kept: {', '.join(lost)}"
