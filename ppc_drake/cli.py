@@ -163,6 +163,18 @@ CONTROLLER_HELP = (
 )
 
 
+class _Once(argparse.Action):
+    """An option given at most once: argparse keeps the last of repeats, so `--controller mpc
+    --controller pid` flew pid alone, without a word."""
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        given = namespace.__dict__.setdefault("_given_once", set())
+        if self.dest in given:
+            parser.error(f"{option_string}: given more than once; it takes one value")
+        given.add(self.dest)
+        setattr(namespace, self.dest, values)
+
+
 def _controllers(choice, default):
     """The controllers --controller names (one, both (ppc, pid), all, or None for `default`),
     resolved: [Controller]. BadInput if a plug-in cannot be used."""
@@ -623,6 +635,7 @@ def _parser():
     scenario_options(sim)
     sim.add_argument(
         "--controller",
+        action=_Once,
         metavar="CONTROLLER",
         help=f"{CONTROLLER_HELP}; both (the default): ppc and pid; all: the built-in ones; a "
         "towing spread defaults to ppc, ppc-ff, ppc-ff-bias and pid",
@@ -639,7 +652,11 @@ def _parser():
     ani.add_argument("--out", default="towing.html", help="HTML file (default towing.html)")
     ani.add_argument("--truss", type=int, default=0, help="which truss of the spread (default 0)")
     ani.add_argument(
-        "--controller", metavar="CONTROLLER", default="ppc-ff", help=f"{CONTROLLER_HELP}"
+        "--controller",
+        action=_Once,
+        metavar="CONTROLLER",
+        default="ppc-ff",
+        help=f"{CONTROLLER_HELP}",
     )
     ani.add_argument(
         "--deflection-scale",
@@ -688,7 +705,9 @@ def _parser():
         "falsify", help="search for the corridor's breach: CMA-ES against random search"
     )
     fal.add_argument("scenario", nargs="?", default="paper-orbit")
-    fal.add_argument("--controller", metavar="CONTROLLER", default="ppc", help=CONTROLLER_HELP)
+    fal.add_argument(
+        "--controller", action=_Once, metavar="CONTROLLER", default="ppc", help=CONTROLLER_HELP
+    )
     fal.add_argument(
         "--budget", type=int, default=40, help="evaluations per search method (default 40)"
     )
@@ -718,6 +737,7 @@ def _parser():
     tune.add_argument("scenario", nargs="?", default="paper-orbit")
     tune.add_argument(
         "--controller",
+        action=_Once,
         metavar="CONTROLLER",
         default="ppc",
         help=f"{', '.join(TUNABLE_CONTROLLERS)} (default ppc; they have default ranges), or any "

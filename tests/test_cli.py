@@ -77,6 +77,17 @@ def test_simulate_says_how_the_mpcs_and_the_filters_samples_went(tmp_path, capsy
         assert re.search(rf"^{controller}: {words} of 20 samples$", text, re.M), text
 
 
+@pytest.mark.parametrize("command", ["simulate", "tune", "falsify", "animate"])
+def test_a_repeated_controller_is_refused_not_the_last_one_flown(tmp_path, capsys, command):
+    """argparse keeps the last of repeats: `--controller mpc --controller pid` flew pid alone."""
+    out = tmp_path / "out"
+    argv = [command, "--controller", "mpc", "--controller", "pid", "--out", str(out)]
+    with pytest.raises(SystemExit) as exit_:
+        main(argv)
+    assert exit_.value.code == 2 and not out.exists()
+    assert "--controller: given more than once" in capsys.readouterr().err
+
+
 def test_breach_is_a_result_not_an_error(tmp_path, capsys):
     out = tmp_path / "lit"
     assert main(["simulate", "paper-orbit-literal", "--controller", "ppc", "--out", str(out)]) == 0
