@@ -43,7 +43,7 @@ def _saturated(controller, entry):
     the limits itself, the pooled share whose nominal force was beyond them; none for the MPC,
     whose plans keep the limits (a 0 would read as never at them)."""
     saturated = entry.get("median_saturated_fraction")
-    if controller == "mpc" and saturated is not None:
+    if controller == "mpc" and saturated == 0.0:
         return "none (plans within the limits)"
     events = entry.get("controller_events", {})
     if "filter_saturated_samples" in events and events.get("controller_samples"):
@@ -56,12 +56,15 @@ def _compute(controller, qp_cost):
     if controller in FILTERED:
         timed = (qp_cost or {}).get("barrier_filter")
         if timed is None:
-            return "closed form"
-        return f"closed form {timed['median_us']:.0f} µs median, {timed['worst_us']:.0f} µs worst"
+            return "law + closed-form filter"
+        return (
+            f"law + filter {timed['median_us']:.0f} µs median, {timed['worst_us']:.0f} µs worst "
+            "(closed form)"
+        )
     if controller != "mpc":
         return "law"
     if qp_cost is None:
-        return "in `ppc-drake bench` (README)"
+        return "not timed here (`ppc-drake bench`)"
     q = qp_cost["qp"]
     return f"QP {q['median_ms']:.2f} ms median, {q['worst_ms']:.2f} ms worst"
 
@@ -188,10 +191,11 @@ def towing_recommendation(entries):
     propellant), each against the first behind them, as `recommendation`."""
     trusses = max(s["trusses"] for s in entries.values())
     where = f"**towing** ({trusses} trusses of the spread, each unknown to every controller)"
+    # Every truss of the spread: a study flown on fewer would race on an easier job.
     kept = [
         k
         for k, s in entries.items()
-        if s["trusses"] and s["ok"] == s["trusses"] and s["median_steady_max_abs_error_m"]
+        if s["trusses"] == trusses == s["ok"] and s["median_steady_max_abs_error_m"] is not None
     ]
     if not kept:
         return f"- {where}: no controller flew every truss without a breach, stall or failure."
@@ -201,7 +205,7 @@ def towing_recommendation(entries):
         lambda k: entries[k]["median_steady_max_abs_error_m"],
         "median steady max|e|",
         lambda k: entries[k].get("median_propellant_kg"),
-        "median",
+        "median propellant",
         lambda v: f"{1000 * v:.1f} mm",
         lambda v: f"{1000 * v:.0f} g",
     )

@@ -302,50 +302,54 @@ def _spread(times_s, unit, scale):
     }
 
 
+def replayed_samples(scenario, series, every=5):
+    """What the MPC saw at every `every`-th sample of a run's series, as CorridorMpc.move's
+    arguments (t s, e m, e_dot m/s, the path's acceleration over the horizon m/s^2), and the
+    force (N) it then held: the one logged a period later (metrics.controller_events)."""
+    n, T = len(scenario.axis_names()), scenario.control_period_s
+    seen = series.get("estimated_state", series["state"][:, : 2 * n])
+    ref, t = series["reference"], series["t"]
+    path_ddot = planned_acceleration(scenario)
+    horizon = T * np.arange(scenario.mpc.horizon_steps)
+    rows = range(0, len(t) - 1, every)  # every fifth: 2000 samples per 1000 s
+    inputs = [
+        (t[k], seen[k, :n] - ref[k, :n], seen[k, n:] - ref[k, n : 2 * n], path_ddot(t[k] + horizon))
+        for k in rows
+    ]
+    return inputs, [series["force"][k + 1] for k in rows]
+
+
 def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm", "towing")):
     """Per preset, the MPC's compute per sample (ms) over one run's samples, solved again from
     what the controller saw: the QP every time (median, p95, worst, failed solves) and with the
     LQR plan and the plan under the thrust limits tried first (the controller's default); how
     many samples needed the QP; the barrier filter's (us) on the same samples, the MPC's force
-    as its nominal command. Each sample's time is CPU time: on a shared machine a sample's wall
-    time takes in whatever preempted it (a 5 ms worst for a 50 us filter), not what it cost."""
+    as its nominal command. Each sample's time is this thread's CPU time: on a shared machine a
+    sample's wall time takes in whatever preempted it (a 5 ms worst for a 50 us filter), and the
+    process's would add its other threads' (BLAS's); Clarabel and box_qp run in this one."""
     costs = {}
     for name in presets:
         scenario = load_scenario(name, assignments=[f"duration_s={duration_s}"])
         if scenario.truss_spread is not None:
             scenario = truss_scenarios(scenario)[0]  # the spread's first truss, as a study's
         result = simulate(scenario, "mpc")
-        n, T = len(scenario.axis_names()), scenario.control_period_s
-        s = result.series
-        seen = s.get("estimated_state", s["state"][:, : 2 * n])
-        ref, t = s["reference"], s["t"]
-        path_ddot = planned_acceleration(scenario)
-        horizon = T * np.arange(scenario.mpc.horizon_steps)
-        rows = range(0, len(t) - 1, 5)  # every fifth sample: 2000 per 1000 s
-        inputs = [
-            (
-                t[k],
-                seen[k, :n] - ref[k, :n],
-                seen[k, n:] - ref[k, n : 2 * n],
-                path_ddot(t[k] + horizon),
-            )
-            for k in rows
-        ]
+        n, s = len(scenario.axis_names()), result.series
+        inputs, held = replayed_samples(scenario, s)
         timed = {}
         for label, shortcut in (("qp", False), ("with_shortcut", True)):
             program = mpc_program(scenario, n, shortcut=shortcut)
             times, active, failed = [], None, 0
             for args in inputs:
-                start = time.process_time()
+                start = time.thread_time()
                 move = program.move(*args, active)  # the bounds kept as MpcController keeps them
-                times.append(time.process_time() - start)
+                times.append(time.thread_time() - start)
                 active, failed = move.active, failed + (not move.solved)
             timed[label] = {**_spread(times, "ms", 1e3), "failed_samples": failed}
         filtering, filter_times = barrier(scenario), []
-        for k, (t_k, e, e_dot, _) in zip(rows, inputs):
-            start = time.process_time()
-            filtering.apply(t_k, s["force"][k], e, e_dot, ref[k, 2 * n :])
-            filter_times.append(time.process_time() - start)
+        for (t_k, e, e_dot, path_ddot), force in zip(inputs, held):
+            start = time.thread_time()
+            filtering.apply(t_k, force, e, e_dot, path_ddot[0])
+            filter_times.append(time.thread_time() - start)
         events = controller_events(s)
         costs[name] = {
             **timed,
@@ -353,6 +357,7 @@ def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm", "to
             "qp_samples": events["qp_samples"],
             "replayed_samples": len(inputs),
             "barrier_filter": _spread(filter_times, "us", 1e6),
+            "clock": "thread CPU time",
             "flight_worst_ms": FLIGHT_SLOWDOWN * timed["qp"]["worst_ms"],
         }
     return costs

@@ -500,9 +500,13 @@ def alternatives(files):
     report, bench_data = files["report.json"], files["bench.json"]
     costs = bench_data.get("qp_costs", {})
     rows = comparison_rows(report["compare_campaigns"], costs)
+    # A bench before the clock was recorded timed wall time.
+    clocks = sorted({c.get("clock", "wall time") for c in costs.values()}) or ["-"]
     note = [
         "The MPC's compute column is the QP solved at every sample of a bench run "
-        "(`report/bench.json`). The controller itself solves it only where the unconstrained "
+        f"(`report/bench.json`, in {' and '.join(clocks)}); the filtered controllers' is the "
+        "barrier filter's alone, on the same samples. The controller itself solves the QP only "
+        "where the unconstrained "
         "(LQR) plan would break a constraint and, with thrust limits, so would the plan under "
         "the limits alone (docs/mpc-cbf.md), its default:"
     ] + [

@@ -91,11 +91,13 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
     assert rows["pid-cbf"][7] == "4 infeasible of 90"
     # The filter clips to the limits itself: its saturation is the nominal force's.
     assert rows["pid-cbf"][6] == "0.50 (nominal)" and rows["pid"][6] == "0.25"
-    assert rows["mpc"][6] == "none (plans within the limits)"
+    assert rows["mpc"][6] == "0.25"  # at its limits for a quarter of the samples: a number
+    held = _summary(mpc={**_entry(2.0, 1.0), "median_saturated_fraction": 0.0})
+    assert comparison_rows({"x": held}, {})[3][6] == "none (plans within the limits)"
     ideal = _summary(mpc={**_entry(2.0, 1.0), "median_saturated_fraction": None})
     assert comparison_rows({"paper-orbit": ideal}, {})[3][6] == "-"  # no limits to keep
     assert rows["mpc"][8] == "QP 2.50 ms median, 9.00 ms worst"
-    assert rows["pid-cbf"][8] == "closed form 52 µs median, 81 µs worst"
+    assert rows["pid-cbf"][8] == "law + filter 52 µs median, 81 µs worst (closed form)"
     assert rows["pid"][8] == "law"
     assert rows["mpc"][2] == "100 of 100" and rows["mpc"][4] == "1.00 / 2.00"
     partial = comparison_rows({"x": _summary(pid=_entry(1.0, 1.0, complete=False))}, {})
@@ -173,9 +175,8 @@ def test_the_kept_count_leaves_out_stalls_and_failures_and_a_zero_impulse_is_a_n
     rows = {r[1]: r for r in comparison_rows({"paper-orbit": summary}, {})}
     assert rows["pid"][2] == "97 of 100 (2 stalled, 1 failed)"
     assert rows["mpc"][5] == "0" and rows["ppc-ff"][5] == "100"
-    assert (
-        rows["mpc"][8] == "in `ppc-drake bench` (README)" and rows["ppc-ff-cbf"][8] == "closed form"
-    )
+    assert rows["mpc"][8] == "not timed here (`ppc-drake bench`)"
+    assert rows["ppc-ff-cbf"][8] == "law + closed-form filter"
 
 
 def test_with_nothing_kept_a_campaign_not_started_is_not_the_fewest_failures():
@@ -266,8 +267,17 @@ def test_the_towing_answer_names_the_best_of_the_controllers_that_kept_every_tru
     assert line == (
         "- **towing** (8 trusses of the spread, each unknown to every controller): for "
         "precision, ppc-ff and ppc-ff-cbf, tied (median steady max|e| 34.9 mm, against pid's "
-        "99.2 mm); for propellant, ppc-ff and ppc-ff-cbf, tied (median 456 g, against pid's "
-        "3307 g). Not every truss kept: ppc, ppc-ff-bias."
+        "99.2 mm); for propellant, ppc-ff and ppc-ff-cbf, tied (median propellant 456 g, "
+        "against pid's 3307 g). Not every truss kept: ppc, ppc-ff-bias."
     )
+    # A study of fewer trusses does not race, however good; a zero error is a value.
+    fewer = towing_recommendation(
+        {"pid": _truss_entry(8, 0.05, 1.0), "mpc": _truss_entry(3, 0.0, 0.1, trusses=3)}
+    )
+    assert "for precision, pid (" in fewer and fewer.endswith("Not every truss kept: mpc.")
+    zero = towing_recommendation(
+        {"pid": _truss_entry(8, 0.05, 1.0), "mpc": _truss_entry(8, 0.0, 0.1)}
+    )
+    assert "for precision, mpc (median steady max|e| 0.0 mm, against pid's 50.0 mm)" in zero
     lost = towing_recommendation({"ppc": _truss_entry(0, None, None)})
     assert lost.endswith("no controller flew every truss without a breach, stall or failure.")

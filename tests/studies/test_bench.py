@@ -13,6 +13,7 @@ from ppc_drake.studies.bench import (
     callback_costs,
     format_report,
     qp_costs,
+    replayed_samples,
     unit_costs,
 )
 from ppc_drake.studies.readme import _callback_cost_line, _law_cost_line
@@ -34,6 +35,21 @@ def test_the_qp_costs_replay_the_runs_samples_and_count_those_that_needed_the_qp
         assert c["flight_worst_ms"] == FLIGHT_SLOWDOWN * q["worst_ms"]
         f = c["barrier_filter"]
         assert 0 < f["median_us"] <= f["p95_us"] <= f["worst_us"]
+
+
+def test_the_replay_is_what_the_controller_saw_and_the_force_it_then_held():
+    """air-bearing 5 s (thrust limits, camera): the program solved again at each replayed
+    sample gives the force the run logged a period later, to the solver's digits."""
+    from ppc_drake.scenario import load_scenario
+    from ppc_drake.simulation.closed_loop import mpc_program
+    from ppc_drake.simulation.simulator import simulate
+
+    scenario = load_scenario("air-bearing", assignments=["duration_s=5"])
+    inputs, held = replayed_samples(scenario, simulate(scenario, "mpc").series, every=1)
+    program = mpc_program(scenario, len(scenario.axis_names()))
+    assert len(inputs) == 50
+    moves = [program.move(*args).force_n for args in inputs]
+    np.testing.assert_allclose(moves, held, rtol=1e-9, atol=1e-12)
 
 
 def test_a_replayed_solve_that_fails_is_counted(monkeypatch):

@@ -172,7 +172,7 @@ def test_cli_simulate_towing_writes_the_study(tmp_path):
     assert (out / "series" / "truss0-ppc-ff.npz").exists()
 
 
-def test_a_towing_study_of_the_mpc_accounts_for_every_sample(tmp_path):
+def test_a_towing_study_of_the_mpc_accounts_for_every_sample(tmp_path, capsys):
     """One drawn truss, mpc, 2 s at the 0.1 s period: 20 samples, each a plan taken or a QP
     solved or failed; the row and the summary count them (the study dropped them)."""
     out = tmp_path / "towing"
@@ -186,10 +186,12 @@ def test_a_towing_study_of_the_mpc_accounts_for_every_sample(tmp_path):
     events = json.loads((out / "summary.json").read_text())["controllers"]["mpc"]
     counts = ("controller_samples", "qp_samples", "qp_failed_samples", "slack_samples")
     assert events["controller_events"] == {k: int(row[k]) for k in counts}
+    words = f"mpc: {row['slack_samples']} slack, {row['qp_failed_samples']} failed solves of 20"
+    assert words + " samples\n" in capsys.readouterr().out
 
 
 def test_study_summary_sums_the_controllers_samples_over_the_trusses():
-    """Two filtered runs of 100 samples, 3 and 0 infeasible: 3 of 200; a PID records none."""
+    """Two filtered runs of 100 samples, 3 and 2 infeasible: 5 of 200; a PID records none."""
     from ppc_drake.studies.towing import summarize_study
 
     def row(controller, infeasible, samples):
@@ -198,12 +200,12 @@ def test_study_summary_sums_the_controllers_samples_over_the_trusses():
         r.update(dict.fromkeys(keys, infeasible), controller_samples=samples)
         return r
 
-    rows = [row("pid-cbf", 3, 100), row("pid-cbf", 0, 100), row("pid", None, None)]
+    rows = [row("pid-cbf", 3, 100), row("pid-cbf", 2, 100), row("pid", None, None)]
     summary = summarize_study(rows)
     assert summary["pid-cbf"]["controller_events"] == {
-        "filter_active_samples": 3,
-        "filter_infeasible_samples": 3,
-        "filter_saturated_samples": 3,
+        "filter_active_samples": 5,
+        "filter_infeasible_samples": 5,
+        "filter_saturated_samples": 5,
         "controller_samples": 200,
     }
     assert "controller_events" not in summary["pid"]
