@@ -8,7 +8,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 sim() { echo "+ ppc-drake simulate $*" >&2; ppc-drake simulate "$@" >/dev/null; }
-parts=" ${*:-towing cbf-mass walk shortfall stall} "
+parts=" ${*:-towing cbf-mass walk fuel shortfall stall} "
 part() { [[ $parts == *" $1 "* ]]; }
 
 if part towing; then
@@ -62,6 +62,14 @@ if part walk; then
     sim air-bearing --controller ppc-ff-bias --config "$tuned" --out report/walk/air-bearing-1x
     sim air-bearing --controller ppc-ff-bias --config "$tuned" \
         --set bias_estimate.walk_m_s2_per_sqrt_s=3e-5 --out report/walk/air-bearing-10x
+fi
+
+if part fuel; then
+    # The MPC's L1 fuel term on the 10 mN thrusters (docs/mpc-cbf.md), seed 0: off (the
+    # preset), and at two weights a decade apart, where it starts to trade error for propellant.
+    for c in 0 0.03 0.3; do
+        sim orbit-pwm --controller mpc --set "mpc.fuel_weight=$c" --out "report/fuel/orbit-pwm-$c"
+    done
 fi
 
 if part shortfall; then

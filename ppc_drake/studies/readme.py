@@ -19,6 +19,7 @@ import re
 from pathlib import Path
 
 from ppc_drake.output.markdown import table
+from ppc_drake.simulation.run_status import OK
 from ppc_drake.studies.alternatives import (
     COMPARE_HEADER,
     COMPARED,
@@ -448,6 +449,67 @@ def _walk_file(scenario, suffix):
 WALK_FILES = tuple(_walk_file(s, x) for s in ("towing", "air-bearing") for _, x in WALKS)
 
 
+# The MPC's fuel weights report/studies.sh flies on orbit-pwm (1/N; 0 is the preset's).
+FUEL_WEIGHTS = ("0", "0.03", "0.3")
+FUEL_FILES = tuple(f"fuel/orbit-pwm-{c}/metrics.json" for c in FUEL_WEIGHTS)
+
+
+def fuel(files):
+    """The MPC on orbit-pwm, seed 0, with its L1 fuel term off and at each weight: what the
+    corridor, the error and the propellant do, and what the QP at every sample costs."""
+    rows = []
+    for c, name in zip(FUEL_WEIGHTS, FUEL_FILES):
+        m = files[name]["runs"]["mpc"]
+        steady = m["steady_max_abs_error_m"]
+        rows.append(
+            (
+                c,
+                outcome(m),
+                " / ".join(_mm(v) for v in steady) if steady else "none",
+                f"{m['max_bound_ratio']:.3f}",
+                f"{m['delivered_impulse_n_s']:.1f} N s",
+                _grams(m.get("propellant_kg")),
+                f"{m['qp_samples']} of {m['controller_samples']}",
+                f"{m['slack_samples']} / {m['qp_failed_samples']}",
+                f"{m['wall_time_s']:.0f} s",
+            )
+        )
+    header = (
+        "fuel weight (1/N)",
+        "outcome",
+        "steady max|e| x / y / z (mm)",
+        "max |e|/e_h",
+        "delivered impulse",
+        "propellant",
+        "samples solved by the QP",
+        "slack / failed solves",
+        "wall time",
+    )
+    return "\n".join([table(header, rows), "", _fuel_trade(files)])
+
+
+def _fuel_trade(files):
+    """Each weight against the term off, in words: the change of the delivered impulse and of
+    the worst axis's steady max|e|."""
+    runs = [files[name]["runs"]["mpc"] for name in FUEL_FILES]
+    off = runs[0]
+    if not all(m["steady_max_abs_error_m"] for m in runs):
+        return "A run did not fly its steady window: the trade is not measured."
+    words = []
+    for c, m in zip(FUEL_WEIGHTS[1:], runs[1:]):
+        impulse = m["delivered_impulse_n_s"] / off["delivered_impulse_n_s"] - 1
+        error = max(m["steady_max_abs_error_m"]) / max(off["steady_max_abs_error_m"]) - 1
+        text = (
+            f"at {c} 1/N the impulse changes by {100 * impulse:+.0f} % and the worst axis's "
+            f"steady max|e| by {100 * error:+.0f} %"
+        )
+        if m["status"] != OK:
+            # An MPC flies on after a breach; its saving was bought with the corridor.
+            text += f", but the run did not keep the corridor ({outcome(m)})"
+        words.append(text)
+    return "Against the term off, " + "; ".join(words) + "."
+
+
 def _grams(kg, words=""):
     return f"{1000 * kg:.0f} g{words}" if kg is not None else "-"
 
@@ -809,6 +871,7 @@ RENDERERS = {
     "report-cost": (CAMPAIGN_FILES, report_cost),
     "towing": (TOWING_FILES, towing),
     "walk": (WALK_FILES, walk),
+    "fuel": (FUEL_FILES, fuel),
     "alternatives": (("report.json", "bench.json", *TOWING_FILES), alternatives),
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
     "falsification-worst": (FALSIFY_FILES, falsification_worst),

@@ -375,3 +375,49 @@ def test_the_comparison_block_says_how_many_replayed_solves_failed():
         "the default path on 1." in text
     )
     assert "- pick\n- **towing** (2 trusses" in text
+
+
+def _fuel_run(impulse, steady, status="ok"):
+    return {
+        "runs": {
+            "mpc": {
+                "status": status,
+                "completed_s": 4000.0 if status == "ok" else 1200.0,
+                "steady_max_abs_error_m": steady,
+                "max_bound_ratio": 0.25,
+                "delivered_impulse_n_s": impulse,
+                "propellant_kg": impulse / 640.0,
+                "qp_samples": 40000,
+                "controller_samples": 40000,
+                "slack_samples": 0,
+                "qp_failed_samples": 0,
+                "wall_time_s": 150.0,
+            }
+        }
+    }
+
+
+def test_the_fuel_block_gives_each_weight_against_the_term_off():
+    """Impulse 20 -> 18 -> 10 N s (-10 %, -50 %); worst axis 40 -> 36 -> 50 mm (-10 %, +25 %)."""
+    from ppc_drake.studies.readme import FUEL_FILES, fuel
+
+    runs = (
+        _fuel_run(20.0, [0.040, 0.01, 0.02]),
+        _fuel_run(18.0, [0.036, 0.01, 0.02]),
+        _fuel_run(10.0, [0.02, 0.05, 0.02]),
+    )
+    text = fuel(dict(zip(FUEL_FILES, runs)))
+    assert "| 0.3 | no breach | 20.0 / 50.0 / 20.0 | 0.250 | 10.0 N s | 16 g |" in text
+    assert text.endswith(
+        "Against the term off, at 0.03 1/N the impulse changes by -10 % and the worst axis's "
+        "steady max|e| by -10 %; at 0.3 1/N the impulse changes by -50 % and the worst axis's "
+        "steady max|e| by +25 %."
+    )
+    breached = _fuel_run(10.0, [0.02, 0.05, 0.02], "breached")
+    breached["runs"]["mpc"]["breach"] = {"t_s": 1604.8, "axis": "y"}
+    text = fuel(dict(zip(FUEL_FILES, (*runs[:2], breached))))
+    assert text.endswith(
+        "steady max|e| by +25 %, but the run did not keep the corridor (breach at 1604.8 s on y)."
+    )
+    stalled = fuel(dict(zip(FUEL_FILES, (*runs[:2], _fuel_run(1.0, None, "stalled")))))
+    assert stalled.endswith("A run did not fly its steady window: the trade is not measured.")
