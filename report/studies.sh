@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The studies beside `ppc-drake report` whose results the README's generated tables read: the
-# towing spread (every controller, the tuned PID) and ppc-ff-bias's walk varied. Run from the
+# towing spread (every controller, the tuned PID), ppc-ff-bias's walk varied, the barrier
+# filter's masses, the MPC's fuel term, and the searches' worst cases flown again. Run from the
 # repository's root after `ppc-drake report`, at the same code; then `ppc-drake report --readme`.
 # `report/studies.sh towing walk` runs those parts only (cbf-mass reads the report's comparison,
 # so it runs after the report; shortfall and stall read a search's worst case, so they run
