@@ -302,6 +302,24 @@ def _spread(times_s, unit, scale):
     }
 
 
+def qp_targets(costs):
+    """{target: met} of qp_costs' entries: the worst QP, and the worst sample of the default
+    path the controller runs, each scaled to the flight computer, within half the period."""
+    targets = {}
+    for name, q in costs.items():
+        period = load_scenario(name).control_period_s
+        budget_ms = 0.5e3 * period
+        targets[
+            f"mpc on {name}: worst QP x {FLIGHT_SLOWDOWN:g} (flight computer) within half the "
+            f"{period:g} s period"
+        ] = q["flight_worst_ms"] <= budget_ms
+        targets[
+            f"mpc on {name}: worst sample of the default path x {FLIGHT_SLOWDOWN:g} within half "
+            f"the {period:g} s period"
+        ] = q["flight_default_worst_ms"] <= budget_ms
+    return targets
+
+
 def replayed_samples(scenario, series, every=5):
     """What the MPC saw at every `every`-th sample of a run's series, as CorridorMpc.move's
     arguments (t s, e m, e_dot m/s, the path's acceleration over the horizon m/s^2), and the
@@ -359,6 +377,8 @@ def qp_costs(duration_s, presets=("paper-orbit", "air-bearing", "orbit-pwm", "to
             "barrier_filter": _spread(filter_times, "us", 1e6),
             "clock": "thread CPU time",
             "flight_worst_ms": FLIGHT_SLOWDOWN * timed["qp"]["worst_ms"],
+            # What the controller runs: the cheaper plans first, the QP where they fail.
+            "flight_default_worst_ms": FLIGHT_SLOWDOWN * timed["with_shortcut"]["worst_ms"],
         }
     return costs
 
@@ -520,12 +540,7 @@ def run_bench(quick=False, log=print, *, plugins=()):
             report["ratios"]["campaign_cpu_per_run_over_floor"] <= TARGET_CAMPAIGN_FLOOR_RATIO
         ),
     }
-    period = load_scenario("orbit-pwm").control_period_s
-    for name, q in report["qp_costs"].items():
-        report["targets"][
-            f"mpc on {name}: worst QP x {FLIGHT_SLOWDOWN:g} (flight computer) within half the "
-            f"{period:g} s period"
-        ] = q["flight_worst_ms"] <= 0.5e3 * period
+    report["targets"].update(qp_targets(report["qp_costs"]))
     for name in preset_names():
         if load_scenario(name).camera is not None:
             for controller in bench_controllers(name):

@@ -13,6 +13,7 @@ from ppc_drake.studies.bench import (
     callback_costs,
     format_report,
     qp_costs,
+    qp_targets,
     replayed_samples,
     unit_costs,
 )
@@ -33,6 +34,7 @@ def test_the_qp_costs_replay_the_runs_samples_and_count_those_that_needed_the_qp
         assert 0 < q["median_ms"] <= q["p95_ms"] <= q["worst_ms"]
         assert q["failed_samples"] == c["with_shortcut"]["failed_samples"] == 0
         assert c["flight_worst_ms"] == FLIGHT_SLOWDOWN * q["worst_ms"]
+        assert c["flight_default_worst_ms"] == FLIGHT_SLOWDOWN * c["with_shortcut"]["worst_ms"]
         f = c["barrier_filter"]
         assert 0 < f["median_us"] <= f["p95_us"] <= f["worst_us"]
 
@@ -50,6 +52,16 @@ def test_the_replay_is_what_the_controller_saw_and_the_force_it_then_held():
     assert len(inputs) == 50
     moves = [program.move(*args).force_n for args in inputs]
     np.testing.assert_allclose(moves, held, rtol=1e-9, atol=1e-12)
+
+
+def test_the_flight_budget_is_half_the_period_for_the_qp_and_for_the_default_path():
+    """orbit-pwm's 0.1 s period: 50 ms. A 60 ms worst QP misses, a 20 ms default path meets;
+    exactly 50 ms meets."""
+    targets = qp_targets({"orbit-pwm": {"flight_worst_ms": 60.0, "flight_default_worst_ms": 50.0}})
+    assert list(targets.values()) == [False, True]
+    qp, default = targets
+    assert "worst QP x 20 (flight computer) within half the 0.1 s period" in qp
+    assert "worst sample of the default path x 20" in default
 
 
 def test_a_replayed_solve_that_fails_is_counted(monkeypatch):
