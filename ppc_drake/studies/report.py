@@ -859,6 +859,20 @@ def _compare_campaigns(out, compare_runs, executor, log):
     return summaries
 
 
+def refuse_if_code_changed(made):
+    """CodeChanged if the package's sources differ from `made` (provenance() at the report's
+    start), read afresh: an edit during the report's hours would mix two codes' results."""
+    source_hash.cache_clear()
+    now = provenance()["source"]
+    if now != made["source"]:
+        raise CodeChanged(
+            f"the package changed while the report ran (source {made['source']} at its start, "
+            f"{now} now): its results would mix two codes, so report.json and its page are not "
+            "written; the figures and folders it wrote are this run's, and `report --check` "
+            "says stale until the report is rerun"
+        )
+
+
 def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Executor(), log=print):
     """Run what the report needs and write out_dir/README.md, report.json and the figures;
     compare_runs sizes the comparison's campaigns."""
@@ -938,14 +952,7 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
     )
     bias_rows = _bias_rows(bias_campaigns)
     page = _page(rows, beyond, assumption_rows, rbf, drives, summary, tuned, plugin_rows, bias_rows)
-    source_hash.cache_clear()
-    if provenance()["source"] != made["source"]:
-        raise CodeChanged(
-            f"the package changed while the report ran (source {made['source']} at its start, "
-            f"{provenance()['source']} now): its results would mix two codes, so report.json "
-            "and its page are not written; the figures and folders it wrote are this run's, "
-            "and `report --check` says stale until the report is rerun"
-        )
+    refuse_if_code_changed(made)
     write_text(out / "README.md", page + _compare_section(compare))
     write_json(
         out / "report.json",

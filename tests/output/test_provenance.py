@@ -3,6 +3,7 @@ can import (checked against the modules a real run of the producer loads), so th
 report's wording leaves a campaign current while editing the plant does not."""
 
 import json
+import os
 import shutil
 import subprocess
 import sys
@@ -202,3 +203,36 @@ def test_report_check_reads_a_benchs_producer(tmp_path):
     assert m["ppc_drake_source"] == source_hash("ppc_drake.studies.bench") != source_hash()
     (tmp_path / "bench.json").write_text(json.dumps({"machine": m}))
     assert stale_result_files(tmp_path, ["bench.json"]) == []
+
+
+_EDITED_DURING_THE_REPORT = """
+import sys
+from pathlib import Path
+from ppc_drake.studies.executors import CodeChanged
+from ppc_drake.studies.report import provenance, refuse_if_code_changed
+made = provenance()
+refuse_if_code_changed(made)  # the same code: nothing said
+with open(Path(sys.argv[1]) / "ppc_drake" / "studies" / "verdicts.py", "a") as f:
+    f.write("\\n# an edit while the report runs\\n")
+try:
+    refuse_if_code_changed(made)
+except CodeChanged as err:
+    print("refused:", err)
+"""
+
+
+def test_a_report_whose_package_changed_while_it_ran_is_refused(tmp_path):
+    """On a copy of the package: the end-of-run check passes on unchanged code and refuses an
+    edit made since the start, though the hash was computed (and cached) before it."""
+    copy = tmp_path / "src"
+    shutil.copytree(PACKAGE, copy / "ppc_drake", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(PACKAGE.parent / "examples", copy / "examples")  # the report's plug-in
+    out = subprocess.run(
+        [sys.executable, "-c", _EDITED_DURING_THE_REPORT, str(copy)],
+        env={**os.environ, "PYTHONPATH": str(copy)},
+        cwd=copy,
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout
+    assert out.startswith("refused: the package changed while the report ran"), out
