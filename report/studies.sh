@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The studies beside `ppc-drake report` whose results the README's generated tables read: the
 # towing spread (every controller, the tuned PID), ppc-ff-bias's walk varied, the barrier
-# filter's masses, the MPC's fuel term, and the searches' worst cases flown again. Run from the
+# filter's masses, the MPC's weights, and the searches' worst cases flown again. Run from the
 # repository's root after `ppc-drake report`, at the same code; then `ppc-drake report --readme`.
 # `report/studies.sh towing walk` runs those parts only (cbf-mass reads the report's comparison,
 # so it runs after the report; shortfall and stall read a search's worst case, so they run
@@ -66,11 +66,17 @@ if part walk; then
 fi
 
 if part fuel; then
-    # The MPC's L1 fuel term on the 10 mN thrusters (docs/mpc-cbf.md), seed 0: off (the
-    # preset), and at two weights a decade apart, where it starts to trade error for propellant.
+    # The MPC's weights on the 10 mN thrusters (docs/mpc-cbf.md), seed 0: its L1 fuel term off
+    # (the preset) and at two weights a decade apart; its effort weight a decade either side of
+    # the preset's 1e5; and ppc-ff-bias on the same run, to set them beside.
     for c in 0 0.03 0.3; do
         sim orbit-pwm --controller mpc --set "mpc.fuel_weight=$c" --out "report/fuel/orbit-pwm-$c"
     done
+    for r in 1e4 1e6; do
+        sim orbit-pwm --controller mpc --set "mpc.effort_weight=$r" \
+            --out "report/fuel/orbit-pwm-effort-$r"
+    done
+    sim orbit-pwm --controller ppc-ff-bias --out report/fuel/orbit-pwm-ppc-ff-bias
 fi
 
 if part shortfall; then

@@ -449,20 +449,36 @@ def _walk_file(scenario, suffix):
 WALK_FILES = tuple(_walk_file(s, x) for s in ("towing", "air-bearing") for _, x in WALKS)
 
 
-# The MPC's fuel weights report/studies.sh flies on orbit-pwm (1/N; 0 is the preset's).
-FUEL_WEIGHTS = ("0", "0.03", "0.3")
-FUEL_FILES = tuple(f"fuel/orbit-pwm-{c}/metrics.json" for c in FUEL_WEIGHTS)
+# The MPC's weights report/studies.sh flies on orbit-pwm, seed 0: (effort weight R, fuel
+# weight c in 1/N, the run's folder); the first is the preset's. And the same run by
+# ppc-ff-bias, the comparison's most frugal on orbit-pwm, to set the MPC's beside.
+MPC_WEIGHTS = (
+    ("1e5", "0", "fuel/orbit-pwm-0"),
+    ("1e5", "0.03", "fuel/orbit-pwm-0.03"),
+    ("1e5", "0.3", "fuel/orbit-pwm-0.3"),
+    ("1e4", "0", "fuel/orbit-pwm-effort-1e4"),
+    ("1e6", "0", "fuel/orbit-pwm-effort-1e6"),
+)
+FUEL_PPC = "fuel/orbit-pwm-ppc-ff-bias/metrics.json"
+FUEL_FILES = (*(f"{folder}/metrics.json" for _, _, folder in MPC_WEIGHTS), FUEL_PPC)
+
+
+def _worst_mm(m):
+    return 1000 * max(m["steady_max_abs_error_m"])
 
 
 def fuel(files):
-    """The MPC on orbit-pwm, seed 0, with its L1 fuel term off and at each weight: what the
-    corridor, the error and the propellant do, and what the QP at every sample costs."""
+    """The MPC on orbit-pwm, seed 0, at each of MPC_WEIGHTS: what the corridor, the error and
+    the propellant do, and how many samples took the QP (its time is bench's: these runs' wall
+    times share the machine); then the trade against the preset's weights and ppc-ff-bias on
+    the same run, in words."""
     rows = []
-    for c, name in zip(FUEL_WEIGHTS, FUEL_FILES):
+    for (effort, c, folder), name in zip(MPC_WEIGHTS, FUEL_FILES):
         m = files[name]["runs"]["mpc"]
         steady = m["steady_max_abs_error_m"]
         rows.append(
             (
+                effort,
                 c,
                 outcome(m),
                 " / ".join(_mm(v) for v in steady) if steady else "none",
@@ -471,10 +487,10 @@ def fuel(files):
                 _grams(m.get("propellant_kg")),
                 f"{m['qp_samples']} of {m['controller_samples']}",
                 f"{m['slack_samples']} / {m['qp_failed_samples']}",
-                f"{m['wall_time_s']:.0f} s",
             )
         )
     header = (
+        "effort weight R",
         "fuel weight (1/N)",
         "outcome",
         "steady max|e| x / y / z (mm)",
@@ -483,31 +499,41 @@ def fuel(files):
         "propellant",
         "samples solved by the QP",
         "slack / failed solves",
-        "wall time",
     )
     return "\n".join([table(header, rows), "", _fuel_trade(files)])
 
 
 def _fuel_trade(files):
-    """Each weight against the term off, in words: the change of the delivered impulse and of
-    the worst axis's steady max|e|."""
-    runs = [files[name]["runs"]["mpc"] for name in FUEL_FILES]
-    off = runs[0]
-    if not all(m["steady_max_abs_error_m"] for m in runs):
+    """Each setting against the preset's, in words (the change of the delivered impulse and of
+    the worst axis's steady max|e|), then the settings that kept the corridor against
+    ppc-ff-bias on the same run."""
+    runs = [files[name]["runs"]["mpc"] for name in FUEL_FILES[:-1]]
+    ppc = files[FUEL_PPC]["runs"]["ppc-ff-bias"]
+    if not all(m["steady_max_abs_error_m"] for m in (*runs, ppc)):
         return "A run did not fly its steady window: the trade is not measured."
+    preset = runs[0]
     words = []
-    for c, m in zip(FUEL_WEIGHTS[1:], runs[1:]):
-        impulse = m["delivered_impulse_n_s"] / off["delivered_impulse_n_s"] - 1
-        error = max(m["steady_max_abs_error_m"]) / max(off["steady_max_abs_error_m"]) - 1
+    for (effort, c, _), m in zip(MPC_WEIGHTS[1:], runs[1:]):
+        impulse = m["delivered_impulse_n_s"] / preset["delivered_impulse_n_s"] - 1
+        error = _worst_mm(m) / _worst_mm(preset) - 1
         text = (
-            f"at {c} 1/N the impulse changes by {100 * impulse:+.0f} % and the worst axis's "
-            f"steady max|e| by {100 * error:+.0f} %"
+            f"at R = {effort}, c = {c} the impulse changes by {100 * impulse:+.0f} % and the "
+            f"worst axis's steady max|e| by {100 * error:+.0f} %"
         )
         if m["status"] != OK:
             # An MPC flies on after a breach; its saving was bought with the corridor.
             text += f", but the run did not keep the corridor ({outcome(m)})"
         words.append(text)
-    return "Against the term off, " + "; ".join(words) + "."
+    kept = [m for m in runs if m["status"] == OK]
+    least = min(m["delivered_impulse_n_s"] for m in kept)
+    finest = min(_worst_mm(m) for m in kept)
+    against = (
+        f"On the same run ppc-ff-bias ({outcome(ppc)}) spent "
+        f"{ppc['delivered_impulse_n_s']:.1f} N s with a worst steady max|e| of "
+        f"{_worst_mm(ppc):.1f} mm; the MPC's settings that kept the corridor spent at least "
+        f"{least:.1f} N s, and their best worst steady max|e| was {finest:.1f} mm."
+    )
+    return "Against the preset's weights, " + "; ".join(words) + ". " + against
 
 
 def _grams(kg, words=""):

@@ -377,10 +377,10 @@ def test_the_comparison_block_says_how_many_replayed_solves_failed():
     assert "- pick\n- **towing** (2 trusses" in text
 
 
-def _fuel_run(impulse, steady, status="ok"):
+def _fuel_run(impulse, steady, status="ok", controller="mpc"):
     return {
         "runs": {
-            "mpc": {
+            controller: {
                 "status": status,
                 "completed_s": 4000.0 if status == "ok" else 1200.0,
                 "steady_max_abs_error_m": steady,
@@ -397,27 +397,35 @@ def _fuel_run(impulse, steady, status="ok"):
     }
 
 
-def test_the_fuel_block_gives_each_weight_against_the_term_off():
-    """Impulse 20 -> 18 -> 10 N s (-10 %, -50 %); worst axis 40 -> 36 -> 50 mm (-10 %, +25 %)."""
+def test_the_mpc_weights_block_gives_each_setting_against_the_preset_and_ppc_ff_bias():
+    """Impulse 20 (preset) -> 18, 10, 30, 12 N s (-10 %, -50 %, +50 %, -40 %); worst axis
+    40 -> 36, 50, 20, 44 mm (-10 %, +25 %, -50 %, +10 %). The 10 N s setting breached: the
+    least spent among those that kept the corridor is 12 N s, their best worst error 20 mm,
+    beside ppc-ff-bias's 5 N s and 6 mm."""
     from ppc_drake.studies.readme import FUEL_FILES, fuel
 
-    runs = (
+    runs = [
         _fuel_run(20.0, [0.040, 0.01, 0.02]),
         _fuel_run(18.0, [0.036, 0.01, 0.02]),
-        _fuel_run(10.0, [0.02, 0.05, 0.02]),
-    )
+        _fuel_run(10.0, [0.02, 0.05, 0.02], "breached"),
+        _fuel_run(30.0, [0.02, 0.01, 0.01]),
+        _fuel_run(12.0, [0.044, 0.01, 0.02]),
+        _fuel_run(5.0, [0.006, 0.001, 0.002], controller="ppc-ff-bias"),
+    ]
+    runs[2]["runs"]["mpc"]["breach"] = {"t_s": 1604.8, "axis": "y"}
     text = fuel(dict(zip(FUEL_FILES, runs)))
-    assert "| 0.3 | no breach | 20.0 / 50.0 / 20.0 | 0.250 | 10.0 N s | 16 g |" in text
+    assert "| 1e5 | 0.3 | breach at 1604.8 s on y | 20.0 / 50.0 / 20.0 | 0.250 | 10.0 N s |" in text
     assert text.endswith(
-        "Against the term off, at 0.03 1/N the impulse changes by -10 % and the worst axis's "
-        "steady max|e| by -10 %; at 0.3 1/N the impulse changes by -50 % and the worst axis's "
-        "steady max|e| by +25 %."
+        "Against the preset's weights, at R = 1e5, c = 0.03 the impulse changes by -10 % and "
+        "the worst axis's steady max|e| by -10 %; at R = 1e5, c = 0.3 the impulse changes by "
+        "-50 % and the worst axis's steady max|e| by +25 %, but the run did not keep the "
+        "corridor (breach at 1604.8 s on y); at R = 1e4, c = 0 the impulse changes by +50 % "
+        "and the worst axis's steady max|e| by -50 %; at R = 1e6, c = 0 the impulse changes "
+        "by -40 % and the worst axis's steady max|e| by +10 %. On the same run ppc-ff-bias (no "
+        "breach) spent 5.0 N s with a worst steady max|e| of 6.0 mm; the MPC's settings that "
+        "kept the corridor spent at least 12.0 N s, and their best worst steady max|e| was "
+        "20.0 mm."
     )
-    breached = _fuel_run(10.0, [0.02, 0.05, 0.02], "breached")
-    breached["runs"]["mpc"]["breach"] = {"t_s": 1604.8, "axis": "y"}
-    text = fuel(dict(zip(FUEL_FILES, (*runs[:2], breached))))
-    assert text.endswith(
-        "steady max|e| by +25 %, but the run did not keep the corridor (breach at 1604.8 s on y)."
-    )
-    stalled = fuel(dict(zip(FUEL_FILES, (*runs[:2], _fuel_run(1.0, None, "stalled")))))
+    runs[4] = _fuel_run(1.0, None, "stalled")
+    stalled = fuel(dict(zip(FUEL_FILES, runs)))
     assert stalled.endswith("A run did not fly its steady window: the trade is not measured.")
