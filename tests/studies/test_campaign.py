@@ -147,9 +147,21 @@ def _campaign_cli(out, campaign_file, *extra):
 
 def _signal_after_rows(argv, csv_path, rows, signum):
     """Start argv in its own process group; send signum to the group once csv_path holds rows."""
-    proc = subprocess.Popen(
-        argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, start_new_session=True
-    )
+    # The child starts with SIGINT as from a terminal: an ignored SIGINT is inherited across
+    # exec, and Python then installs no KeyboardInterrupt (in the full suite something left the
+    # test process ignoring it, and the campaign ran through the Ctrl-C), while a caught one
+    # is reset to the default.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        proc = subprocess.Popen(
+            argv,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+            start_new_session=True,
+        )
+    finally:
+        signal.signal(signal.SIGINT, previous)
     deadline = time.time() + 120
     while time.time() < deadline:
         if csv_path.exists() and len(csv_path.read_text().splitlines()) >= rows + 1:
