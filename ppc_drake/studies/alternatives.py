@@ -129,14 +129,17 @@ def _choice(controllers, value, words, show):
     return text + (f", against {behind}'s {show(value(behind))})" if behind else ")")
 
 
-def _choices(kept, error, error_words, spent, spent_words, show_error, show_spent):
-    """ "for precision, ...; for propellant, ...": the precision choice among kept, and the
-    propellant choice among those of them with a figure."""
-    text = "for precision, " + _choice(kept, error, error_words, show_error)
-    frugal = [k for k in kept if spent(k) is not None]
+def _answer(where, kept, precision, propellant, lost, lost_words):
+    """ "- where: for precision, ...; for propellant, .... lost_words: lost.": precision and
+    propellant are (value of a controller, words, format of a value with its unit); the
+    propellant choice is among the kept with a figure."""
+    text = f"- {where}: for precision, " + _choice(kept, *precision)
+    frugal = [k for k in kept if propellant[0](k) is not None]
     if frugal:
-        text += "; for propellant, " + _choice(frugal, spent, spent_words, show_spent)
-    return text
+        text += "; for propellant, " + _choice(frugal, *propellant)
+    if lost:
+        text += f". {lost_words}: {', '.join(lost)}"
+    return text + "."
 
 
 def recommendation(summaries):
@@ -169,19 +172,16 @@ def recommendation(summaries):
         def spent(k):
             return c[k]["median_delivered_impulse_n_s"]
 
-        line = f"- {where}: " + _choices(
-            kept,
-            worst,
-            "worst steady max|e|",
-            spent,
-            "median impulse",
-            lambda v: f"{1000 * v:.2f} mm",
-            lambda v: f"{v:.0f} N s",
+        lines.append(
+            _answer(
+                where,
+                kept,
+                (worst, "worst steady max|e|", lambda v: f"{1000 * v:.2f} mm"),
+                (spent, "median impulse", lambda v: f"{v:.0f} N s"),
+                [k for k in COMPARED if k not in kept],
+                "Not kept in every run",
+            )
         )
-        lost = [k for k in COMPARED if k not in kept]
-        if lost:
-            line += f". Not kept in every run: {', '.join(lost)}"
-        lines.append(line + ".")
     return lines
 
 
@@ -200,19 +200,22 @@ def towing_recommendation(entries):
     if not kept:
         return f"- {where}: no controller flew every truss without a breach, stall or failure."
 
-    line = f"- {where}: " + _choices(
+    return _answer(
+        where,
         kept,
-        lambda k: entries[k]["median_steady_max_abs_error_m"],
-        "median steady max|e|",
-        lambda k: entries[k].get("median_propellant_kg"),
-        "median propellant",
-        lambda v: f"{1000 * v:.1f} mm",
-        lambda v: f"{1000 * v:.0f} g",
+        (
+            lambda k: entries[k]["median_steady_max_abs_error_m"],
+            "median steady max|e|",
+            lambda v: f"{1000 * v:.1f} mm",
+        ),
+        (
+            lambda k: entries[k].get("median_propellant_kg"),
+            "median propellant",
+            lambda v: f"{1000 * v:.0f} g",
+        ),
+        [k for k in entries if k not in kept],
+        "Not every truss kept",
     )
-    lost = [k for k in entries if k not in kept]
-    if lost:
-        line += f". Not every truss kept: {', '.join(lost)}"
-    return line + "."
 
 
 __all__ = [
