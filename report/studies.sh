@@ -23,31 +23,38 @@ if part towing; then
 fi
 
 if part cbf-mass; then
-    # The barrier filter's masses, on the comparison campaign's lightest paper-orbit draw (run 4,
-    # 217 kg) and its heaviest (run 1, 293 kg): the filter holding for the campaign's range (the
-    # preset's, 200-300 kg, at its rule's rate) and for 200 kg only (the campaign's lower bound)
-    # at that rate; on the lightest, also 300 kg only (the PID's nominal mass) and 200 kg only at
-    # 0.1 1/s, and the range at 0.1 1/s (below its least rate), so that the table tells the
-    # masses from the rate.
-    compare=report/campaign-paper-orbit-compare/runs
+    # The barrier filter's masses, on the comparison campaign's lightest paper-orbit draw and its
+    # heaviest (picked from its results.csv, as the README's table labels them): the filter
+    # holding for the campaign's range (the preset's, 200-300 kg, at its rule's rate) and for
+    # 200 kg only (the campaign's lower bound) at that rate; on the lightest, also 300 kg only
+    # (the PID's nominal mass) and 200 kg only at 0.1 1/s, and the range at 0.1 1/s (below its
+    # least rate), so that the table tells the masses from the rate.
+    compare=report/campaign-paper-orbit-compare
+    draws=$(python -c "import csv, sys
+from ppc_drake.studies.readme import cbf_mass_draws
+draws = cbf_mass_draws(list(csv.DictReader(open(sys.argv[1], newline=''))))
+print(draws['lightest'][0], draws['heaviest'][0])" "$compare/results.csv")
+    read -r lightest heaviest <<< "$draws"
+    rm -rf report/cbf-mass  # a folder of another draw would be left beside the new ones
     for controller in pid-cbf ppc-ff-cbf; do
-        for run in 4 1; do
-            out=report/cbf-mass/$run-$controller
-            sim paper-orbit --controller "$controller" --config "$compare/$run.yaml" \
+        for draw in lightest heaviest; do
+            run=${!draw}
+            out=report/cbf-mass/$draw-$controller
+            sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
                 --out "$out-range"
             rate=$(python -c "import json, sys
 print(repr(json.load(open(sys.argv[1]))['runs'][sys.argv[2]]['barrier']['rate_1_s']))" \
                 "$out-range/metrics.json" "$controller")
-            sim paper-orbit --controller "$controller" --config "$compare/$run.yaml" \
+            sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
                 --set "cbf.mass_range_kg=[200, 200]" --set "cbf.rate_1_s=$rate" --out "$out-200"
         done
-        out=report/cbf-mass/4-$controller
+        out=report/cbf-mass/lightest-$controller
         for mass in 300 200; do
-            sim paper-orbit --controller "$controller" --config "$compare/4.yaml" \
+            sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
                 --set "cbf.mass_range_kg=[$mass, $mass]" --set cbf.rate_1_s=0.1 \
                 --out "$out-$mass-slow"
         done
-        sim paper-orbit --controller "$controller" --config "$compare/4.yaml" \
+        sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
             --set cbf.rate_1_s=0.1 --out "$out-range-slow"
     done
 fi

@@ -15,7 +15,7 @@ COMPARE_HEADER = (
     "steady max|e| median / max (mm)",
     "median impulse (N s)",
     "saturated fraction (median)",
-    "slack or infeasible samples",
+    "QP or filter samples",
     "compute per sample",
 )
 
@@ -27,14 +27,21 @@ def kept_everywhere(entry):
 
 
 def event_words(controller, entry):
-    """A summary entry's slack and failed solves, or infeasible filter samples, of its samples;
-    "-" for a controller that records neither, "not recorded" for one whose study kept none."""
+    """A summary entry's samples that took the QP, with its slack and failed solves, or that the
+    filter changed, with the infeasible ones, of its samples; "-" for a controller that records
+    neither, "not recorded" for one whose study kept none."""
     events = entry.get("controller_events", {})
     of = f" of {events.get('controller_samples')}"
     if "slack_samples" in events:
-        return f"{events['slack_samples']} slack, {events['qp_failed_samples']} failed solves" + of
+        return (
+            f"QP on {events['qp_samples']}, {events['slack_samples']} slack, "
+            f"{events['qp_failed_samples']} failed solves" + of
+        )
     if "filter_infeasible_samples" in events:
-        return f"{events['filter_infeasible_samples']} infeasible" + of
+        return (
+            f"changed {events['filter_active_samples']}, "
+            f"{events['filter_infeasible_samples']} infeasible" + of
+        )
     return "not recorded" if controller == "mpc" or controller in FILTERED else "-"
 
 

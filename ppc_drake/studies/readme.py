@@ -399,7 +399,7 @@ def towing(files):
             "worst clearance (runs that flew to the end)",
             "median steady max|e|",
             "median propellant (same runs)",
-            "slack or infeasible samples",
+            "QP or filter samples",
         ),
         rows,
     )
@@ -942,33 +942,57 @@ def falsification_worst(files):
 
 
 # The barrier filter's masses (report/studies.sh cbf-mass): (draw, case) per controller, the
-# draw a run of the paper-orbit comparison campaign, the case the masses and rate it holds for.
+# draw the lightest or the heaviest run of the paper-orbit comparison campaign, the case the
+# masses and rate it holds for.
+CBF_MASS_DRAWS = "campaign-paper-orbit-compare/results.csv"
 CBF_MASS_CASES = (
-    ("4", "300-slow"),
-    ("4", "200-slow"),
-    ("4", "range-slow"),
-    ("4", "200"),
-    ("4", "range"),
-    ("1", "200"),
-    ("1", "range"),
+    ("lightest", "300-slow"),
+    ("lightest", "200-slow"),
+    ("lightest", "range-slow"),
+    ("lightest", "200"),
+    ("lightest", "range"),
+    ("heaviest", "200"),
+    ("heaviest", "range"),
 )
 CBF_MASS_RUNS = tuple(
-    (c, run, case) for c in ("pid-cbf", "ppc-ff-cbf") for run, case in CBF_MASS_CASES
+    (c, draw, case) for c in ("pid-cbf", "ppc-ff-cbf") for draw, case in CBF_MASS_CASES
 )
-CBF_MASS_FILES = tuple(f"cbf-mass/{run}-{c}-{case}/metrics.json" for c, run, case in CBF_MASS_RUNS)
+CBF_MASS_FILES = tuple(
+    f"cbf-mass/{draw}-{c}-{case}/metrics.json" for c, draw, case in CBF_MASS_RUNS
+)
+
+
+def cbf_mass_draws(rows):
+    """The comparison campaign's lightest and heaviest draws: {"lightest": (run, kg, seed),
+    "heaviest": (...)}, from its results.csv rows (every controller flies the same draws)."""
+    draws = {int(r["run"]): (float(r["drawn:orbit.mass_kg"]), int(r["seed"])) for r in rows}
+    if not draws:
+        raise ValueError(f"{CBF_MASS_DRAWS}: no runs")
+    by_mass = sorted(draws.items(), key=lambda item: (item[1][0], item[0]))
+    return {
+        name: (run, *draws[run])
+        for name, (run, _) in zip(("lightest", "heaviest"), (by_mass[0], by_mass[-1]))
+    }
 
 
 def cbf_mass(files):
     """Comparison draws flown with the barrier filter holding for each mass range and rate."""
+    draws = cbf_mass_draws(files[CBF_MASS_DRAWS])
     rows = []
-    for (controller, run, _), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+    for (controller, draw, _), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
         m = files[name]["runs"][controller]
         steady = m["steady_max_abs_error_m"]  # None for a run that did not fly its window
         low, high = m["barrier"]["mass_range_kg"]
+        run, kg, seed = draws[draw]
+        if m["seed"] != seed:  # flown on another campaign's draw: its label would be false
+            raise ValueError(
+                f"{name}: flew seed {m['seed']}, but the comparison's {draw} draw is run {run} "
+                f"(seed {seed}): run report/studies.sh cbf-mass again"
+            )
         rows.append(
             (
                 controller,
-                f"run {run}",
+                f"{draw}: run {run}, {kg:.1f} kg",
                 f"{low:g} kg" if low == high else f"{low:g}-{high:g} kg",
                 f"{m['barrier']['rate_1_s']:.3f} (least {m['barrier']['least_rate_1_s']:.3f})",
                 m["status"],
@@ -1077,7 +1101,7 @@ RENDERERS = {
     "alternatives": (("report.json", "bench.json", *TOWING_FILES), alternatives),
     "falsification": (("report.json", *FALSIFY_FILES), falsification),
     "falsification-worst": (FALSIFY_FILES, falsification_worst),
-    "cbf-mass": (CBF_MASS_FILES, cbf_mass),
+    "cbf-mass": ((CBF_MASS_DRAWS, *CBF_MASS_FILES), cbf_mass),
     "shortfall": (SHORTFALL_FILES, shortfall),
     "stall": (STALL_FILES, stall),
 }

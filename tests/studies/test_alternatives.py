@@ -66,13 +66,19 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
         mpc=_entry(
             2.0,
             500.0,
-            events={"slack_samples": 3, "qp_failed_samples": 1, "controller_samples": 90},
+            events={
+                "qp_samples": 7,
+                "slack_samples": 3,
+                "qp_failed_samples": 1,
+                "controller_samples": 90,
+            },
         ),
         **{
             "pid-cbf": _entry(
                 3.0,
                 50.0,
                 events={
+                    "filter_active_samples": 12,
                     "filter_infeasible_samples": 4,
                     "filter_saturated_samples": 45,
                     "controller_samples": 90,
@@ -87,8 +93,8 @@ def test_the_rows_carry_the_counts_and_the_benched_compute():
         }
     }
     rows = {r[1]: r for r in comparison_rows({"orbit-pwm": summary}, qp)}
-    assert rows["mpc"][7] == "3 slack, 1 failed solves of 90"
-    assert rows["pid-cbf"][7] == "4 infeasible of 90"
+    assert rows["mpc"][7] == "QP on 7, 3 slack, 1 failed solves of 90"
+    assert rows["pid-cbf"][7] == "changed 12, 4 infeasible of 90"
     # The filter clips to the limits itself: its saturation is the nominal force's.
     assert rows["pid-cbf"][6] == "0.50 (nominal)" and rows["pid"][6] == "0.25"
     assert rows["mpc"][6] == "0.25"  # at its limits for a quarter of the samples: a number

@@ -555,3 +555,45 @@ def test_a_block_reading_a_campaigns_rows_is_checked_through_its_summary(tmp_pat
         "run,controller,status,saturated_fraction,drawn:table.mass_kg\n0,pid,ok,0.9,255.5\n"
     )
     assert "| pid | 1 | 1: 255.5-255.5 kg, 0 not kept | none |" in render(text, tmp_path)
+
+
+def test_the_barrier_mass_study_flies_the_comparisons_lightest_and_heaviest_draws():
+    """Constructed rows (two controllers on the same three draws): the lightest and the
+    heaviest are picked by mass, not by run number, and the block refuses a study whose run
+    flew another draw's seed (a campaign grown since the study would label it falsely)."""
+    from ppc_drake.studies.readme import CBF_MASS_DRAWS, CBF_MASS_RUNS, cbf_mass, cbf_mass_draws
+
+    draws = [(0, 250.0, 10), (1, 290.5, 11), (2, 201.25, 12)]
+    rows = [
+        {"run": str(run), "seed": str(seed), "controller": c, "drawn:orbit.mass_kg": str(kg)}
+        for c in ("pid-cbf", "ppc-ff-cbf")
+        for run, kg, seed in draws
+    ]
+    assert cbf_mass_draws(rows) == {"lightest": (2, 201.25, 12), "heaviest": (1, 290.5, 11)}
+
+    def metrics(controller, seed):
+        m = {
+            "seed": seed,
+            "status": "ok",
+            "steady_max_abs_error_m": [0.001, 0.002, 0.0],
+            "steady_max_bound_ratio": 0.1,
+            "filter_active_samples": 3,
+            "filter_infeasible_samples": 0,
+            "controller_samples": 10,
+            "barrier": {"mass_range_kg": [200.0, 300.0], "rate_1_s": 0.3, "least_rate_1_s": 0.2},
+        }
+        return {"runs": {controller: m}}
+
+    seeds = {"lightest": 12, "heaviest": 11}
+    files = {CBF_MASS_DRAWS: rows}
+    for (c, draw, case), name in zip(CBF_MASS_RUNS, CBF_MASS_FILES):
+        files[name] = metrics(c, seeds[draw])
+    lines = cbf_mass(files).splitlines()[2:]
+    assert len(lines) == len(CBF_MASS_RUNS)
+    assert lines[0].startswith("| pid-cbf | lightest: run 2, 201.2 kg | 200-300 kg | 0.300 ")
+    assert "| heaviest: run 1, 290.5 kg |" in lines[-1]
+    files[CBF_MASS_FILES[-1]] = metrics("ppc-ff-cbf", 10)  # flew run 0's draw
+    with pytest.raises(
+        ValueError, match="flew seed 10, but the comparison's heaviest draw is run 1"
+    ):
+        cbf_mass(files)

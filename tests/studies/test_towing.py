@@ -186,7 +186,10 @@ def test_a_towing_study_of_the_mpc_accounts_for_every_sample(tmp_path, capsys):
     events = json.loads((out / "summary.json").read_text())["controllers"]["mpc"]
     counts = ("controller_samples", "qp_samples", "qp_failed_samples", "slack_samples")
     assert events["controller_events"] == {k: int(row[k]) for k in counts}
-    words = f"mpc: {row['slack_samples']} slack, {row['qp_failed_samples']} failed solves of 20"
+    words = (
+        f"mpc: QP on {row['qp_samples']}, {row['slack_samples']} slack, "
+        f"{row['qp_failed_samples']} failed solves of 20"
+    )
     assert words + " samples\n" in capsys.readouterr().out
 
 
