@@ -36,25 +36,27 @@ draws = cbf_mass_draws(list(csv.DictReader(open(sys.argv[1], newline=''))))
 print(draws['lightest'][0], draws['heaviest'][0])" "$compare/results.csv")
     read -r lightest heaviest <<< "$draws"
     rm -rf report/cbf-mass  # a folder of another draw would be left beside the new ones
+    # A run that does not keep the corridor (exit 3) is a row of the table, not the study's error.
+    case_sim() { sim "$@" || [ $? -eq 3 ]; }
     for controller in pid-cbf ppc-ff-cbf; do
         for draw in lightest heaviest; do
             run=${!draw}
             out=report/cbf-mass/$draw-$controller
-            sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
+            case_sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
                 --out "$out-range"
             rate=$(python -c "import json, sys
 print(repr(json.load(open(sys.argv[1]))['runs'][sys.argv[2]]['barrier']['rate_1_s']))" \
                 "$out-range/metrics.json" "$controller")
-            sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
+            case_sim paper-orbit --controller "$controller" --config "$compare/runs/$run.yaml" \
                 --set "cbf.mass_range_kg=[200, 200]" --set "cbf.rate_1_s=$rate" --out "$out-200"
         done
         out=report/cbf-mass/lightest-$controller
         for mass in 300 200; do
-            sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
+            case_sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
                 --set "cbf.mass_range_kg=[$mass, $mass]" --set cbf.rate_1_s=0.1 \
                 --out "$out-$mass-slow"
         done
-        sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
+        case_sim paper-orbit --controller "$controller" --config "$compare/runs/$lightest.yaml" \
             --set cbf.rate_1_s=0.1 --out "$out-range-slow"
     done
 fi
