@@ -466,12 +466,15 @@ def cmd_report(args):
         raise BadInput(f"--campaign-runs: must be >= 1, got {args.campaign_runs}")
     if args.compare_runs is not None and args.compare_runs < 1:
         raise BadInput(f"--compare-runs: must be >= 1, got {args.compare_runs}")
+    if args.deep_runs < 1:
+        raise BadInput(f"--deep-runs: must be >= 1, got {args.deep_runs}")
     _check_writable(args.out)
     if not args.readme:
         page = build_report(
             args.out,
             campaign_runs=args.campaign_runs,
             compare_runs=args.compare_runs or args.campaign_runs,
+            deep_runs=args.deep_runs,
             executor=_executor(args),
             log=lambda line: print(line, file=sys.stderr),
         )
@@ -755,6 +758,14 @@ def _parser():
         help="runs of each comparison campaign (mpc, the safety filters and the others; "
         "default: --campaign-runs; orbit-pwm's are the slowest runs, the README's "
         "report-cost table says by how much), resumed if the folder has some",
+    )
+    rep.add_argument(
+        "--deep-runs",
+        type=int,
+        default=1000,
+        metavar="N",
+        help="runs of the batched paper-orbit campaign of the corridor claim (default 1000, "
+        "about half an hour on 2 cores), resumed if the folder has some",
     )
     rep.add_argument("--workers", type=int, help="worker processes (default: all cores)")
     rep.add_argument(

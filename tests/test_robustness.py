@@ -155,7 +155,10 @@ def test_an_integrator_failure_ends_the_run_with_its_message(monkeypatch):
     assert all(np.all(np.isfinite(v)) for v in result.series.values())
 
 
-@pytest.mark.parametrize("command", [["report", "--campaign-runs", "0"], ["bench"], ["report"]])
+@pytest.mark.parametrize(
+    "command",
+    [["report", "--campaign-runs", "0"], ["report", "--deep-runs", "0"], ["bench"], ["report"]],
+)
 def test_other_commands_refuse_bad_input_before_work(tmp_path, capsys, command):
     blocker = tmp_path / "file"
     blocker.write_text("")
@@ -163,7 +166,8 @@ def test_other_commands_refuse_bad_input_before_work(tmp_path, capsys, command):
     assert main([*command, "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert len(err.strip().splitlines()) == 1
-    assert ("--campaign-runs" in err) if "--campaign-runs" in command else ("--out" in err)
+    option = next((c for c in command if c.startswith("--")), "--out")
+    assert option in err
 
 
 @pytest.mark.parametrize("given", ["folder", "folder/"])

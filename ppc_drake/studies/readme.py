@@ -255,6 +255,7 @@ REPORT_CAMPAIGNS = tuple(
     f"campaign-{name}"
     for name in (
         "paper-orbit",
+        "paper-orbit-deep",
         "paper-orbit-tuned",
         "paper-orbit-bias",
         "air-bearing",

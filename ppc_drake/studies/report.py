@@ -17,6 +17,7 @@ from ppc_drake.output.plots import plot_planar_path, plot_tracking_error
 from ppc_drake.output.provenance import source_hash, versions
 from ppc_drake.scenario import dump_scenario, load_scenario, package_file
 from ppc_drake.simulation.assumptions import table_entries
+from ppc_drake.simulation.batch import BATCH_CONTROLLERS
 from ppc_drake.simulation.controllers import (
     CONTROLLERS,
     FILTERED,
@@ -202,6 +203,9 @@ def _p50(c, name, key="p50"):
     return float("nan") if value is None else value
 
 
+# The deep campaign's controllers: those the batched engine flies (simulation/batch.py).
+DEEP_CONTROLLERS = BATCH_CONTROLLERS
+
 REPORTED_SCENARIOS = ("paper-orbit", "paper-orbit-literal", "air-bearing", "orbit-pwm")
 
 
@@ -260,6 +264,7 @@ def _folder_differences(report_dir, made):
     copies = {
         "campaign-paper-orbit": made.get("campaign"),
         "campaign-paper-orbit-tuned": made.get("campaign_tuned"),
+        "campaign-paper-orbit-deep": made.get("campaign_deep"),
     }
     copies |= {f"campaign-{n}-compare": c for n, c in made.get("compare_campaigns", {}).items()}
     problems = []
@@ -367,9 +372,11 @@ def _headline(summary, tuned_summary, literal_m, table_m):
     }
 
 
-def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions):
-    """The claims of paper section 5: the corridor, the accuracy against PID, the ablations."""
+def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions, deep):
+    """The claims of paper section 5: the corridor (over the campaign and the deep one), the
+    accuracy against PID, the ablations."""
     c = summary["controllers"]
+    d = deep["controllers"]
     ppc, pid = orbit_m["ppc"], orbit_m["pid"]
     lit = literal_m["ppc"]
     only, rb = literal_m["ppc-only"], literal_m["rbfnn-only"]
@@ -384,6 +391,15 @@ def _paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, dispersions)
             corridor_verdict(c["ppc"], campaign_runs)
             + " with our tuning"
             + outside_assumptions(campaigns=[c["ppc"]]),
+        ),
+        (
+            "... over ten times the runs",
+            f"paper-orbit campaign, {deep['runs']} runs, the same draws' rule, batched "
+            "(docs/batch.md)",
+            _ci(d, "ppc"),
+            corridor_verdict(d["ppc"], deep["runs"])
+            + " with our tuning"
+            + outside_assumptions(campaigns=[d["ppc"]]),
         ),
         (
             "... with the paper's printed gains",
@@ -866,9 +882,11 @@ def _compare_campaigns(out, compare_runs, executor, log):
     return summaries
 
 
-def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Executor(), log=print):
+def build_report(
+    out_dir, *, campaign_runs=100, compare_runs=100, deep_runs=1000, executor=Executor(), log=print
+):
     """Run what the report needs and write out_dir/README.md, report.json and the figures;
-    compare_runs sizes the comparison's campaigns."""
+    compare_runs sizes the comparison's campaigns, deep_runs the batched corridor campaign."""
     try:
         example = resolve_controller(EXAMPLE_PLUGIN).name
     except PluginError as err:
@@ -898,6 +916,12 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
     log(f"  campaign paper-orbit, {campaign_runs} runs x {len(flown)} controllers")
     config = load_campaign_config(CAMPAIGN_FILE, load_scenario("paper-orbit"))
     summary = _campaign(out / "campaign-paper-orbit", config, flown, campaign_runs, executor, log)
+    # The corridor claim over ten times the runs, flown by the batched engine: its controllers
+    # only (the plug-in and ppc-ff-bias's filter fly alone, at several times the cost).
+    log(f"  campaign paper-orbit, {deep_runs} runs x {len(DEEP_CONTROLLERS)} controllers, batched")
+    deep = _campaign(
+        out / "campaign-paper-orbit-deep", config, DEEP_CONTROLLERS, deep_runs, executor, log
+    )
     table, table_results, table_m = _runs("air-bearing", flown, log)
     shown = {k: table_results[k] for k in ("ppc", "pid")}
     plot_tracking_error(
@@ -923,7 +947,9 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
     rbf, drives = rbf_table(choice_rows), drive_table(choice_rows)
 
     rows = [
-        *_paper_orbit_claims(orbit_m, literal_m, summary, campaign_runs, _dispersion_words(config)),
+        *_paper_orbit_claims(
+            orbit_m, literal_m, summary, campaign_runs, _dispersion_words(config), deep
+        ),
         *_air_bearing_claims(table_results, table_m),
         *_orbit_pwm_rows(pwm_m),
     ]
@@ -968,6 +994,7 @@ def build_report(out_dir, *, campaign_runs=100, compare_runs=100, executor=Execu
                 dict(zip(("target", "tested_by", "measured", "result"), r)) for r in beyond
             ],
             "campaign": summary,
+            "campaign_deep": deep,
             "campaign_tuned": tuned,
             "plugin_example": [dict(zip(PLUGIN_HEADER, r)) for r in plugin_rows],
             "bias": [dict(zip(BIAS_HEADER, r)) for r in bias_rows],
