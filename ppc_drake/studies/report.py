@@ -47,6 +47,7 @@ from ppc_drake.studies.design_choices import (
 from ppc_drake.studies.executors import CodeChanged, Executor
 from ppc_drake.studies.towing import truss_scenarios
 from ppc_drake.studies.verdicts import (
+    TABLE_ERROR_M,
     ablation_verdict,
     about_verdict,
     accuracy_verdict,
@@ -117,6 +118,7 @@ def _window_max(result, t0, t1):
 # that filter input the best tuning held 13-18 mm (README): every table verdict rests on both.
 TABLE_RESTS_ON = (
     "; rests on our table tuning (K11 0.5, eps 1e-5 / 1e-6) and the force-fed Kalman filter"
+    " (the README's estimator table flies five others)"
 )
 
 
@@ -479,7 +481,7 @@ def _air_bearing_claims(table_results, table_m):
             f"air-bearing, seed 0, t >= {tp['steady_from_s']:g} s",
             f"PPC {_mm(tp['steady_max_abs_error_m'] or [])} mm "
             f"(PID {_mm(table_m['pid']['steady_max_abs_error_m'] or [])} mm)",
-            about_verdict(tp, 0.005) + TABLE_RESTS_ON + outside_assumptions([tp]),
+            about_verdict(tp, TABLE_ERROR_M) + TABLE_RESTS_ON + outside_assumptions([tp]),
         ),
         (
             "Air-bearing: the ablations (paper 5's claim, on the table)",
