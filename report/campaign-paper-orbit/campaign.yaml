@@ -5,7 +5,7 @@ controllers: [ppc, ppc-only, rbfnn-only, ppc-ff, ppc-ff-bias, pid, examples/lqr_
 plug-in lqr: {source_sha256: 1b83dd119f51e72e}
 seeds: random_seed + run index, random_seed = 0
 batch: 25 runs per block of run indices
-code: {ppc_drake: 0.1.0, source: 3e162ebbae8847af, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: eca8e2df40554e4f, drake: 1.51.1, numpy: 2.4.6, numba: 0.68.1, python: 3.11.7}
 dispersions:
   orbit.disturbance_std_n: !Uniform
     min: 0.05

@@ -1,16 +1,16 @@
 description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
 name: paper-orbit
 duration_s: 1000.0
-random_seed: 1
+random_seed: 55
 control_period_s: 0.1
 steady_from_s: null
 steady_fraction: 0.5
 max_steps_per_period: 5000
 orbit:
-  mass_kg: 293.25573613681655
+  mass_kg: 297.87790647176223
   gravitational_parameter_m3_s2: 398600440000000.0
   orbit_radius_m: 6771393.0
-  disturbance_std_n: 0.19957772123453987
+  disturbance_std_n: 0.15426042022043054
   disturbance_period_s: 0.1
   initial_position_m: [0.0, 0.0, 0.0]
   initial_velocity_m_s: [0.0, 0.0, 0.0]

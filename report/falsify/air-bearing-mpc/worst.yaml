@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for mpc (random evaluation 21), robustness 0.571604003523575, ok
+# ppc-drake falsify: the worst case found for mpc (random evaluation 21), robustness 0.5716040047564084, ok
 # rerun: ppc-drake simulate air-bearing --controller mpc --config report/falsify/air-bearing-mpc/worst.yaml
 description: 'Paper section 6 air-bearing experiment: PPC-RBFNN vs PID on the 3 m table, camera and fans
   in the loop.'

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 20), robustness 0.05055480509010768, ok
+# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 20), robustness 0.05055480509010524, ok
 # rerun: ppc-drake simulate air-bearing --controller ppc-ff-cbf --config report/falsify/air-bearing-ppc-ff-cbf/worst.yaml
 description: 'Paper section 6 air-bearing experiment: PPC-RBFNN vs PID on the 3 m table, camera and fans
   in the loop.'

@@ -31,7 +31,7 @@ parameters:
   table.mass_kg: [250.0, 300.0]
   table.slope_rad[0]: [-2e-05, 2e-05]
   table.slope_rad[1]: [-2e-05, 2e-05]
-code: {ppc_drake: 0.1.0, source: 20952c2a19a890ec, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 54c127897017877e, drake: 1.51.1, numpy: 2.4.6, numba: 0.68.1, python: 3.11.7}
 scenario:
   description: 'Paper section 6 air-bearing experiment: PPC-RBFNN vs PID on the 3 m table, camera and fans
     in the loop.'

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff (cma evaluation 17), robustness 0.27887285337154655, ok
+# ppc-drake falsify: the worst case found for ppc-ff (cma evaluation 17), robustness 0.2788728533715463, ok
 # rerun: ppc-drake simulate air-bearing --controller ppc-ff --config report/falsify/air-bearing-ppc-ff/worst.yaml
 description: 'Paper section 6 air-bearing experiment: PPC-RBFNN vs PID on the 3 m table, camera and fans
   in the loop.'

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for mpc (random evaluation 3), robustness -0.913411912078007, breached
+# ppc-drake falsify: the worst case found for mpc (cma evaluation 10), robustness -0.9350931943776272, breached
 # rerun: ppc-drake simulate orbit-pwm --controller mpc --config report/falsify/orbit-pwm-mpc/worst.yaml
 description: Along-track station keeping with the paper's 0.01 N thrusters, PWM, TOF camera and Kalman
   estimate.
@@ -10,13 +10,13 @@ steady_from_s: null
 steady_fraction: 0.5
 max_steps_per_period: 5000
 orbit:
-  mass_kg: 275.7951002356428
+  mass_kg: 250.8799118755201
   gravitational_parameter_m3_s2: 398600440000000.0
   orbit_radius_m: 6771393.0
-  disturbance_std_n: 0.00018965259739717327
+  disturbance_std_n: 6.720487961314038e-05
   disturbance_period_s: 0.1
-  initial_position_m: [4.540510711188435, 0.23200619565656078, 0.11437324694899664]
-  initial_velocity_m_s: [-0.0009432692697729579, 0.0004384395456534806, -0.0009680165409528561]
+  initial_position_m: [5.280127643931797, 0.11265426282411939, -0.47408900496473033]
+  initial_velocity_m_s: [-0.00011099325954848686, -0.0005392578064699267, 0.0006622519745939379]
 table: null
 thrusters:
   thrusters:
@@ -48,7 +48,7 @@ thrusters:
   specific_impulse_s: 65.0
   pwm_period_s: 0.1
 servo_fans: null
-camera: {noise_std_m: 0.011641292434617971, period_s: 0.1, latency_s: 0.026946720381109346, acceleration_std_m_s2: 3.0e-05,
+camera: {noise_std_m: 0.012117880299519646, period_s: 0.1, latency_s: 0.03050826600947731, acceleration_std_m_s2: 3.0e-05,
   prediction_periods: 1, model_mass_kg: null}
 reference:
   amplitude_m: [0.3, 0.0, 0.0]
@@ -61,15 +61,15 @@ truss_spread: null
 site: null
 bound: {a: 1.0, T: 300.0, b: 0.1}
 perturbation:
-  bias_n: [2.551744652415613e-06, 8.582084415940124e-05, -8.678350065518506e-05]
-  sine_amplitude_n: [2.258694284173244e-05, 1.245547058352835e-05, 2.8833075700757762e-05]
-  sine_frequency_hz: [0.01180523668329211, 0.011170991943030704, 0.016232273363073]
-  sine_phase_rad: [3.5214704064548656, 1.8121504902712957, 2.594227721064049]
-  step_n: [6.36241941941821e-05, 2.530129248395071e-05, 9.181552853948845e-05]
-  step_time_s: 1477.6176443667234
-  side_scale: [0.7151493659739167, 0.983031040392035, 0.7811159211142285, 0.6294322965854662, 0.6208378570471724,
-    0.9440591603295899]
-  misalignment_rad: [0.013652691184495327, -0.017332399649315943, -0.006227600847834993]
+  bias_n: [-9.255334688191014e-05, -6.908734571720347e-05, 6.661001232848405e-05]
+  sine_amplitude_n: [7.0704988269739e-05, 6.992378166373503e-05, 7.237055082022804e-05]
+  sine_frequency_hz: [0.00973510103841574, 0.0014753852945063035, 0.00020002263247667594]
+  sine_phase_rad: [4.207746532816554, 1.5859048476137634, 1.0307816697798422]
+  step_n: [-4.646250892935939e-06, -9.686051928760205e-05, 8.635244141466201e-05]
+  step_time_s: 3350.8105424742052
+  side_scale: [0.9540739464573008, 0.9948463434362877, 0.7124971802353657, 0.8152955220738778, 0.5014766566773733,
+    0.9989150195297511]
+  misalignment_rad: [-0.011863898947271525, 0.007080667681808848, -0.0015892004025047542]
 bias_estimate: {acceleration_std_m_s2: 3.0e-05, walk_m_s2_per_sqrt_s: 1.0e-07}
 ppc:
   K11: 0.015

@@ -39,7 +39,7 @@ parameters:
   perturbation.step_n[1]: [-0.0001, 0.0001]
   perturbation.step_n[2]: [-0.0001, 0.0001]
   perturbation.step_time_s: [0.0, 4000.0]
-code: {ppc_drake: 0.1.0, source: 20952c2a19a890ec, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 54c127897017877e, drake: 1.51.1, numpy: 2.4.6, numba: 0.68.1, python: 3.11.7}
 scenario:
   description: Along-track station keeping with the paper's 0.01 N thrusters, PWM, TOF camera and Kalman
     estimate.

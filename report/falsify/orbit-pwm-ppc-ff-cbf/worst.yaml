@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-cbf (random evaluation 0), robustness -0.8944519672879412, stalled
+# ppc-drake falsify: the worst case found for ppc-ff-cbf (random evaluation 0), robustness -0.8944519638903293, stalled
 # rerun: ppc-drake simulate orbit-pwm --controller ppc-ff-cbf --config report/falsify/orbit-pwm-ppc-ff-cbf/worst.yaml
 description: Along-track station keeping with the paper's 0.01 N thrusters, PWM, TOF camera and Kalman
   estimate.

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff (random evaluation 0), robustness -0.8944520512846271, stalled
+# ppc-drake falsify: the worst case found for ppc-ff (random evaluation 0), robustness -0.8944520424857614, stalled
 # rerun: ppc-drake simulate orbit-pwm --controller ppc-ff --config report/falsify/orbit-pwm-ppc-ff/worst.yaml
 description: Along-track station keeping with the paper's 0.01 N thrusters, PWM, TOF camera and Kalman
   estimate.

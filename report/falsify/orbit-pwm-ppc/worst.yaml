@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc (random evaluation 11), robustness -0.9208770013906385, stalled
+# ppc-drake falsify: the worst case found for ppc (random evaluation 11), robustness -0.9208770011970266, stalled
 # rerun: ppc-drake simulate orbit-pwm --controller ppc --config report/falsify/orbit-pwm-ppc/worst.yaml
 description: Along-track station keeping with the paper's 0.01 N thrusters, PWM, TOF camera and Kalman
   estimate.

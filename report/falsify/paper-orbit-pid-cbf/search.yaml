@@ -37,7 +37,7 @@ parameters:
   perturbation.step_n[1]: [-0.1, 0.1]
   perturbation.step_n[2]: [-0.1, 0.1]
   perturbation.step_time_s: [0.0, 1000.0]
-code: {ppc_drake: 0.1.0, source: 20952c2a19a890ec, drake: 1.51.1}
+code: {ppc_drake: 0.1.0, source: 54c127897017877e, drake: 1.51.1, numpy: 2.4.6, numba: 0.68.1, python: 3.11.7}
 scenario:
   description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
   name: paper-orbit

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-bias (cma evaluation 30), robustness 0.3173505700863515, ok
+# ppc-drake falsify: the worst case found for ppc-ff-bias (cma evaluation 30), robustness 0.3173505700863568, ok
 # rerun: ppc-drake simulate paper-orbit --controller ppc-ff-bias --config report/falsify/paper-orbit-ppc-ff-bias/worst.yaml
 description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
 name: paper-orbit

@@ -1,4 +1,4 @@
-# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 30), robustness 0.14419071867917865, ok
+# ppc-drake falsify: the worst case found for ppc-ff-cbf (cma evaluation 30), robustness 0.14419071867992672, ok
 # rerun: ppc-drake simulate paper-orbit --controller ppc-ff-cbf --config report/falsify/paper-orbit-ppc-ff-cbf/worst.yaml
 description: Paper section 5 orbit scenario; PPC tuned, PID with the paper's gains per unit mass.
 name: paper-orbit
