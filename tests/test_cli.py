@@ -67,8 +67,8 @@ def test_simulate_writes_results_that_rerun_identically(tmp_path, capsys):
 def test_simulate_says_how_the_mpcs_and_the_filters_samples_went(tmp_path, capsys):
     """2 s at the 0.1 s period: each solving controller's 20 samples counted on the console."""
     for controller, words in (
-        ("mpc", r"\d+ slack, \d+ failed solves"),
-        ("pid-cbf", r"\d+ infeasible"),
+        ("mpc", r"QP on \d+, \d+ slack, \d+ failed solves"),
+        ("pid-cbf", r"changed \d+, \d+ infeasible"),
     ):
         out = tmp_path / controller
         argv = ["simulate", "orbit-pwm", "--duration", "2", "--out", str(out)]
