@@ -591,11 +591,12 @@ def estimator(files):
     table decides them) under each of ESTIMATORS, seed 0, with PID's error beside; then, per
     claim, the estimators whose verdict differs from the preset's, the assumptions the PPC runs
     broke, PID against PPC, and the true state with fans of a twentieth of the lag."""
-    rows, verdicts, ppc_runs = [], [], []
+    rows, verdicts, ppc_runs, pid_runs = [], [], [], []
     for words, folder in ESTIMATORS:
         m = {c: files[_estimator_file(folder, c)]["runs"][c] for c in ESTIMATOR_CONTROLLERS}
         ppc, pid = m["ppc"], m["pid"]
         ppc_runs.append(ppc)
+        pid_runs.append(pid)
         found = (
             single_run_corridor_verdict(ppc),
             about_verdict(ppc, TABLE_ERROR_M),
@@ -633,7 +634,7 @@ def estimator(files):
         )
     broken = outside_assumptions(ppc_runs).removeprefix("; ")
     words.append(f"- The PPC runs were {broken}." if broken else "- Every PPC run held them.")
-    words.append(_pid_against_ppc(files))
+    words.append(_pid_against_ppc(ppc_runs, pid_runs))
     fast = files[FAST_FANS]["runs"]["ppc"]
     words.append(
         "- The true state with the fans' lag cut to 0.01 s: PPC "
@@ -697,14 +698,14 @@ def _ablation_cell(name, m):
     return f"{name} {_mm(max(steady))}{kept}" if steady else f"{name} {outcome(m)}"
 
 
-def _pid_against_ppc(files):
+def _pid_against_ppc(ppc_runs, pid_runs):
     """In words: under how many estimators PID's worst axis is below PPC's, of those where both
-    kept the corridor (and so flew their steady window)."""
-    both = []
-    for _, folder in ESTIMATORS:
-        ppc, pid = (files[_estimator_file(folder, c)]["runs"][c] for c in ("ppc", "pid"))
-        if ppc["status"] == pid["status"] == OK:
-            both.append(max(pid["steady_max_abs_error_m"]) < max(ppc["steady_max_abs_error_m"]))
+    kept the corridor (and so flew their steady window); one run of each per estimator."""
+    both = [
+        max(pid["steady_max_abs_error_m"]) < max(ppc["steady_max_abs_error_m"])
+        for ppc, pid in zip(ppc_runs, pid_runs)
+        if ppc["status"] == pid["status"] == OK
+    ]
     return (
         f"- PID against PPC: PID's worst axis is below PPC's under {sum(both)} of the "
         f"{len(both)} estimators where both kept the corridor."
@@ -966,13 +967,12 @@ CBF_MASS_FILES = tuple(
 def cbf_mass_draws(rows):
     """The comparison campaign's lightest and heaviest draws: {"lightest": (run, kg, seed),
     "heaviest": (...)}, from its results.csv rows (every controller flies the same draws)."""
-    draws = {int(r["run"]): (float(r["drawn:orbit.mass_kg"]), int(r["seed"])) for r in rows}
+    draws = sorted({(float(r["drawn:orbit.mass_kg"]), int(r["run"]), int(r["seed"])) for r in rows})
     if not draws:
         raise ValueError(f"{CBF_MASS_DRAWS}: no runs")
-    by_mass = sorted(draws.items(), key=lambda item: (item[1][0], item[0]))
     return {
-        name: (run, *draws[run])
-        for name, (run, _) in zip(("lightest", "heaviest"), (by_mass[0], by_mass[-1]))
+        name: (run, kg, seed)
+        for name, (kg, run, seed) in (("lightest", draws[0]), ("heaviest", draws[-1]))
     }
 
 
